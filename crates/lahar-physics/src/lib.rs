@@ -1,0 +1,12 @@
+//! SPH formulas written once: each is a `#[cube]` function, called from the CPU passes
+//! (rayon loops) and, unchanged, from GPU kernels. Arguments are scalars so that a formula
+//! reads the same on both sides; vector directions are applied by the caller.
+
+pub mod math;
+pub mod kernel;
+pub mod eos;
+pub mod pair;
+pub mod timestep;
+pub mod wall;
+
+pub use math::Real;

@@ -1,0 +1,56 @@
+//! Pair terms of the conservation equations (PHYSICS.md §3). Each returns the scalar that the
+//! caller multiplies by a direction (`r_ab` or `v_ab`) or adds to a rate; `f` is the kernel's
+//! `F_ab` for the pair.
+
+use cubecl::prelude::*;
+
+/// Continuity: `m_b (v_ab . r_ab) F_ab`.
+#[cube]
+pub fn continuity<F: Float>(m_b: F, v_dot_r: F, f: F) -> F {
+    m_b * v_dot_r * f
+}
+
+/// Pressure gradient, coefficient of `r_ab`: `-m_b (P_a/rho_a^2 + P_b/rho_b^2) F_ab`.
+#[cube]
+pub fn pressure<F: Float>(m_b: F, p_a: F, rho_a: F, p_b: F, rho_b: F, f: F) -> F {
+    F::new(0.0) - m_b * (p_a / (rho_a * rho_a) + p_b / (rho_b * rho_b)) * f
+}
+
+/// Morris viscous Laplacian with the harmonic mean of the viscosities, coefficient of `v_ab`:
+/// `m_b 4 mu_a mu_b / ((mu_a + mu_b) rho_a rho_b) F_ab`. Zero for an inviscid pair.
+#[cube]
+pub fn morris_viscosity<F: Float>(m_b: F, mu_a: F, mu_b: F, rho_a: F, rho_b: F, f: F) -> F {
+    let sum = mu_a + mu_b;
+    let mut c = F::new(0.0);
+    if sum > F::new(0.0) {
+        c = m_b * F::new(4.0) * mu_a * mu_b / (sum * rho_a * rho_b) * f;
+    }
+    c
+}
+
+/// Molteni–Colagrossi density diffusion: `delta h c0 2 (rho_a - rho_b) F_ab V_b`, from
+/// `(r_ab . grad_a W_ab) / r^2 = F_ab`. `delta_h_c0` is the product `delta h c0`.
+#[cube]
+pub fn density_diffusion<F: Float>(delta_h_c0: F, rho_a: F, rho_b: F, vol_b: F, f: F) -> F {
+    delta_h_c0 * F::new(2.0) * (rho_a - rho_b) * f * vol_b
+}
+
+/// Monaghan artificial viscosity, coefficient of `r_ab`, for approaching pairs only:
+/// `alpha h c_ab m_b (v_ab . r_ab) / ((r^2 + 0.01 h^2) rho_ab) F_ab`.
+#[cube]
+pub fn artificial_viscosity<F: Float>(
+    alpha_h: F,
+    c_ab: F,
+    rho_ab: F,
+    m_b: F,
+    v_dot_r: F,
+    r2: F,
+    h2: F,
+    f: F,
+) -> F {
+    let mut c = F::new(0.0);
+    if v_dot_r < F::new(0.0) {
+        c = alpha_h * c_ab * m_b * v_dot_r / ((r2 + F::new(0.01) * h2) * rho_ab) * f;
+    }
+    c
+}

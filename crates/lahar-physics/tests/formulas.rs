@@ -1,0 +1,126 @@
+//! The formulas against analytic values, called from host code as the CPU passes call them.
+
+use lahar_physics::eos::{cole_density, cole_pressure, sound_speed, stiffness};
+use lahar_physics::kernel::{KernelConsts, wendland_f, wendland_w};
+use lahar_physics::pair::{density_diffusion, morris_viscosity, pressure};
+
+/// Sum of `W dp^d` over a lattice centred on a particle: a Riemann sum of `int W dV = 1`.
+fn lattice_sum(dim: usize, dp: f64, h: f64, mut each: impl FnMut(&[f64]) -> f64) -> f64 {
+    let n = (2.0 * h / dp).ceil() as i64 + 1;
+    let mut total = 0.0;
+    let range = -n..=n;
+    for i in range.clone() {
+        for j in range.clone() {
+            let ks: Vec<i64> = if dim == 3 { range.clone().collect() } else { vec![0] };
+            for k in ks {
+                let r = [i as f64 * dp, j as f64 * dp, k as f64 * dp];
+                total += each(&r[..dim]);
+            }
+        }
+    }
+    total
+}
+
+#[test]
+fn kernel_is_normalised_in_2d_and_3d() {
+    // At the working ratio h/dp = 1.3 the lattice sum is within 2 %; it converges as the
+    // kernel spans more particles.
+    for dim in [2, 3] {
+        for (ratio, tol) in [(1.3, 2e-2), (3.0, 1e-3)] {
+            let dp = 0.01;
+            let k = KernelConsts::new(dim, ratio * dp);
+            let sum = lattice_sum(dim, dp, k.h, |r| {
+                let q = r.iter().map(|x| x * x).sum::<f64>().sqrt() / k.h;
+                wendland_w(q, k.w_norm) * dp.powi(dim as i32)
+            });
+            assert!((sum - 1.0).abs() < tol, "dim {dim} h/dp {ratio}: sum W V = {sum}");
+        }
+    }
+}
+
+#[test]
+fn kernel_vanishes_at_and_beyond_support() {
+    let k = KernelConsts::new(3, 0.013);
+    for q in [2.0, 2.0001, 3.0] {
+        assert_eq!(wendland_w(q, k.w_norm), 0.0);
+        assert_eq!(wendland_f(q, k.f_norm), 0.0);
+    }
+    assert!(wendland_f(1.0, k.f_norm) < 0.0);
+}
+
+#[test]
+fn f_is_the_radial_derivative_of_w_over_r() {
+    for dim in [2, 3] {
+        let h = 0.02;
+        let k = KernelConsts::new(dim, h);
+        for &q in &[0.3, 0.9, 1.5, 1.9] {
+            let r = q * h;
+            let e = 1e-6 * h;
+            let dwdr = (wendland_w((r + e) / h, k.w_norm) - wendland_w((r - e) / h, k.w_norm)) / (2.0 * e);
+            let f = wendland_f(q, k.f_norm);
+            assert!((dwdr / r - f).abs() < 1e-6 * f.abs(), "dim {dim} q {q}: {} vs {f}", dwdr / r);
+        }
+    }
+}
+
+#[test]
+fn gradient_of_a_linear_field_is_reproduced_on_a_lattice() {
+    // -sum_b V_b (x_a - x_b)_i r_ab_j F_ab = delta_ij for a full lattice.
+    for (dim, ratio, tol) in [(2, 1.3, 3e-2), (3, 1.3, 3e-2), (2, 3.0, 1e-4), (3, 3.0, 1e-4)] {
+        let dp = 0.01;
+        let k = KernelConsts::new(dim, ratio * dp);
+        let vol = dp.powi(dim as i32);
+        for (i, j) in [(0, 0), (1, 1), (0, 1)] {
+            let g = lattice_sum(dim, dp, k.h, |r| {
+                let q = r.iter().map(|x| x * x).sum::<f64>().sqrt() / k.h;
+                // r here is x_b - x_a, so r_ab = -r.
+                -vol * r[i] * r[j] * wendland_f(q, k.f_norm)
+            });
+            let expect = if i == j { 1.0 } else { 0.0 };
+            assert!((g - expect).abs() < tol, "dim {dim} h/dp {ratio} ({i},{j}): {g}");
+        }
+    }
+}
+
+#[test]
+fn cole_eos_round_trips_and_gives_c0_at_rest() {
+    let (rho0, c0, gamma) = (1000.0, 40.0, 7.0);
+    let b = stiffness(rho0, c0, gamma);
+    assert_eq!(cole_pressure(rho0, rho0, b, gamma), 0.0);
+    for rho in [990.0, 1000.0, 1003.7, 1010.0] {
+        let p = cole_pressure(rho, rho0, b, gamma);
+        let back = cole_density(p, rho0, b, gamma);
+        assert!((back - rho).abs() < 1e-9 * rho, "{rho} -> {p} -> {back}");
+    }
+    // Linearised: dP/drho = c0^2 at rho0.
+    let e = 1e-4;
+    let dpdrho = (cole_pressure(rho0 + e, rho0, b, gamma) - cole_pressure(rho0 - e, rho0, b, gamma)) / (2.0 * e);
+    assert!((dpdrho - c0 * c0).abs() < 1e-4 * c0 * c0);
+    assert!((sound_speed(rho0, rho0, c0, gamma) - c0).abs() < 1e-12);
+    assert_eq!(cole_density(-2.0 * b, rho0, b, gamma), 0.0);
+}
+
+#[test]
+fn pair_terms_have_the_physical_signs() {
+    let k = KernelConsts::new(2, 0.013);
+    let f = wendland_f(1.0, k.f_norm);
+    // Denser particle a loses density to its lighter neighbour.
+    assert!(density_diffusion(0.1 * 0.013 * 40.0, 1001.0, 1000.0, 1e-4, f) < 0.0);
+    // Higher pressure pushes the pair apart: the coefficient of r_ab is positive.
+    assert!(pressure(0.1, 1000.0, 1000.0, 1000.0, 1000.0, f) > 0.0);
+    // Viscosity pulls a's velocity towards b's: coefficient of v_ab is negative.
+    assert!(morris_viscosity(0.1, 1e-3, 1e-3, 1000.0, 1000.0, f) < 0.0);
+    assert_eq!(morris_viscosity(0.1, 0.0, 0.0, 1000.0, 1000.0, f), 0.0);
+}
+
+#[test]
+fn f32_and_f64_formulas_agree() {
+    let k = KernelConsts::new(3, 0.013);
+    let q = 0.77;
+    let w64 = wendland_w(q, k.w_norm);
+    let w32 = wendland_w(q as f32, k.w_norm as f32) as f64;
+    assert!((w64 - w32).abs() < 1e-6 * w64);
+    let p64 = cole_pressure(1003.0, 1000.0, 2.0e5, 7.0);
+    let p32 = cole_pressure(1003.0f32, 1000.0, 2.0e5, 7.0) as f64;
+    assert!((p64 - p32).abs() < 1e-3 * p64.abs());
+}
