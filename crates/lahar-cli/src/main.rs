@@ -1,1 +1,253 @@
-fn main(){}
+//! `lahar`: run, resume, check, benchmark and validate SPH cases.
+
+mod bench;
+mod progress;
+mod resolve;
+mod validate;
+
+use clap::{Parser, Subcommand};
+use lahar_sim::backend::Cpu;
+use lahar_sim::case::{self, Case};
+use lahar_sim::particles::Kind;
+use lahar_sim::run::{Ended, Run};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Parser)]
+#[command(
+    name = "lahar",
+    version,
+    about = "Smoothed Particle Hydrodynamics for complex fluids"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a case: a case file, or the name of a shipped case (e.g. dam_break_3d).
+    Run {
+        case: String,
+        /// Output directory (default: runs/<case name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Stop at this simulated time instead of the case's end.
+        #[arg(long)]
+        until: Option<f64>,
+        /// Write a checkpoint every T simulated seconds (one is always written at the end).
+        #[arg(long, value_name = "T")]
+        checkpoint_every: Option<f64>,
+    },
+    /// Continue a run from the checkpoint in its output directory.
+    Resume {
+        dir: PathBuf,
+        #[arg(long)]
+        threads: Option<usize>,
+        #[arg(long)]
+        until: Option<f64>,
+    },
+    /// Check a case: particle counts, memory, every default applied, initial dt.
+    Check { case: String },
+    /// Measure throughput (particle-steps per second) without output.
+    Bench(bench::Args),
+    /// Run a validation against its analytic or experimental reference.
+    Validate(validate::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            case,
+            out,
+            threads,
+            until,
+            checkpoint_every,
+        } => set_threads(threads).and_then(|_| run(&case, out, until, checkpoint_every)),
+        Command::Resume {
+            dir,
+            threads,
+            until,
+        } => set_threads(threads).and_then(|_| resume(&dir, until)),
+        Command::Check { case } => check(&case),
+        Command::Bench(args) => bench::run(&args),
+        Command::Validate(args) => validate::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+pub type CliResult = Result<(), Box<dyn std::error::Error>>;
+
+fn set_threads(threads: Option<usize>) -> CliResult {
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()?;
+    }
+    Ok(())
+}
+
+/// Calls `$f::<D>(args)` with the case's dimension.
+#[macro_export]
+macro_rules! with_dim {
+    ($case:expr, $f:ident ( $($arg:expr),* )) => {
+        match $case.dimension() {
+            2 => $f::<2>($($arg),*),
+            _ => $f::<3>($($arg),*),
+        }
+    };
+}
+
+/// Ctrl-C sets the flag; the run finishes its current output and stops.
+fn stop_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = flag.clone();
+    let _ = ctrlc::set_handler(move || f.store(true, Ordering::Relaxed));
+    flag
+}
+
+fn run(
+    name: &str,
+    out: Option<PathBuf>,
+    until: Option<f64>,
+    checkpoint_every: Option<f64>,
+) -> CliResult {
+    let case = resolve::case(name)?;
+    let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(case.name()));
+    with_dim!(case, run_dim(&case, &dir, until, checkpoint_every, false))
+}
+
+fn resume(dir: &std::path::Path, until: Option<f64>) -> CliResult {
+    let case = Case::load(&dir.join("case.toml"))?;
+    with_dim!(case, run_dim(&case, dir, until, None, true))
+}
+
+fn run_dim<const D: usize>(
+    case: &Case,
+    dir: &std::path::Path,
+    until: Option<f64>,
+    checkpoint_every: Option<f64>,
+    resume: bool,
+) -> CliResult {
+    let setup = case::build::<D>(case)?;
+    for w in &setup.warnings {
+        eprintln!("warning: {w}");
+    }
+    let particles = setup.model.particles.len();
+    let fluid = setup.model.particles.count_kind(Kind::FLUID);
+    let mut run = if resume {
+        Run::resume(case, setup, Cpu::default(), dir)?
+    } else {
+        Run::create(case, setup, Cpu::default(), dir, checkpoint_every)?
+    };
+    let end = until
+        .unwrap_or(run.settings.end_time)
+        .min(run.settings.end_time);
+    eprintln!(
+        "lahar: {} ({D}-D), {particles} particles ({fluid} fluid), {} threads, from t = {:.4} s to {end} s, output in {}",
+        case.name(),
+        rayon::current_num_threads(),
+        run.sim.time,
+        dir.display()
+    );
+    let stop = stop_flag();
+    let mut bar = progress::Progress::new(run.sim.time, end);
+    let ended = run.advance(end, &stop, |r, info| {
+        bar.update(r.sim.time, r.sim.step, info)
+    });
+    bar.finish();
+    match ended? {
+        Ended::Reached => eprintln!(
+            "{}",
+            bar.summary(run.sim.time, run.sim.step, run.sim.removed)
+        ),
+        Ended::Interrupted => eprintln!(
+            "interrupted at t = {:.6} s; continue with `lahar resume {}`",
+            run.sim.time,
+            dir.display()
+        ),
+    }
+    Ok(())
+}
+
+fn check(name: &str) -> CliResult {
+    let case = resolve::case(name)?;
+    with_dim!(case, check_dim(&case))
+}
+
+fn check_dim<const D: usize>(case: &Case) -> CliResult {
+    let setup = case::build::<D>(case)?;
+    let m = &setup.model;
+    println!("case {} ({}), {D}-D", case.name(), case.path.display());
+    println!(
+        "particles: {} total, {} fluid, {} wall",
+        m.particles.len(),
+        m.particles.count_kind(Kind::FLUID),
+        m.particles.count_kind(Kind::WALL)
+    );
+    println!(
+        "memory estimate: {:.1} MiB",
+        setup.memory_bytes as f64 / (1024.0 * 1024.0)
+    );
+    println!(
+        "dp = {} m, h = {:.6} m, support 2h = {:.6} m",
+        m.dp,
+        m.h(),
+        2.0 * m.h()
+    );
+    for f in &m.fluids {
+        println!(
+            "fluid {}: rho0 = {} kg/m^3, gamma = {}, c0 = {:.4} m/s, B = {:.4e} Pa, mu = {:e} Pa s",
+            f.name,
+            f.rho0,
+            f.gamma,
+            f.c0,
+            f.stiffness(),
+            f.mu
+        );
+    }
+    for p in &setup.probes {
+        println!(
+            "probe {}: sensor {:?}, sampled at {:?}",
+            p.name, p.sensor, p.point
+        );
+    }
+    for g in &setup.gauges {
+        println!(
+            "gauge {}: at {:?} from {} to {} m",
+            g.name,
+            &g.base[..D - 1],
+            g.bottom,
+            g.top
+        );
+    }
+    println!("defaults applied:");
+    for (k, v) in &setup.defaults {
+        println!("  {k} = {v}");
+    }
+    for w in &setup.warnings {
+        println!("warning: {w}");
+    }
+    let mut sim = lahar_sim::simulation::Simulation::new(setup.model, Cpu::default());
+    let limits = sim.initial_limits();
+    let (term, lim) = limits.limiting();
+    println!(
+        "initial dt = {:.4e} s, limited by {term} (particle {})",
+        lim.dt, lim.id
+    );
+    for (name, l) in limits.all() {
+        println!("  {name} limit {:.4e} s", l.dt);
+    }
+    Ok(())
+}

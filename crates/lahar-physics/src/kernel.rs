@@ -23,7 +23,11 @@ impl KernelConsts {
             _ => panic!("dimension must be 2 or 3, got {dim}"),
         };
         let hd = h.powi(dim as i32);
-        KernelConsts { h, w_norm: alpha / hd, f_norm: beta / (hd * h * h) }
+        KernelConsts {
+            h,
+            w_norm: alpha / hd,
+            f_norm: beta / (hd * h * h),
+        }
     }
 
     pub fn support(&self) -> f64 {

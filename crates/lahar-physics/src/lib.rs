@@ -2,9 +2,9 @@
 //! (rayon loops) and, unchanged, from GPU kernels. Arguments are scalars so that a formula
 //! reads the same on both sides; vector directions are applied by the caller.
 
-pub mod math;
-pub mod kernel;
 pub mod eos;
+pub mod kernel;
+pub mod math;
 pub mod pair;
 pub mod timestep;
 pub mod wall;

@@ -11,7 +11,11 @@ fn lattice_sum(dim: usize, dp: f64, h: f64, mut each: impl FnMut(&[f64]) -> f64)
     let range = -n..=n;
     for i in range.clone() {
         for j in range.clone() {
-            let ks: Vec<i64> = if dim == 3 { range.clone().collect() } else { vec![0] };
+            let ks: Vec<i64> = if dim == 3 {
+                range.clone().collect()
+            } else {
+                vec![0]
+            };
             for k in ks {
                 let r = [i as f64 * dp, j as f64 * dp, k as f64 * dp];
                 total += each(&r[..dim]);
@@ -33,7 +37,10 @@ fn kernel_is_normalised_in_2d_and_3d() {
                 let q = r.iter().map(|x| x * x).sum::<f64>().sqrt() / k.h;
                 wendland_w(q, k.w_norm) * dp.powi(dim as i32)
             });
-            assert!((sum - 1.0).abs() < tol, "dim {dim} h/dp {ratio}: sum W V = {sum}");
+            assert!(
+                (sum - 1.0).abs() < tol,
+                "dim {dim} h/dp {ratio}: sum W V = {sum}"
+            );
         }
     }
 }
@@ -56,9 +63,14 @@ fn f_is_the_radial_derivative_of_w_over_r() {
         for &q in &[0.3, 0.9, 1.5, 1.9] {
             let r = q * h;
             let e = 1e-6 * h;
-            let dwdr = (wendland_w((r + e) / h, k.w_norm) - wendland_w((r - e) / h, k.w_norm)) / (2.0 * e);
+            let dwdr =
+                (wendland_w((r + e) / h, k.w_norm) - wendland_w((r - e) / h, k.w_norm)) / (2.0 * e);
             let f = wendland_f(q, k.f_norm);
-            assert!((dwdr / r - f).abs() < 1e-6 * f.abs(), "dim {dim} q {q}: {} vs {f}", dwdr / r);
+            assert!(
+                (dwdr / r - f).abs() < 1e-6 * f.abs(),
+                "dim {dim} q {q}: {} vs {f}",
+                dwdr / r
+            );
         }
     }
 }
@@ -66,7 +78,12 @@ fn f_is_the_radial_derivative_of_w_over_r() {
 #[test]
 fn gradient_of_a_linear_field_is_reproduced_on_a_lattice() {
     // -sum_b V_b (x_a - x_b)_i r_ab_j F_ab = delta_ij for a full lattice.
-    for (dim, ratio, tol) in [(2, 1.3, 3e-2), (3, 1.3, 3e-2), (2, 3.0, 1e-4), (3, 3.0, 1e-4)] {
+    for (dim, ratio, tol) in [
+        (2, 1.3, 3e-2),
+        (3, 1.3, 3e-2),
+        (2, 3.0, 1e-4),
+        (3, 3.0, 1e-4),
+    ] {
         let dp = 0.01;
         let k = KernelConsts::new(dim, ratio * dp);
         let vol = dp.powi(dim as i32);
@@ -77,7 +94,10 @@ fn gradient_of_a_linear_field_is_reproduced_on_a_lattice() {
                 -vol * r[i] * r[j] * wendland_f(q, k.f_norm)
             });
             let expect = if i == j { 1.0 } else { 0.0 };
-            assert!((g - expect).abs() < tol, "dim {dim} h/dp {ratio} ({i},{j}): {g}");
+            assert!(
+                (g - expect).abs() < tol,
+                "dim {dim} h/dp {ratio} ({i},{j}): {g}"
+            );
         }
     }
 }
@@ -94,7 +114,9 @@ fn cole_eos_round_trips_and_gives_c0_at_rest() {
     }
     // Linearised: dP/drho = c0^2 at rho0.
     let e = 1e-4;
-    let dpdrho = (cole_pressure(rho0 + e, rho0, b, gamma) - cole_pressure(rho0 - e, rho0, b, gamma)) / (2.0 * e);
+    let dpdrho = (cole_pressure(rho0 + e, rho0, b, gamma)
+        - cole_pressure(rho0 - e, rho0, b, gamma))
+        / (2.0 * e);
     assert!((dpdrho - c0 * c0).abs() < 1e-4 * c0 * c0);
     assert!((sound_speed(rho0, rho0, c0, gamma) - c0).abs() < 1e-12);
     assert_eq!(cole_density(-2.0 * b, rho0, b, gamma), 0.0);

@@ -1,1 +1,19 @@
+//! Lahar's solver library: the model (particles, materials, physics terms), the simulation
+//! (time stepping, dt control), backends that run the named passes, case files and output.
 
+pub mod backend;
+pub mod case;
+pub mod diagnostics;
+pub mod fields;
+pub mod geometry;
+pub mod materials;
+pub mod model;
+pub mod neighbours;
+pub mod output;
+pub mod particles;
+pub mod passes;
+pub mod probes;
+pub mod run;
+pub mod simulation;
+pub mod space;
+pub mod vector;

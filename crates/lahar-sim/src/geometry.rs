@@ -1,0 +1,180 @@
+//! Geometry primitives as regions of space and the lattices that fill them. Particles sit at
+//! dp/2 from every surface: a box `[min, max]` holds the points `min + (i + 1/2) dp`.
+
+use crate::vector::Vector;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Region<const D: usize> {
+    Box {
+        min: Vector<D>,
+        max: Vector<D>,
+    },
+    /// A disk in 2-D, a sphere in 3-D.
+    Ball {
+        center: Vector<D>,
+        radius: f64,
+    },
+    /// 3-D cylinder along `axis`, centred on `center`, `half_length` each way.
+    Cylinder {
+        center: Vector<D>,
+        radius: f64,
+        axis: usize,
+        half_length: f64,
+    },
+}
+
+impl<const D: usize> Region<D> {
+    pub fn bounds(&self) -> (Vector<D>, Vector<D>) {
+        match self {
+            Region::Box { min, max } => (*min, *max),
+            Region::Ball { center, radius } => (
+                std::array::from_fn(|k| center[k] - radius),
+                std::array::from_fn(|k| center[k] + radius),
+            ),
+            Region::Cylinder {
+                center,
+                radius,
+                axis,
+                half_length,
+            } => {
+                let ext = |k: usize| if k == *axis { *half_length } else { *radius };
+                (
+                    std::array::from_fn(|k| center[k] - ext(k)),
+                    std::array::from_fn(|k| center[k] + ext(k)),
+                )
+            }
+        }
+    }
+
+    /// Distance from `x` to the surface, positive inside, negative outside (exact for points
+    /// inside; outside it only needs the right sign).
+    pub fn depth(&self, x: &Vector<D>) -> f64 {
+        match self {
+            Region::Box { min, max } => (0..D)
+                .map(|k| (x[k] - min[k]).min(max[k] - x[k]))
+                .fold(f64::INFINITY, f64::min),
+            Region::Ball { center, radius } => {
+                radius
+                    - (0..D)
+                        .map(|k| (x[k] - center[k]).powi(2))
+                        .sum::<f64>()
+                        .sqrt()
+            }
+            Region::Cylinder {
+                center,
+                radius,
+                axis,
+                half_length,
+            } => {
+                let radial = (0..D)
+                    .filter(|k| k != axis)
+                    .map(|k| (x[k] - center[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                (radius - radial).min(half_length - (x[*axis] - center[*axis]).abs())
+            }
+        }
+    }
+
+    pub fn contains(&self, x: &Vector<D>) -> bool {
+        self.depth(x) > 0.0
+    }
+
+    pub fn volume(&self) -> f64 {
+        let (lo, hi) = self.bounds();
+        match self {
+            Region::Box { .. } => (0..D).map(|k| hi[k] - lo[k]).product(),
+            Region::Ball { radius, .. } => {
+                if D == 2 {
+                    std::f64::consts::PI * radius * radius
+                } else {
+                    4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)
+                }
+            }
+            Region::Cylinder {
+                radius,
+                half_length,
+                ..
+            } => std::f64::consts::PI * radius * radius * 2.0 * half_length,
+        }
+    }
+}
+
+/// Number of lattice points along each axis of a box.
+pub fn lattice_dims<const D: usize>(min: &Vector<D>, max: &Vector<D>, dp: f64) -> [usize; D] {
+    std::array::from_fn(|k| ((max[k] - min[k]) / dp - 1e-9).round().max(0.0) as usize)
+}
+
+/// Calls `each` for the lattice points of the box `[min, max]`, in a fixed order.
+pub fn for_each_lattice_point<const D: usize>(
+    min: &Vector<D>,
+    max: &Vector<D>,
+    dp: f64,
+    mut each: impl FnMut(Vector<D>),
+) {
+    let dims = lattice_dims(min, max, dp);
+    let total: usize = dims.iter().product();
+    for code in 0..total {
+        let mut rest = code;
+        let mut x = [0.0; D];
+        for k in 0..D {
+            x[k] = min[k] + (((rest % dims[k]) as f64) + 0.5) * dp;
+            rest /= dims[k];
+        }
+        each(x);
+    }
+}
+
+/// Lattice points of a region: all of them for fluid, or for walls only those within
+/// `thickness` of the surface (a solid needs no particles beyond the kernel's reach).
+pub fn fill<const D: usize>(region: &Region<D>, dp: f64, thickness: Option<f64>) -> Vec<Vector<D>> {
+    let (lo, hi) = region.bounds();
+    // Round shapes are filled on a lattice spanning whole spacings over their bounds.
+    let hi = match region {
+        Region::Box { .. } => hi,
+        _ => std::array::from_fn(|k| lo[k] + ((hi[k] - lo[k]) / dp).ceil() * dp),
+    };
+    let mut out = Vec::new();
+    for_each_lattice_point(&lo, &hi, dp, |x| {
+        let d = region.depth(&x);
+        if d > 0.0 && thickness.is_none_or(|t| d < t) {
+            out.push(x);
+        }
+    });
+    out
+}
+
+/// The wall layers of a tank: lattice points of the inner box grown by `thickness` on the
+/// walled faces (`walls[k] = (low face, high face)`), outside the inner box.
+pub fn tank_walls<const D: usize>(
+    min: &Vector<D>,
+    max: &Vector<D>,
+    walls: &[(bool, bool); D],
+    thickness: f64,
+    dp: f64,
+) -> Vec<Vector<D>> {
+    let (lo, hi) = tank_outer(min, max, walls, thickness);
+    let inner = Region::Box {
+        min: *min,
+        max: *max,
+    };
+    let mut out = Vec::new();
+    for_each_lattice_point(&lo, &hi, dp, |x| {
+        if !inner.contains(&x) {
+            out.push(x);
+        }
+    });
+    out
+}
+
+pub fn tank_outer<const D: usize>(
+    min: &Vector<D>,
+    max: &Vector<D>,
+    walls: &[(bool, bool); D],
+    thickness: f64,
+) -> (Vector<D>, Vector<D>) {
+    (
+        std::array::from_fn(|k| min[k] - if walls[k].0 { thickness } else { 0.0 }),
+        std::array::from_fn(|k| max[k] + if walls[k].1 { thickness } else { 0.0 }),
+    )
+}

@@ -1,0 +1,90 @@
+//! The model: particles, materials and the physics terms that act on them, with every option
+//! resolved (no defaults are applied past this point).
+
+use crate::materials::Fluid;
+use crate::particles::Particles;
+use crate::space::Space;
+use crate::vector::Vector;
+use lahar_physics::kernel::KernelConsts;
+
+/// Time-step coefficients of PHYSICS.md §5.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DtCoefficients {
+    pub force: f64,
+    pub sound: f64,
+    pub viscous: f64,
+}
+
+impl Default for DtCoefficients {
+    fn default() -> Self {
+        DtCoefficients {
+            force: 0.3,
+            sound: 0.3,
+            viscous: 0.125,
+        }
+    }
+}
+
+/// The physics terms and their parameters. An absent term is `None` and costs nothing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Physics<const D: usize> {
+    pub gravity: Vector<D>,
+    pub body_force: Vector<D>,
+    /// delta of Molteni–Colagrossi density diffusion.
+    pub density_diffusion: Option<f64>,
+    /// alpha of Monaghan artificial viscosity.
+    pub artificial_viscosity: Option<f64>,
+    /// Clamp extrapolated wall pressures at zero (free surfaces).
+    pub clamp_wall_pressure: bool,
+    pub dt: DtCoefficients,
+    /// Largest |rho/rho0 - 1| before the run is stopped as unstable.
+    pub max_density_deviation: f64,
+}
+
+impl<const D: usize> Physics<D> {
+    /// Gravity plus the constant body force: the acceleration every fluid particle feels.
+    pub fn external_acceleration(&self) -> Vector<D> {
+        std::array::from_fn(|k| self.gravity[k] + self.body_force[k])
+    }
+}
+
+/// What happens to fluid particles that leave the domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LeavingPolicy {
+    /// Abort once more than this fraction of the initial fluid particles has left.
+    pub max_fraction: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Model<const D: usize> {
+    pub particles: Particles,
+    pub fluids: Vec<Fluid>,
+    pub dp: f64,
+    pub kernel: KernelConsts,
+    pub space: Space<D>,
+    pub physics: Physics<D>,
+    pub leaving: LeavingPolicy,
+    /// Fluid particles at the start, for the leaving fraction.
+    pub initial_fluid: usize,
+}
+
+impl<const D: usize> Model<D> {
+    pub fn h(&self) -> f64 {
+        self.kernel.h
+    }
+
+    /// Search radius of the neighbour lists: the kernel support plus a skin that covers the
+    /// predictor's half-step displacement.
+    pub fn search_radius(&self) -> f64 {
+        search_radius(self.kernel.h)
+    }
+
+    pub fn skin(&self) -> f64 {
+        self.search_radius() - self.kernel.support()
+    }
+}
+
+/// `2h + 0.1h`: see [`Model::search_radius`].
+pub fn search_radius(h: f64) -> f64 {
+    2.1 * h
+}

@@ -1,0 +1,93 @@
+//! The particle set: the field registry plus handles to the fields every scheme uses.
+
+use crate::fields::{Fields, IntId, RealId, Role};
+
+/// What a particle is. Stored as the `kind` integer field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+pub enum Kind {
+    Fluid = 0,
+    Wall = 1,
+}
+
+impl Kind {
+    pub const FLUID: u32 = Kind::Fluid as u32;
+    pub const WALL: u32 = Kind::Wall as u32;
+
+    pub fn name(code: u32) -> &'static str {
+        match code {
+            Kind::FLUID => "fluid",
+            Kind::WALL => "wall",
+            _ => "unknown",
+        }
+    }
+}
+
+/// Handles to the core fields. `*_n` hold state n while a step is in progress, so the last
+/// good state survives a failed corrector.
+#[derive(Clone, Copy, Debug)]
+pub struct Core {
+    pub x: RealId,
+    pub v: RealId,
+    pub rho: RealId,
+    pub p: RealId,
+    pub m: RealId,
+    pub mu: RealId,
+    pub a: RealId,
+    pub drho: RealId,
+    pub v_mirror: RealId,
+    pub x_n: RealId,
+    pub v_n: RealId,
+    pub rho_n: RealId,
+    pub id: IntId,
+    pub kind: IntId,
+    pub fluid: IntId,
+    pub body: IntId,
+}
+
+#[derive(Clone, Debug)]
+pub struct Particles {
+    pub fields: Fields,
+    pub core: Core,
+}
+
+impl Particles {
+    pub fn new(dim: usize) -> Self {
+        let mut f = Fields::default();
+        let core = Core {
+            x: f.add_real("position", dim, Role::State),
+            v: f.add_real("velocity", dim, Role::State),
+            rho: f.add_real("density", 1, Role::State),
+            p: f.add_real("pressure", 1, Role::Derived),
+            m: f.add_real("mass", 1, Role::State),
+            mu: f.add_real("viscosity", 1, Role::Derived),
+            a: f.add_real("acceleration", dim, Role::Derived),
+            drho: f.add_real("density_rate", 1, Role::Derived),
+            v_mirror: f.add_real("wall_velocity", dim, Role::Scratch),
+            x_n: f.add_real("position_n", dim, Role::Scratch),
+            v_n: f.add_real("velocity_n", dim, Role::Scratch),
+            rho_n: f.add_real("density_n", 1, Role::Scratch),
+            id: f.add_int("id", Role::State),
+            kind: f.add_int("kind", Role::State),
+            fluid: f.add_int("fluid", Role::State),
+            body: f.add_int("body", Role::State),
+        };
+        Particles { fields: f, core }
+    }
+
+    pub fn len(&self) -> usize {
+        self.fields.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.fields.is_empty()
+    }
+
+    pub fn count_kind(&self, kind: u32) -> usize {
+        self.fields
+            .ints(self.core.kind)
+            .iter()
+            .filter(|&&k| k == kind)
+            .count()
+    }
+}

@@ -1,0 +1,27 @@
+//! Equation-of-state pass: fluid pressure and viscosity from density and the fluid's material.
+
+use crate::model::Model;
+use crate::particles::Kind;
+use lahar_physics::eos::cole_pressure;
+use rayon::prelude::*;
+
+pub fn run<const D: usize>(model: &mut Model<D>) {
+    let c = model.particles.core;
+    let f = &mut model.particles.fields;
+    let mut p = f.take(c.p);
+    let mut mu = f.take(c.mu);
+    let (rho, kind, fluid) = (f.scalar(c.rho), f.ints(c.kind), f.ints(c.fluid));
+    let fluids = &model.fluids;
+    p.par_iter_mut()
+        .zip(mu.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (p, mu))| {
+            if kind[i] == Kind::FLUID {
+                let m = &fluids[fluid[i] as usize];
+                *p = cole_pressure(rho[i], m.rho0, m.stiffness(), m.gamma);
+                *mu = m.mu;
+            }
+        });
+    f.restore(c.p, p);
+    f.restore(c.mu, mu);
+}

@@ -1,0 +1,139 @@
+//! Integrator stages (PHYSICS.md §5) over (field, rate) pairs. State n is saved before the
+//! step and kept until the corrector has finished, so a failed step leaves it intact.
+//! Positions are the one special pair: the corrector advances them with the mean of the old
+//! and new velocities, `x^{n+1} = x^n + dt (v^n + dt/2 a*)`.
+
+use crate::fields::RealId;
+use crate::model::Model;
+use crate::particles::{Core, Kind};
+use rayon::prelude::*;
+
+/// A field integrated in time: its storage, its rate, and where state n is kept.
+#[derive(Clone, Copy, Debug)]
+pub struct Integrated {
+    pub field: RealId,
+    pub rate: RealId,
+    pub saved: RealId,
+}
+
+/// The pairs every fluid particle integrates besides its position.
+pub fn integrated(c: &Core) -> [Integrated; 2] {
+    [
+        Integrated {
+            field: c.v,
+            rate: c.a,
+            saved: c.v_n,
+        },
+        Integrated {
+            field: c.rho,
+            rate: c.drho,
+            saved: c.rho_n,
+        },
+    ]
+}
+
+/// Copies the integrated fields (positions included) to or from their state-n copies.
+fn copy_state<const D: usize>(model: &mut Model<D>, to_saved: bool) {
+    let c = model.particles.core;
+    let f = &mut model.particles.fields;
+    for (field, saved) in [(c.x, c.x_n)]
+        .into_iter()
+        .chain(integrated(&c).map(|i| (i.field, i.saved)))
+    {
+        let (from, to) = if to_saved {
+            (field, saved)
+        } else {
+            (saved, field)
+        };
+        let src = f.take(from);
+        let mut dst = f.take(to);
+        dst.clone_from(&src);
+        f.restore(from, src);
+        f.restore(to, dst);
+    }
+}
+
+/// Copies state n aside.
+pub fn save_state<const D: usize>(model: &mut Model<D>) {
+    copy_state(model, true);
+}
+
+/// Puts state n back (after a failed step).
+pub fn restore_state<const D: usize>(model: &mut Model<D>) {
+    copy_state(model, false);
+}
+
+/// `field = saved + factor * dt * rate` for every integrated pair, fluid particles only.
+fn advance_pairs<const D: usize>(model: &mut Model<D>, step: f64) {
+    let c = model.particles.core;
+    for pair in integrated(&c) {
+        let f = &mut model.particles.fields;
+        let comps = f.real[pair.field.0].comps;
+        let mut out = f.take(pair.field);
+        let (saved, rate, kind) = (f.scalar(pair.saved), f.scalar(pair.rate), f.ints(c.kind));
+        out.par_chunks_exact_mut(comps)
+            .enumerate()
+            .for_each(|(i, o)| {
+                if kind[i] == Kind::FLUID {
+                    for k in 0..comps {
+                        o[k] = saved[i * comps + k] + step * rate[i * comps + k];
+                    }
+                }
+            });
+        f.restore(pair.field, out);
+    }
+}
+
+/// Predictor: `x* = x^n + dt/2 v^n`, `f* = f^n + dt/2 rate^n`.
+pub fn predictor<const D: usize>(model: &mut Model<D>, dt: f64) {
+    let c = model.particles.core;
+    let half = 0.5 * dt;
+    {
+        let space = &model.space;
+        let f = &mut model.particles.fields;
+        let mut x = f.take(c.x);
+        let (xn, vn, kind) = (f.vector::<D>(c.x_n), f.vector::<D>(c.v_n), f.ints(c.kind));
+        x.as_chunks_mut::<D>()
+            .0
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, x)| {
+                if kind[i] == Kind::FLUID {
+                    for k in 0..D {
+                        x[k] = xn[i][k] + half * vn[i][k];
+                    }
+                    space.wrap(x);
+                }
+            });
+        f.restore(c.x, x);
+    }
+    advance_pairs(model, half);
+}
+
+/// Corrector: `f^{n+1} = f^n + dt rate*`, then `x^{n+1} = x^n + dt/2 (v^n + v^{n+1})`.
+pub fn corrector<const D: usize>(model: &mut Model<D>, dt: f64) {
+    advance_pairs(model, dt);
+    let c = model.particles.core;
+    let space = &model.space;
+    let f = &mut model.particles.fields;
+    let mut x = f.take(c.x);
+    let (xn, vn, v, kind) = (
+        f.vector::<D>(c.x_n),
+        f.vector::<D>(c.v_n),
+        f.vector::<D>(c.v),
+        f.ints(c.kind),
+    );
+    x.as_chunks_mut::<D>()
+        .0
+        .par_iter_mut()
+        .enumerate()
+        .for_each(|(i, x)| {
+            if kind[i] == Kind::FLUID {
+                for k in 0..D {
+                    x[k] = xn[i][k] + dt * 0.5 * (vn[i][k] + v[i][k]);
+                }
+                space.wrap(x);
+            }
+        });
+    f.restore(c.x, x);
+}

@@ -1,0 +1,10 @@
+//! The named passes of one force evaluation, in the order every backend runs them:
+//! equation of state → wall (Adami extrapolation) → force (continuity, momentum) → dt reduce,
+//! then the integrator stages. Each pass is one rayon loop here and one kernel on a GPU, and
+//! calls the `lahar-physics` formulas.
+
+pub mod eos;
+pub mod force;
+pub mod integrate;
+pub mod timestep;
+pub mod wall;

@@ -1,0 +1,92 @@
+//! Probes and gauges: Shepard interpolation of the fluid at points (pressure sensors) and the
+//! water level along vertical lines (the height where the interpolated fluid fraction falls
+//! below 0.5). The vertical axis is the last one (y in 2-D, z in 3-D).
+
+use crate::vector::Vector;
+
+/// Fluid quantities interpolated at a point from fluid particles only.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample<const D: usize> {
+    /// `sum_f V_f W`: the fluid fraction (1 inside the bulk, 0 outside the fluid).
+    pub fraction: f64,
+    /// Shepard averages `sum_f q_f V_f W / sum_f V_f W` (0 where no fluid is in reach).
+    pub pressure: f64,
+    pub velocity: Vector<D>,
+}
+
+/// Gathers [`Sample`] sums from `(volume, W, p, v)` of the fluid particles within reach.
+pub fn shepard<const D: usize>(
+    contributions: impl Iterator<Item = (f64, f64, f64, Vector<D>)>,
+) -> Sample<D> {
+    let (mut weight, mut p, mut v) = (0.0, 0.0, [0.0; D]);
+    for (vol, w, pf, vf) in contributions {
+        let vw = vol * w;
+        weight += vw;
+        p += pf * vw;
+        for k in 0..D {
+            v[k] += vf[k] * vw;
+        }
+    }
+    if weight > 0.0 {
+        Sample {
+            fraction: weight,
+            pressure: p / weight,
+            velocity: std::array::from_fn(|k| v[k] / weight),
+        }
+    } else {
+        Sample {
+            fraction: 0.0,
+            pressure: 0.0,
+            velocity: [0.0; D],
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe<const D: usize> {
+    pub name: String,
+    /// Where the sensor is (on a face).
+    pub sensor: Vector<D>,
+    /// Where the fluid is sampled: the sensor moved into the fluid along the face normal.
+    pub point: Vector<D>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gauge<const D: usize> {
+    pub name: String,
+    /// Horizontal coordinates in the first D-1 components; the last is unused.
+    pub base: Vector<D>,
+    pub bottom: f64,
+    pub top: f64,
+    pub spacing: f64,
+}
+
+impl<const D: usize> Gauge<D> {
+    /// Sample points from bottom to top.
+    pub fn points(&self) -> Vec<Vector<D>> {
+        let n = ((self.top - self.bottom) / self.spacing).ceil() as usize + 1;
+        (0..n)
+            .map(|i| {
+                let mut p = self.base;
+                p[D - 1] = (self.bottom + i as f64 * self.spacing).min(self.top);
+                p
+            })
+            .collect()
+    }
+
+    /// The level: the first height (from the bottom) where the fraction falls below 0.5,
+    /// interpolated between samples; `bottom` when there is no fluid at the bottom.
+    pub fn level(&self, points: &[Vector<D>], fractions: &[f64]) -> f64 {
+        if fractions.first().is_none_or(|&f| f < 0.5) {
+            return self.bottom;
+        }
+        for i in 1..fractions.len() {
+            if fractions[i] < 0.5 {
+                let (z0, z1) = (points[i - 1][D - 1], points[i][D - 1]);
+                let (f0, f1) = (fractions[i - 1], fractions[i]);
+                return z0 + (f0 - 0.5) / (f0 - f1) * (z1 - z0);
+            }
+        }
+        self.top
+    }
+}

@@ -1,0 +1,439 @@
+//! A run: the simulation with its output writers on time schedules (VTU + PVD, probe and
+//! gauge CSV, diagnostics CSV, checkpoints), started fresh or resumed from a checkpoint,
+//! stopped at an end time or by a stop flag (Ctrl-C) after finishing the current output.
+
+use crate::backend::Backend;
+use crate::case::{Case, RunSettings, Setup};
+use crate::diagnostics;
+use crate::output::checkpoint::{self, Clock};
+use crate::output::csv::CsvSeries;
+use crate::output::vtu;
+use crate::probes::{Gauge, Probe};
+use crate::simulation::{Failure, Simulation, StepInfo};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A time schedule: due at multiples of `interval`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Schedule {
+    pub interval: f64,
+    pub next: f64,
+}
+
+impl Schedule {
+    pub fn every(interval: f64) -> Self {
+        Schedule {
+            interval,
+            next: 0.0,
+        }
+    }
+
+    fn due(&self, t: f64) -> bool {
+        t >= self.next - 1e-9 * self.interval
+    }
+
+    fn advance(&mut self, t: f64) {
+        let k = (t / self.interval + 1e-9).floor() + 1.0;
+        self.next = k * self.interval;
+    }
+}
+
+#[derive(Debug)]
+pub enum RunError {
+    Failed(Failure),
+    Io(PathBuf, std::io::Error),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunError::Failed(e) => write!(f, "{e}"),
+            RunError::Io(p, e) => write!(f, "{}: {e}", p.display()),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// How a call to [`Run::advance`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    Reached,
+    Interrupted,
+}
+
+struct Outputs {
+    dir: PathBuf,
+    name: String,
+    vtu: Schedule,
+    probe: Schedule,
+    diag: Schedule,
+    checkpoint: Option<Schedule>,
+    collection: Vec<(f64, String)>,
+    probes_csv: Option<CsvSeries>,
+    gauges_csv: Option<CsvSeries>,
+    diag_csv: CsvSeries,
+}
+
+pub struct Run<const D: usize, B: Backend<D>> {
+    pub sim: Simulation<D, B>,
+    pub settings: RunSettings,
+    pub probes: Vec<Probe<D>>,
+    pub gauges: Vec<Gauge<D>>,
+    outputs: Option<Outputs>,
+}
+
+const CHECKPOINT: &str = "checkpoint.bin";
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+    move |e| RunError::Io(path.to_path_buf(), e)
+}
+
+impl<const D: usize, B: Backend<D>> Run<D, B> {
+    /// A run without output files (benchmarks, tests).
+    pub fn quiet(setup: Setup<D>, backend: B) -> Self {
+        let mut sim = Simulation::new(setup.model, backend);
+        sim.initial_limits();
+        Run {
+            sim,
+            settings: setup.run,
+            probes: setup.probes,
+            gauges: setup.gauges,
+            outputs: None,
+        }
+    }
+
+    /// A fresh run writing into `dir` (created); the case file is copied there so that
+    /// `resume` needs nothing else.
+    pub fn create(
+        case: &Case,
+        setup: Setup<D>,
+        backend: B,
+        dir: &Path,
+        checkpoint_every: Option<f64>,
+    ) -> Result<Self, RunError> {
+        std::fs::create_dir_all(dir.join("vtu")).map_err(io_err(dir))?;
+        let case_copy = dir.join("case.toml");
+        crate::output::atomic::write(&case_copy, case.source.as_bytes())
+            .map_err(io_err(&case_copy))?;
+        let settings_path = dir.join("run.toml");
+        let run_toml = match checkpoint_every {
+            Some(c) => format!("checkpoint_every = {c:e}\n"),
+            None => String::new(),
+        };
+        crate::output::atomic::write(&settings_path, run_toml.as_bytes())
+            .map_err(io_err(&settings_path))?;
+        let mut run = Self::quiet(setup, backend);
+        run.outputs = Some(run.new_outputs(case, dir, checkpoint_every, None));
+        run.write_due()?;
+        Ok(run)
+    }
+
+    /// Continues the run in `dir` from its checkpoint.
+    pub fn resume(case: &Case, setup: Setup<D>, backend: B, dir: &Path) -> Result<Self, RunError> {
+        let settings_path = dir.join("run.toml");
+        let run_toml = std::fs::read_to_string(&settings_path).map_err(io_err(&settings_path))?;
+        let checkpoint_every = run_toml
+            .lines()
+            .find_map(|l| l.strip_prefix("checkpoint_every = "))
+            .and_then(|v| v.trim().parse::<f64>().ok());
+        let mut sim = Simulation::new(setup.model, backend);
+        let path = dir.join(CHECKPOINT);
+        let clock =
+            checkpoint::read(&path, &mut sim.model.particles.fields).map_err(io_err(&path))?;
+        if clock.dim as usize != D {
+            return Err(RunError::Io(
+                path,
+                std::io::Error::other(format!("checkpoint is {}-D, case is {D}-D", clock.dim)),
+            ));
+        }
+        sim.time = clock.time;
+        sim.step = clock.step;
+        sim.removed = clock.removed as usize;
+        sim.initial_limits();
+        let mut run = Run {
+            sim,
+            settings: setup.run,
+            probes: setup.probes,
+            gauges: setup.gauges,
+            outputs: None,
+        };
+        run.outputs = Some(run.new_outputs(case, dir, checkpoint_every, Some(&clock)));
+        Ok(run)
+    }
+
+    fn new_outputs(
+        &self,
+        case: &Case,
+        dir: &Path,
+        checkpoint_every: Option<f64>,
+        clock: Option<&Clock>,
+    ) -> Outputs {
+        let series = |file: &str, header: String| {
+            let path = dir.join(file);
+            match clock {
+                Some(c) => CsvSeries::resume(path.clone(), header.clone(), c.time)
+                    .unwrap_or_else(|_| CsvSeries::new(path, header)),
+                None => CsvSeries::new(path, header),
+            }
+        };
+        let probe_header = std::iter::once("t".to_string())
+            .chain(self.probes.iter().flat_map(|p| {
+                std::iter::once(format!("{}_p", p.name))
+                    .chain((0..D).map(move |k| format!("{}_v{}", p.name, ["x", "y", "z"][k])))
+            }))
+            .collect::<Vec<_>>()
+            .join(",");
+        let gauge_header = std::iter::once("t".to_string())
+            .chain(self.gauges.iter().map(|g| g.name.clone()))
+            .collect::<Vec<_>>()
+            .join(",");
+        let mut vtu = Schedule::every(self.settings.vtu_interval);
+        let mut probe = Schedule::every(self.settings.probe_interval);
+        let mut diag = Schedule::every(self.settings.diagnostics_interval);
+        let mut checkpoint = checkpoint_every.map(Schedule::every);
+        let mut collection = Vec::new();
+        if let Some(c) = clock {
+            let mut next = c.schedules.iter().copied();
+            for s in [
+                Some(&mut vtu),
+                Some(&mut probe),
+                Some(&mut diag),
+                checkpoint.as_mut(),
+            ]
+            .into_iter()
+            .flatten()
+            {
+                s.next = next.next().unwrap_or(s.next);
+            }
+            collection = read_collection(&dir.join(format!("{}.pvd", case.name())), c.time);
+        }
+        Outputs {
+            dir: dir.to_path_buf(),
+            name: case.name(),
+            vtu,
+            probe,
+            diag,
+            checkpoint,
+            collection,
+            probes_csv: (!self.probes.is_empty()).then(|| series("probes.csv", probe_header)),
+            gauges_csv: (!self.gauges.is_empty()).then(|| series("gauges.csv", gauge_header)),
+            diag_csv: series(
+                "diagnostics.csv",
+                "t,step,dt,limit,limit_particle,dt_force,dt_sound,dt_viscous,kinetic_energy,fluid_particles,removed,volume".into(),
+            ),
+        }
+    }
+
+    /// Steps until `until` (or the case's end time), calling `on_step` after each step.
+    pub fn advance(
+        &mut self,
+        until: f64,
+        stop: &AtomicBool,
+        mut on_step: impl FnMut(&Self, &StepInfo),
+    ) -> Result<Ended, RunError> {
+        let until = until.min(self.settings.end_time);
+        while self.sim.time < until - 1e-12 {
+            if stop.load(Ordering::Relaxed) {
+                self.finish(true)?;
+                return Ok(Ended::Interrupted);
+            }
+            match self.sim.step() {
+                Ok(info) => {
+                    self.write_due()?;
+                    on_step(self, &info);
+                }
+                Err(failure) => {
+                    self.write_failure()?;
+                    return Err(RunError::Failed(failure));
+                }
+            }
+        }
+        self.finish(true)?;
+        Ok(Ended::Reached)
+    }
+
+    /// Writes every output that is due at the current time.
+    fn write_due(&mut self) -> Result<(), RunError> {
+        let Some(mut o) = self.outputs.take() else {
+            return Ok(());
+        };
+        let result = self.write_due_into(&mut o);
+        self.outputs = Some(o);
+        result
+    }
+
+    fn write_due_into(&mut self, o: &mut Outputs) -> Result<(), RunError> {
+        let t = self.sim.time;
+        if o.probe.due(t) {
+            self.sample(o);
+            o.probe.advance(t);
+        }
+        if o.diag.due(t) {
+            self.diagnostics_row(o);
+            o.diag.advance(t);
+        }
+        if o.vtu.due(t) {
+            self.snapshot(o)?;
+            o.vtu.advance(t);
+        }
+        if o.checkpoint.is_some_and(|c| c.due(t)) && self.sim.step > 0 {
+            o.checkpoint.as_mut().map(|c| c.advance(t));
+            self.write_checkpoint(o)?;
+        }
+        Ok(())
+    }
+
+    fn sample(&self, o: &mut Outputs) {
+        let t = self.sim.time;
+        if let Some(csv) = o.probes_csv.as_mut() {
+            let points: Vec<_> = self.probes.iter().map(|p| p.point).collect();
+            let samples = self.sim.backend.sample(&self.sim.model, &points);
+            let mut row = format!("{t:.6}");
+            for s in samples {
+                row.push_str(&format!(",{:.6e}", s.pressure));
+                for k in 0..D {
+                    row.push_str(&format!(",{:.6e}", s.velocity[k]));
+                }
+            }
+            csv.push(t, row);
+        }
+        if let Some(csv) = o.gauges_csv.as_mut() {
+            let mut row = format!("{t:.6}");
+            for g in &self.gauges {
+                let points = g.points();
+                let fractions: Vec<f64> = self
+                    .sim
+                    .backend
+                    .sample(&self.sim.model, &points)
+                    .iter()
+                    .map(|s| s.fraction)
+                    .collect();
+                row.push_str(&format!(",{:.6e}", g.level(&points, &fractions)));
+            }
+            csv.push(t, row);
+        }
+    }
+
+    fn diagnostics_row(&self, o: &mut Outputs) {
+        let s = diagnostics::summary(&self.sim.model);
+        let t = self.sim.time;
+        let row = match &self.sim.last {
+            Some(info) => {
+                let (name, lim) = info.limits.limiting();
+                format!(
+                    "{t:.6},{},{:.6e},{name},{},{:.6e},{:.6e},{:.6e},{:.9e},{},{},{:.9e}",
+                    self.sim.step,
+                    info.dt,
+                    lim.id,
+                    info.limits.force.dt,
+                    info.limits.sound.dt,
+                    info.limits.viscous.dt,
+                    s.kinetic_energy,
+                    s.fluid_particles,
+                    self.sim.removed,
+                    s.volume
+                )
+            }
+            None => format!(
+                "{t:.6},0,,,,,,,{:.9e},{},{},{:.9e}",
+                s.kinetic_energy, s.fluid_particles, self.sim.removed, s.volume
+            ),
+        };
+        o.diag_csv.push(t, row);
+    }
+
+    fn snapshot(&mut self, o: &mut Outputs) -> Result<(), RunError> {
+        let file = format!("vtu/{}_{:06}.vtu", o.name, o.collection.len());
+        self.write_vtu(&o.dir.join(&file))?;
+        o.collection.push((self.sim.time, file));
+        let pvd = o.dir.join(format!("{}.pvd", o.name));
+        vtu::write_collection(&pvd, &o.collection).map_err(io_err(&pvd))?;
+        self.flush(o)
+    }
+
+    fn write_vtu(&mut self, path: &Path) -> Result<(), RunError> {
+        self.sim.backend.refresh_derived(&mut self.sim.model);
+        vtu::write(path, &self.sim.model.particles, D, self.sim.time).map_err(io_err(path))
+    }
+
+    fn flush(&self, o: &Outputs) -> Result<(), RunError> {
+        for csv in [
+            o.probes_csv.as_ref(),
+            o.gauges_csv.as_ref(),
+            Some(&o.diag_csv),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            csv.flush().map_err(io_err(csv.path()))?;
+        }
+        Ok(())
+    }
+
+    fn write_checkpoint(&self, o: &Outputs) -> Result<(), RunError> {
+        let schedules: Vec<f64> = [Some(o.vtu), Some(o.probe), Some(o.diag), o.checkpoint]
+            .into_iter()
+            .flatten()
+            .map(|s| s.next)
+            .collect();
+        let clock = Clock {
+            dim: D as u32,
+            time: self.sim.time,
+            step: self.sim.step,
+            removed: self.sim.removed as u64,
+            schedules,
+        };
+        let path = o.dir.join(CHECKPOINT);
+        checkpoint::write(&path, &self.sim.model.particles.fields, &clock).map_err(io_err(&path))
+    }
+
+    /// Flushes series and writes a checkpoint, so the run can be resumed from here.
+    fn finish(&mut self, checkpoint: bool) -> Result<(), RunError> {
+        let Some(o) = self.outputs.take() else {
+            return Ok(());
+        };
+        let mut result = self.flush(&o);
+        if checkpoint && result.is_ok() {
+            result = self.write_checkpoint(&o);
+        }
+        self.outputs = Some(o);
+        result
+    }
+
+    /// After a failed step (state n restored): the last good state as `failure.vtu`.
+    fn write_failure(&mut self) -> Result<(), RunError> {
+        let Some(o) = self.outputs.take() else {
+            return Ok(());
+        };
+        let path = o.dir.join("failure.vtu");
+        let result = self.write_vtu(&path).and_then(|_| self.flush(&o));
+        self.outputs = Some(o);
+        result
+    }
+
+    pub fn output_dir(&self) -> Option<&Path> {
+        self.outputs.as_ref().map(|o| o.dir.as_path())
+    }
+}
+
+/// Entries of an existing collection up to `until` (for resume).
+fn read_collection(path: &Path, until: f64) -> Vec<(f64, String)> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Vec::new();
+    };
+    text.lines()
+        .filter_map(|l| {
+            let t: f64 = l
+                .split("timestep=\"")
+                .nth(1)?
+                .split('"')
+                .next()?
+                .parse()
+                .ok()?;
+            let file = l.split("file=\"").nth(1)?.split('"').next()?.to_string();
+            (t <= until).then_some((t, file))
+        })
+        .collect()
+}

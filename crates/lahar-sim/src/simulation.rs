@@ -1,0 +1,218 @@
+//! The simulation: time stepping with the predictor–corrector of PHYSICS.md §5, adaptive dt
+//! with its limiting term, particles that leave, and the instability check.
+
+use crate::backend::Backend;
+use crate::model::Model;
+use crate::particles::Kind;
+use crate::passes::timestep::DtLimits;
+use crate::vector::{Vector, is_finite};
+use std::fmt;
+
+/// What one step did.
+#[derive(Clone, Copy, Debug)]
+pub struct StepInfo {
+    pub dt: f64,
+    pub limits: DtLimits,
+    pub removed: usize,
+}
+
+/// Why a run stopped before its end.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Failure {
+    Unstable(Box<Instability>),
+    TooManyLeft {
+        removed: usize,
+        initial: usize,
+        max_fraction: f64,
+    },
+}
+
+/// A particle whose state became non-finite or whose density left the allowed range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instability {
+    pub step: u64,
+    pub time: f64,
+    pub id: u32,
+    pub position: Vec<f64>,
+    pub quantity: String,
+    /// The largest term of the particle's rates in the evaluation that produced the state
+    /// (non-finite terms first), with its magnitude.
+    pub term: (&'static str, f64),
+    pub terms: Vec<(&'static str, f64)>,
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::Unstable(i) => {
+                write!(
+                    f,
+                    "unstable at step {} (t = {:.6} s): particle {} at {:?}: {}; largest term: {} ({:.3e}); terms:",
+                    i.step, i.time, i.id, i.position, i.quantity, i.term.0, i.term.1
+                )?;
+                for (name, v) in &i.terms {
+                    write!(f, " {name} {v:.3e};")?;
+                }
+                Ok(())
+            }
+            Failure::TooManyLeft {
+                removed,
+                initial,
+                max_fraction,
+            } => write!(
+                f,
+                "{removed} of {initial} fluid particles left the domain, more than the allowed fraction {max_fraction}"
+            ),
+        }
+    }
+}
+
+pub struct Simulation<const D: usize, B: Backend<D>> {
+    pub model: Model<D>,
+    pub backend: B,
+    pub time: f64,
+    pub step: u64,
+    /// Fluid particles removed so far because they left the domain.
+    pub removed: usize,
+    pub last: Option<StepInfo>,
+}
+
+impl<const D: usize, B: Backend<D>> Simulation<D, B> {
+    pub fn new(model: Model<D>, backend: B) -> Self {
+        Simulation {
+            model,
+            backend,
+            time: 0.0,
+            step: 0,
+            removed: 0,
+            last: None,
+        }
+    }
+
+    /// The dt limits at the current state, without stepping (for `lahar check`).
+    pub fn initial_limits(&mut self) -> DtLimits {
+        self.backend.prepare(&mut self.model);
+        self.backend.evaluate(&mut self.model);
+        self.backend.dt_limits(&self.model)
+    }
+
+    /// Advances one step. On failure state n is restored, so the caller can write it.
+    pub fn step(&mut self) -> Result<StepInfo, Failure> {
+        let m = &mut self.model;
+        let removed = self.backend.prepare(m);
+        self.removed += removed;
+        if self.removed as f64 > m.leaving.max_fraction * m.initial_fluid as f64 {
+            return Err(Failure::TooManyLeft {
+                removed: self.removed,
+                initial: m.initial_fluid,
+                max_fraction: m.leaving.max_fraction,
+            });
+        }
+        self.backend.save_state(m);
+        self.backend.evaluate(m);
+        let limits = self.backend.dt_limits(m);
+        let dt = limits.dt();
+        self.backend.predictor(m, dt);
+        if self.max_pair_approach(dt) > self.model.skin() {
+            // The half step moved particles further than the lists' skin covers.
+            self.backend.prepare(&mut self.model);
+        }
+        let m = &mut self.model;
+        self.backend.evaluate(m);
+        self.backend.corrector(m, dt);
+        if let Some((index, quantity)) = self.find_unstable() {
+            return Err(self.diagnose(index, quantity, dt));
+        }
+        self.time += dt;
+        self.step += 1;
+        let info = StepInfo {
+            dt,
+            limits,
+            removed,
+        };
+        self.last = Some(info);
+        Ok(info)
+    }
+
+    /// Upper bound of how much closer any pair came during the predictor: `dt * max |v^n|`.
+    fn max_pair_approach(&self, dt: f64) -> f64 {
+        let c = self.model.particles.core;
+        let v = self.model.particles.fields.vector::<D>(c.v_n);
+        let vmax2 = v
+            .iter()
+            .map(|v| crate::vector::dot(v, v))
+            .fold(0.0, f64::max);
+        dt * vmax2.sqrt()
+    }
+
+    /// The first fluid particle (lowest id) whose state is non-finite or whose density is out
+    /// of range, and what is wrong with it.
+    fn find_unstable(&self) -> Option<(usize, String)> {
+        let m = &self.model;
+        let c = m.particles.core;
+        let f = &m.particles.fields;
+        let (x, v, rho) = (f.vector::<D>(c.x), f.vector::<D>(c.v), f.scalar(c.rho));
+        let (kind, fluid, id) = (f.ints(c.kind), f.ints(c.fluid), f.ints(c.id));
+        let max_dev = m.physics.max_density_deviation;
+        let mut worst: Option<(u32, usize, String)> = None;
+        for i in 0..f.len() {
+            if kind[i] != Kind::FLUID {
+                continue;
+            }
+            let rho0 = m.fluids[fluid[i] as usize].rho0;
+            let what = if !is_finite(&x[i]) {
+                Some(format!("position is {:?}", x[i]))
+            } else if !is_finite(&v[i]) {
+                Some(format!("velocity is {:?}", v[i]))
+            } else if !rho[i].is_finite() || (rho[i] / rho0 - 1.0).abs() > max_dev {
+                Some(format!(
+                    "density {} outside rho0 (1 ± {max_dev}) = {rho0} (1 ± {max_dev})",
+                    rho[i]
+                ))
+            } else {
+                None
+            };
+            if let Some(w) = what
+                && worst.as_ref().is_none_or(|(wid, _, _)| id[i] < *wid)
+            {
+                worst = Some((id[i], i, w));
+            }
+        }
+        worst.map(|(_, i, w)| (i, w))
+    }
+
+    /// Re-evaluates the failing particle's terms at the predictor state that produced its
+    /// bad state, then restores state n.
+    fn diagnose(&mut self, index: usize, quantity: String, dt: f64) -> Failure {
+        let c = self.model.particles.core;
+        let id = self.model.particles.fields.ints(c.id)[index];
+        let bad_position: Vector<D> = self.model.particles.fields.vector::<D>(c.x)[index];
+        self.backend.restore_state(&mut self.model);
+        self.backend.evaluate(&mut self.model);
+        self.backend.predictor(&mut self.model, dt);
+        self.backend.evaluate(&mut self.model);
+        let terms = self.backend.particle_terms(&self.model, index);
+        self.backend.restore_state(&mut self.model);
+        self.backend.evaluate(&mut self.model);
+        let named = terms.named();
+        let term = named
+            .iter()
+            .copied()
+            .max_by(|a, b| {
+                let key = |v: f64| if v.is_finite() { (0, v) } else { (1, 0.0) };
+                key(a.1)
+                    .partial_cmp(&key(b.1))
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+            .unwrap_or(("none", 0.0));
+        Failure::Unstable(Box::new(Instability {
+            step: self.step,
+            time: self.time,
+            id,
+            position: bad_position.to_vec(),
+            quantity,
+            term,
+            terms: named.to_vec(),
+        }))
+    }
+}
