@@ -96,8 +96,8 @@ impl Cpu {
         let removed = f.len() - kept.len();
         f.gather(&kept);
         let kind = f.ints(c.kind);
-        self.neighbours = neighbours::build(&model.space, f.vector::<D>(c.x), radius, |a, b| {
-            kind[a] == Kind::FLUID || kind[b] == Kind::FLUID
+        self.neighbours = neighbours::build(&model.space, f.vector::<D>(c.x), radius, |a| {
+            kind[a] == Kind::FLUID
         });
         removed
     }

@@ -47,19 +47,23 @@ pub fn sort_order<const D: usize>(space: &Space<D>, x: &[Vector<D>], id: &[u32])
     keys.into_iter().map(|(_, i)| i).collect()
 }
 
-/// Builds the lists for particles already sorted by (cell, id). `wanted(a, b)` filters pairs
-/// (walls need only fluid neighbours).
+/// Builds the lists for particles already sorted by (cell, id). Only pairs with at least one
+/// fluid particle are listed: walls need only their fluid neighbours, and a wall particle
+/// skips cells that hold no fluid.
 pub fn build<const D: usize>(
     space: &Space<D>,
     x: &[Vector<D>],
     radius: f64,
-    wanted: impl Fn(usize, usize) -> bool + Sync,
+    is_fluid: impl Fn(usize) -> bool + Sync,
 ) -> NeighbourList {
     let n = x.len();
     let ncells = space.cell_count();
     let mut cell_start = vec![0u32; ncells + 1];
-    for p in x {
-        cell_start[space.cell_index(&space.cell_coords(p)) + 1] += 1;
+    let mut cell_fluid = vec![false; ncells];
+    for (i, p) in x.iter().enumerate() {
+        let cell = space.cell_index(&space.cell_coords(p));
+        cell_start[cell + 1] += 1;
+        cell_fluid[cell] |= is_fluid(i);
     }
     for c in 0..ncells {
         cell_start[c + 1] += cell_start[c];
@@ -75,9 +79,13 @@ pub fn build<const D: usize>(
             for a in lo..hi {
                 let before = list.len();
                 let c = space.cell_coords(&x[a]);
+                let fluid_a = is_fluid(a);
                 space.for_each_adjacent_cell(&c, |cell| {
+                    if !fluid_a && !cell_fluid[cell] {
+                        return;
+                    }
                     for b in cell_start[cell] as usize..cell_start[cell + 1] as usize {
-                        if b != a && wanted(a, b) {
+                        if b != a && (fluid_a || is_fluid(b)) {
                             let r = space.delta(&x[a], &x[b]);
                             if dot(&r, &r) < r2max {
                                 list.push(b as u32);

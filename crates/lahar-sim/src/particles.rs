@@ -33,6 +33,8 @@ pub struct Core {
     pub p: RealId,
     pub m: RealId,
     pub mu: RealId,
+    /// Sound speed `c(rho)` of the current density.
+    pub c: RealId,
     pub a: RealId,
     pub drho: RealId,
     pub v_mirror: RealId,
@@ -61,6 +63,7 @@ impl Particles {
             p: f.add_real("pressure", 1, Role::Derived),
             m: f.add_real("mass", 1, Role::State),
             mu: f.add_real("viscosity", 1, Role::Derived),
+            c: f.add_real("sound_speed", 1, Role::Scratch),
             a: f.add_real("acceleration", dim, Role::Derived),
             drho: f.add_real("density_rate", 1, Role::Derived),
             v_mirror: f.add_real("wall_velocity", dim, Role::Scratch),

@@ -6,7 +6,6 @@ use crate::model::Model;
 use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
 use crate::vector::{Vector, add_scaled, dot, sub};
-use lahar_physics::eos::sound_speed;
 use lahar_physics::kernel::wendland_f;
 use lahar_physics::pair;
 use rayon::prelude::*;
@@ -72,12 +71,8 @@ pub fn particle_terms<const D: usize>(model: &Model<D>, nl: &NeighbourList, a: u
         f.vector::<D>(c.v),
         f.vector::<D>(c.v_mirror),
     );
-    let (rho, p, m, mu) = (
-        f.scalar(c.rho),
-        f.scalar(c.p),
-        f.scalar(c.m),
-        f.scalar(c.mu),
-    );
+    let (rho, p, m) = (f.scalar(c.rho), f.scalar(c.p), f.scalar(c.m));
+    let (mu, cs) = (f.scalar(c.mu), f.scalar(c.c));
     let (kind, fluid) = (f.ints(c.kind), f.ints(c.fluid));
     let k = model.kernel;
     let h = k.h;
@@ -85,7 +80,6 @@ pub fn particle_terms<const D: usize>(model: &Model<D>, nl: &NeighbourList, a: u
     let phys = &model.physics;
     let mat_a = &model.fluids[fluid[a] as usize];
     let delta_h_c0 = phys.density_diffusion.map(|d| d * h * mat_a.c0);
-    let c_a = sound_speed(rho[a], mat_a.rho0, mat_a.c0, mat_a.gamma);
 
     let mut t = Terms::<D> {
         external: phys.external_acceleration(),
@@ -125,15 +119,10 @@ pub fn particle_terms<const D: usize>(model: &Model<D>, nl: &NeighbourList, a: u
             &v_visc,
         );
         if let Some(alpha) = phys.artificial_viscosity {
-            let mat_b = &model.fluids[fluid[b] as usize];
-            let c_b = if wall {
-                c_a
-            } else {
-                sound_speed(rho[b], mat_b.rho0, mat_b.c0, mat_b.gamma)
-            };
+            let c_b = if wall { cs[a] } else { cs[b] };
             let coef = pair::artificial_viscosity(
                 alpha * h,
-                0.5 * (c_a + c_b),
+                0.5 * (cs[a] + c_b),
                 0.5 * (rho[a] + rho[b]),
                 m[b],
                 v_dot_r,

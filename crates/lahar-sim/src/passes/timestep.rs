@@ -5,7 +5,6 @@
 use crate::model::Model;
 use crate::particles::Kind;
 use crate::vector::dot;
-use lahar_physics::eos::sound_speed;
 use lahar_physics::timestep::{force_limit, sound_limit, viscous_limit};
 use rayon::prelude::*;
 
@@ -77,8 +76,8 @@ pub fn run<const D: usize>(model: &Model<D>) -> DtLimits {
     let c = model.particles.core;
     let f = &model.particles.fields;
     let (v, a) = (f.vector::<D>(c.v), f.vector::<D>(c.a));
-    let (rho, mu) = (f.scalar(c.rho), f.scalar(c.mu));
-    let (kind, fluid, id) = (f.ints(c.kind), f.ints(c.fluid), f.ints(c.id));
+    let (rho, mu, cs) = (f.scalar(c.rho), f.scalar(c.mu), f.scalar(c.c));
+    let (kind, id) = (f.ints(c.kind), f.ints(c.id));
     let h = model.kernel.h;
     let co = model.physics.dt;
     let none = DtLimits {
@@ -94,15 +93,13 @@ pub fn run<const D: usize>(model: &Model<D>) -> DtLimits {
                 if kind[i] != Kind::FLUID {
                     continue;
                 }
-                let m = &model.fluids[fluid[i] as usize];
-                let c_i = sound_speed(rho[i], m.rho0, m.c0, m.gamma);
                 let here = DtLimits {
                     force: Limit {
                         dt: force_limit(co.force, h, dot(&a[i], &a[i]), f64::INFINITY),
                         id: id[i],
                     },
                     sound: Limit {
-                        dt: sound_limit(co.sound, h, c_i, dot(&v[i], &v[i])),
+                        dt: sound_limit(co.sound, h, cs[i], dot(&v[i], &v[i])),
                         id: id[i],
                     },
                     viscous: Limit {
