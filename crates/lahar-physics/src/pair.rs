@@ -28,11 +28,21 @@ pub fn morris_viscosity<F: Float>(m_b: F, mu_a: F, mu_b: F, rho_a: F, rho_b: F, 
     c
 }
 
-/// Molteni–Colagrossi density diffusion: `delta h c0 2 (rho_a - rho_b) F_ab V_b`, from
-/// `(r_ab . grad_a W_ab) / r^2 = F_ab`. `delta_h_c0` is the product `delta h c0`.
+/// Molteni–Colagrossi density diffusion: `delta h c0 2 (rho_a - rho_b - hydro_ab) F_ab V_b`,
+/// from `(r_ab . grad_a W_ab) / r^2 = F_ab`. `delta_h_c0` is the product `delta h c0`;
+/// `hydro_ab` is the density difference that hydrostatic equilibrium itself sustains
+/// ([`hydrostatic_density_difference`], or zero for the plain form).
 #[cube]
-pub fn density_diffusion<F: Float>(delta_h_c0: F, rho_a: F, rho_b: F, vol_b: F, f: F) -> F {
-    delta_h_c0 * F::new(2.0) * (rho_a - rho_b) * f * vol_b
+pub fn density_diffusion<F: Float>(delta_h_c0: F, rho_a: F, rho_b: F, hydro_ab: F, vol_b: F, f: F) -> F {
+    delta_h_c0 * F::new(2.0) * (rho_a - rho_b - hydro_ab) * f * vol_b
+}
+
+/// `rho_a - rho_b` at hydrostatic equilibrium, linearised: `rho0 (g . r_ab) / c0^2`. Without
+/// it the diffusion term drives the hydrostatic density gradient out near walls and the free
+/// surface (the known weakness of the plain Molteni–Colagrossi term under gravity).
+#[cube]
+pub fn hydrostatic_density_difference<F: Float>(rho0: F, g_dot_r: F, c0: F) -> F {
+    rho0 * g_dot_r / (c0 * c0)
 }
 
 /// Monaghan artificial viscosity, coefficient of `r_ab`, for approaching pairs only:

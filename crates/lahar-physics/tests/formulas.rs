@@ -2,7 +2,9 @@
 
 use lahar_physics::eos::{cole_density, cole_pressure, sound_speed, stiffness};
 use lahar_physics::kernel::{KernelConsts, wendland_f, wendland_w};
-use lahar_physics::pair::{density_diffusion, morris_viscosity, pressure};
+use lahar_physics::pair::{
+    density_diffusion, hydrostatic_density_difference, morris_viscosity, pressure,
+};
 
 /// Sum of `W dp^d` over a lattice centred on a particle: a Riemann sum of `int W dV = 1`.
 fn lattice_sum(dim: usize, dp: f64, h: f64, mut each: impl FnMut(&[f64]) -> f64) -> f64 {
@@ -127,7 +129,13 @@ fn pair_terms_have_the_physical_signs() {
     let k = KernelConsts::new(2, 0.013);
     let f = wendland_f(1.0, k.f_norm);
     // Denser particle a loses density to its lighter neighbour.
-    assert!(density_diffusion(0.1 * 0.013 * 40.0, 1001.0, 1000.0, 1e-4, f) < 0.0);
+    assert!(density_diffusion(0.1 * 0.013 * 40.0, 1001.0, 1000.0, 0.0, 1e-4, f) < 0.0);
+    // At hydrostatic equilibrium the corrected term vanishes: a particle 1 cm below its
+    // neighbour is denser by rho0 g dz / c0^2.
+    let (rho0, c0, g, dz): (f64, f64, f64, f64) = (1000.0, 40.0, 9.81, 0.01);
+    let hydro = hydrostatic_density_difference(rho0, g * dz, c0);
+    assert!((hydro - rho0 * g * dz / (c0 * c0)).abs() < 1e-15);
+    assert!(density_diffusion(0.5, rho0 + hydro, rho0, hydro, 1e-4, f).abs() < 1e-12);
     // Higher pressure pushes the pair apart: the coefficient of r_ab is positive.
     assert!(pressure(0.1, 1000.0, 1000.0, 1000.0, 1000.0, f) > 0.0);
     // Viscosity pulls a's velocity towards b's: coefficient of v_ab is negative.

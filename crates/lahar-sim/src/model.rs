@@ -25,13 +25,20 @@ impl Default for DtCoefficients {
     }
 }
 
+/// Molteni–Colagrossi density diffusion between particles of the same fluid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DensityDiffusion {
+    pub delta: f64,
+    /// Subtract the density difference that hydrostatic equilibrium sustains.
+    pub hydrostatic_correction: bool,
+}
+
 /// The physics terms and their parameters. An absent term is `None` and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Physics<const D: usize> {
     pub gravity: Vector<D>,
     pub body_force: Vector<D>,
-    /// delta of Molteni–Colagrossi density diffusion.
-    pub density_diffusion: Option<f64>,
+    pub density_diffusion: Option<DensityDiffusion>,
     /// alpha of Monaghan artificial viscosity.
     pub artificial_viscosity: Option<f64>,
     /// Clamp extrapolated wall pressures at zero (free surfaces).

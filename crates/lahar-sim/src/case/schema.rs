@@ -97,6 +97,8 @@ pub struct BoundarySpec {
 pub struct DensityDiffusionSpec {
     /// Molteni–Colagrossi delta; default 0.1, 0 turns it off.
     pub delta: Option<f64>,
+    /// Subtract the hydrostatic density difference (default true).
+    pub hydrostatic_correction: Option<bool>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -79,7 +79,8 @@ pub fn particle_terms<const D: usize>(model: &Model<D>, nl: &NeighbourList, a: u
     let support2 = 4.0 * h * h;
     let phys = &model.physics;
     let mat_a = &model.fluids[fluid[a] as usize];
-    let delta_h_c0 = phys.density_diffusion.map(|d| d * h * mat_a.c0);
+    let diffusion = phys.density_diffusion.map(|d| (d.delta * h * mat_a.c0, d.hydrostatic_correction));
+    let accel = phys.external_acceleration();
 
     let mut t = Terms::<D> {
         external: phys.external_acceleration(),
@@ -97,11 +98,16 @@ pub fn particle_terms<const D: usize>(model: &Model<D>, nl: &NeighbourList, a: u
         let v_ab = sub(&v[a], &v[b]);
         let v_dot_r = dot(&v_ab, &r);
         t.continuity += pair::continuity(m[b], v_dot_r, fab);
-        if let Some(dhc) = delta_h_c0
+        if let Some((dhc, hydrostatic)) = diffusion
             && !wall
             && fluid[b] == fluid[a]
         {
-            t.diffusion += pair::density_diffusion(dhc, rho[a], rho[b], m[b] / rho[b], fab);
+            let hydro = if hydrostatic {
+                pair::hydrostatic_density_difference(mat_a.rho0, dot(&accel, &r), mat_a.c0)
+            } else {
+                0.0
+            };
+            t.diffusion += pair::density_diffusion(dhc, rho[a], rho[b], hydro, m[b] / rho[b], fab);
         }
         add_scaled(
             &mut t.pressure,

@@ -1,0 +1,120 @@
+//! Conservation and determinism: exact momentum balance in an isolated periodic box,
+//! bit-identical results at any thread count, mirror symmetry of a symmetric case.
+
+mod common;
+
+use common::*;
+use lahar_sim::diagnostics::summary;
+use lahar_sim::particles::Kind;
+
+/// A fully periodic 2-D box of fluid with no walls and no external force.
+const PERIODIC_BOX: &str = r#"
+dimension = 2
+[domain]
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+periodic = ["x", "y"]
+[particles]
+dp = 0.01
+[[fluid]]
+name = "water"
+rho0 = 1000.0
+kinematic_viscosity = 1.0e-3
+[sound_speed]
+velocity = 0.5
+[artificial_viscosity]
+alpha = 0.05
+[forces]
+gravity = [0.0, 0.0]
+[time]
+end = 1.0
+[[geometry]]
+shape = "fluid_box"
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+fluid = "water"
+"#;
+
+/// Deterministic pseudo-random numbers in [-1, 1).
+fn noise(seed: &mut u64) -> f64 {
+    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+}
+
+#[test]
+fn momentum_is_conserved_in_an_isolated_periodic_box() {
+    let case = inline(PERIODIC_BOX).unwrap();
+    let mut run = quiet::<2>(&case);
+    let c = run.sim.model.particles.core;
+    let mut seed = 7;
+    {
+        let f = &mut run.sim.model.particles.fields;
+        for v in f.vector_mut::<2>(c.v) {
+            *v = [0.3 * noise(&mut seed), 0.3 * noise(&mut seed)];
+        }
+        for r in f.scalar_mut(c.rho) {
+            *r = 1000.0 * (1.0 + 0.005 * noise(&mut seed));
+        }
+    }
+    let before = summary(&run.sim.model);
+    let scale: f64 = {
+        let f = &run.sim.model.particles.fields;
+        f.vector::<2>(c.v).iter().zip(f.scalar(c.m)).map(|(v, m)| m * v[0].hypot(v[1])).sum()
+    };
+    steps(&mut run, 50);
+    let after = summary(&run.sim.model);
+    for k in 0..2 {
+        let drift = (after.momentum[k] - before.momentum[k]).abs();
+        assert!(drift < 1e-12 * scale, "momentum {k} drifted by {drift:e} (scale {scale:e})");
+    }
+    assert_eq!(after.fluid_particles, before.fluid_particles);
+    // The flow did something: the test would not notice a solver that never moves.
+    assert!((after.kinetic_energy - before.kinetic_energy).abs() > 1e-6 * before.kinetic_energy);
+}
+
+fn run_with_threads(threads: usize) -> lahar_sim::particles::Particles {
+    let case = shipped_with("dam_break_2d", &[("dp = 0.01", "dp = 0.025")]);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        let mut run = quiet::<2>(&case);
+        steps(&mut run, 40);
+        run.sim.model.particles.clone()
+    })
+}
+
+#[test]
+fn results_are_bit_identical_at_one_and_two_threads() {
+    let one = run_with_threads(1);
+    let two = run_with_threads(2);
+    assert_bit_identical(&one, &two);
+}
+
+#[test]
+fn a_symmetric_tank_stays_mirror_symmetric() {
+    // Still water in a symmetric tank: every particle has a mirror image about x = 0.5.
+    let case = shipped_with("hydrostatic_2d", &[("dp = 0.02", "dp = 0.05")]);
+    let mut run = quiet::<2>(&case);
+    steps(&mut run, 200);
+    let f = &run.sim.model.particles.fields;
+    let c = run.sim.model.particles.core;
+    let (x, v, kind) = (f.vector::<2>(c.x), f.vector::<2>(c.v), f.ints(c.kind));
+    let fluid: Vec<usize> = (0..f.len()).filter(|&i| kind[i] == Kind::FLUID).collect();
+    let mut worst: f64 = 0.0;
+    let mut moved: f64 = 0.0;
+    for &i in &fluid {
+        let mirror = [1.0 - x[i][0], x[i][1]];
+        let j = fluid
+            .iter()
+            .copied()
+            .min_by(|&a, &b| {
+                let d = |k: usize| (x[k][0] - mirror[0]).hypot(x[k][1] - mirror[1]);
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        worst = worst.max((x[j][0] - mirror[0]).hypot(x[j][1] - mirror[1]));
+        worst = worst.max((v[j][0] + v[i][0]).abs() + (v[j][1] - v[i][1]).abs());
+        moved = moved.max(v[i][0].hypot(v[i][1]));
+    }
+    assert!(moved > 0.0, "nothing moved");
+    assert!(worst < 1e-9, "mirror symmetry broken by {worst:e}");
+}
