@@ -110,7 +110,7 @@ macro_rules! with_dim {
 }
 
 /// Ctrl-C sets the flag; the run finishes its current output and stops.
-fn stop_flag() -> Arc<AtomicBool> {
+pub fn stop_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let f = flag.clone();
     let _ = ctrlc::set_handler(move || f.store(true, Ordering::Relaxed));

@@ -67,6 +67,22 @@ impl Progress {
         ));
     }
 
+    /// Position only (validations), at most every 100 ms.
+    pub fn tick(&mut self, t: f64) {
+        if self.last_draw.elapsed().as_millis() < 100 {
+            return;
+        }
+        self.last_draw = Instant::now();
+        let ratio = self.ratio(t);
+        self.bar.set_position(((t / self.end) * 1000.0) as u64);
+        self.bar.set_message(format!(
+            "t = {t:.4}/{} s  ratio {}  ETA {}",
+            self.end,
+            ratio_text(ratio),
+            duration_text((self.end - t) / ratio)
+        ));
+    }
+
     pub fn finish(&self) {
         self.bar.finish_and_clear();
     }

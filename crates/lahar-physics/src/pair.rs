@@ -33,7 +33,14 @@ pub fn morris_viscosity<F: Float>(m_b: F, mu_a: F, mu_b: F, rho_a: F, rho_b: F, 
 /// `hydro_ab` is the density difference that hydrostatic equilibrium itself sustains
 /// ([`hydrostatic_density_difference`], or zero for the plain form).
 #[cube]
-pub fn density_diffusion<F: Float>(delta_h_c0: F, rho_a: F, rho_b: F, hydro_ab: F, vol_b: F, f: F) -> F {
+pub fn density_diffusion<F: Float>(
+    delta_h_c0: F,
+    rho_a: F,
+    rho_b: F,
+    hydro_ab: F,
+    vol_b: F,
+    f: F,
+) -> F {
     delta_h_c0 * F::new(2.0) * (rho_a - rho_b - hydro_ab) * f * vol_b
 }
 

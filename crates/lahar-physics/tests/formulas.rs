@@ -137,7 +137,10 @@ fn pair_terms_have_the_physical_signs() {
     assert!((hydro - rho0 * g * dz / (c0 * c0)).abs() < 1e-15);
     let plain = density_diffusion(0.5, rho0 + hydro, rho0, 0.0, 1e-4, f);
     let corrected = density_diffusion(0.5, rho0 + hydro, rho0, hydro, 1e-4, f);
-    assert!(corrected.abs() < 1e-9 * plain.abs(), "{corrected} vs {plain}");
+    assert!(
+        corrected.abs() < 1e-9 * plain.abs(),
+        "{corrected} vs {plain}"
+    );
     // Higher pressure pushes the pair apart: the coefficient of r_ab is positive.
     assert!(pressure(0.1, 1000.0, 1000.0, 1000.0, 1000.0, f) > 0.0);
     // Viscosity pulls a's velocity towards b's: coefficient of v_ab is negative.

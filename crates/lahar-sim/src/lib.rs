@@ -16,4 +16,5 @@ pub mod probes;
 pub mod run;
 pub mod simulation;
 pub mod space;
+pub mod validation;
 pub mod vector;

@@ -216,3 +216,5 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         }))
     }
 }
+
+impl std::error::Error for Failure {}

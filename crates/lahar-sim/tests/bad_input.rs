@@ -33,7 +33,10 @@ fn error_of(path: &Path) -> case::CaseError {
 #[test]
 fn every_bad_case_fails_with_file_key_location_and_reason() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_cases");
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     files.sort();
     assert!(files.len() >= 20, "corpus too small: {}", files.len());
     for path in files {
@@ -42,28 +45,53 @@ fn every_bad_case_fails_with_file_key_location_and_reason() {
         let err = error_of(&path);
         let text = err.to_string();
         let name = path.file_name().unwrap().to_string_lossy();
-        assert!(text.contains(name.as_ref()), "{name}: message does not name the file: {text}");
-        assert!(text.contains(&expect), "{name}: expected `{expect}` in: {text}");
+        assert!(
+            text.contains(name.as_ref()),
+            "{name}: message does not name the file: {text}"
+        );
+        assert!(
+            text.contains(&expect),
+            "{name}: expected `{expect}` in: {text}"
+        );
         if !key.is_empty() {
             assert_eq!(err.key, key, "{name}: wrong key in: {text}");
         }
         // A key the file does not contain (a missing key) has no location to give.
         let top = err.key.split(['.', '[']).next().unwrap_or("");
-        if top.is_empty() || source.lines().any(|l| l.starts_with(top) || l.contains(&format!("[{top}"))) {
-            assert!(err.location.is_some(), "{name}: no line and column in: {text}");
+        if top.is_empty()
+            || source
+                .lines()
+                .any(|l| l.starts_with(top) || l.contains(&format!("[{top}")))
+        {
+            assert!(
+                err.location.is_some(),
+                "{name}: no line and column in: {text}"
+            );
         }
     }
 }
 
 #[test]
 fn a_sound_speed_below_the_automatic_one_warns() {
-    let case = common::shipped_with("hydrostatic_2d", &[("rho0 = 1000.0", "rho0 = 1000.0\nc0 = 5.0")]);
+    let case = common::shipped_with(
+        "hydrostatic_2d",
+        &[("rho0 = 1000.0", "rho0 = 1000.0\nc0 = 5.0")],
+    );
     let setup = case::build::<2>(&case).unwrap();
-    assert!(setup.warnings.iter().any(|w| w.contains("c0 = 5") && w.contains("below")), "{:?}", setup.warnings);
+    assert!(
+        setup
+            .warnings
+            .iter()
+            .any(|w| w.contains("c0 = 5") && w.contains("below")),
+        "{:?}",
+        setup.warnings
+    );
 }
 
 #[test]
 fn a_missing_file_is_a_clear_error() {
     let err = Case::load(Path::new("no/such/case.toml")).unwrap_err();
-    assert!(err.to_string().contains("no/such/case.toml") && err.to_string().contains("cannot read"));
+    assert!(
+        err.to_string().contains("no/such/case.toml") && err.to_string().contains("cannot read")
+    );
 }

@@ -37,7 +37,9 @@ fluid = "water"
 
 /// Deterministic pseudo-random numbers in [-1, 1).
 fn noise(seed: &mut u64) -> f64 {
-    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
 }
 
@@ -59,13 +61,20 @@ fn momentum_is_conserved_in_an_isolated_periodic_box() {
     let before = summary(&run.sim.model);
     let scale: f64 = {
         let f = &run.sim.model.particles.fields;
-        f.vector::<2>(c.v).iter().zip(f.scalar(c.m)).map(|(v, m)| m * v[0].hypot(v[1])).sum()
+        f.vector::<2>(c.v)
+            .iter()
+            .zip(f.scalar(c.m))
+            .map(|(v, m)| m * v[0].hypot(v[1]))
+            .sum()
     };
     steps(&mut run, 50);
     let after = summary(&run.sim.model);
     for k in 0..2 {
         let drift = (after.momentum[k] - before.momentum[k]).abs();
-        assert!(drift < 1e-12 * scale, "momentum {k} drifted by {drift:e} (scale {scale:e})");
+        assert!(
+            drift < 1e-12 * scale,
+            "momentum {k} drifted by {drift:e} (scale {scale:e})"
+        );
     }
     assert_eq!(after.fluid_particles, before.fluid_particles);
     // The flow did something: the test would not notice a solver that never moves.
@@ -74,7 +83,10 @@ fn momentum_is_conserved_in_an_isolated_periodic_box() {
 
 fn run_with_threads(threads: usize) -> lahar_sim::particles::Particles {
     let case = shipped_with("dam_break_2d", &[("dp = 0.01", "dp = 0.025")]);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
         let mut run = quiet::<2>(&case);
         steps(&mut run, 40);

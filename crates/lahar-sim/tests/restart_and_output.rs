@@ -13,7 +13,10 @@ use std::sync::atomic::AtomicBool;
 fn coarse_dam_break() -> lahar_sim::case::Case {
     shipped_with(
         "dam_break_2d",
-        &[("dp = 0.01", "dp = 0.03"), ("vtu_interval = 0.02", "vtu_interval = 0.01")],
+        &[
+            ("dp = 0.01", "dp = 0.03"),
+            ("vtu_interval = 0.02", "vtu_interval = 0.01"),
+        ],
     )
 }
 
@@ -24,15 +27,35 @@ fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
     let (t1, t2) = (0.02, 0.04);
 
     let whole_dir = temp_dir("whole");
-    let mut whole = Run::create(&case, case::build::<2>(&case).unwrap(), Cpu::default(), &whole_dir, None).unwrap();
+    let mut whole = Run::create(
+        &case,
+        case::build::<2>(&case).unwrap(),
+        Cpu::default(),
+        &whole_dir,
+        None,
+    )
+    .unwrap();
     assert_eq!(whole.advance(t2, &stop, |_, _| {}).unwrap(), Ended::Reached);
 
     let split_dir = temp_dir("split");
-    let mut first = Run::create(&case, case::build::<2>(&case).unwrap(), Cpu::default(), &split_dir, None).unwrap();
+    let mut first = Run::create(
+        &case,
+        case::build::<2>(&case).unwrap(),
+        Cpu::default(),
+        &split_dir,
+        None,
+    )
+    .unwrap();
     first.advance(t1, &stop, |_, _| {}).unwrap();
     let stopped_at = first.sim.time;
     drop(first);
-    let mut second = Run::resume(&case, case::build::<2>(&case).unwrap(), Cpu::default(), &split_dir).unwrap();
+    let mut second = Run::resume(
+        &case,
+        case::build::<2>(&case).unwrap(),
+        Cpu::default(),
+        &split_dir,
+    )
+    .unwrap();
     assert_eq!(second.sim.time, stopped_at);
     second.advance(t2, &stop, |_, _| {}).unwrap();
 
@@ -52,10 +75,22 @@ fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
 fn no_temporary_files_are_left_behind() {
     let case = coarse_dam_break();
     let dir = temp_dir("atomic");
-    let mut run = Run::create(&case, case::build::<2>(&case).unwrap(), Cpu::default(), &dir, Some(0.01)).unwrap();
-    run.advance(0.03, &AtomicBool::new(false), |_, _| {}).unwrap();
+    let mut run = Run::create(
+        &case,
+        case::build::<2>(&case).unwrap(),
+        Cpu::default(),
+        &dir,
+        Some(0.01),
+    )
+    .unwrap();
+    run.advance(0.03, &AtomicBool::new(false), |_, _| {})
+        .unwrap();
     for entry in walk(&dir) {
-        assert!(!entry.to_string_lossy().contains(".tmp"), "temporary file left: {}", entry.display());
+        assert!(
+            !entry.to_string_lossy().contains(".tmp"),
+            "temporary file left: {}",
+            entry.display()
+        );
     }
 }
 
@@ -75,7 +110,10 @@ fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
 /// meshio must be installed (the README's test script installs it). Outside CI a missing
 /// meshio skips the test with a message; under CI=true it fails.
 fn python_with_meshio() -> Option<&'static str> {
-    let ok = Command::new("python3").args(["-c", "import meshio"]).status().is_ok_and(|s| s.success());
+    let ok = Command::new("python3")
+        .args(["-c", "import meshio"])
+        .status()
+        .is_ok_and(|s| s.success());
     if ok {
         return Some("python3");
     }
@@ -88,22 +126,48 @@ fn python_with_meshio() -> Option<&'static str> {
 
 #[test]
 fn vtu_files_are_read_back_by_meshio() {
-    let Some(python) = python_with_meshio() else { return };
+    let Some(python) = python_with_meshio() else {
+        return;
+    };
     for (dim, case) in [
         (2, coarse_dam_break()),
-        (3, shipped_with("hydrostatic_3d", &[("dp = 0.025", "dp = 0.1")])),
+        (
+            3,
+            shipped_with("hydrostatic_3d", &[("dp = 0.025", "dp = 0.1")]),
+        ),
     ] {
         let dir = temp_dir(&format!("vtu{dim}"));
         let expected = if dim == 2 {
-            let mut run = Run::create(&case, case::build::<2>(&case).unwrap(), Cpu::default(), &dir, None).unwrap();
-            run.advance(0.0, &AtomicBool::new(false), |_, _| {}).unwrap();
+            let mut run = Run::create(
+                &case,
+                case::build::<2>(&case).unwrap(),
+                Cpu::default(),
+                &dir,
+                None,
+            )
+            .unwrap();
+            run.advance(0.0, &AtomicBool::new(false), |_, _| {})
+                .unwrap();
             run.sim.model.particles.clone()
         } else {
-            let mut run = Run::create(&case, case::build::<3>(&case).unwrap(), Cpu::default(), &dir, None).unwrap();
-            run.advance(0.0, &AtomicBool::new(false), |_, _| {}).unwrap();
+            let mut run = Run::create(
+                &case,
+                case::build::<3>(&case).unwrap(),
+                Cpu::default(),
+                &dir,
+                None,
+            )
+            .unwrap();
+            run.advance(0.0, &AtomicBool::new(false), |_, _| {})
+                .unwrap();
             run.sim.model.particles.clone()
         };
-        let vtu = std::fs::read_dir(dir.join("vtu")).unwrap().next().unwrap().unwrap().path();
+        let vtu = std::fs::read_dir(dir.join("vtu"))
+            .unwrap()
+            .next()
+            .unwrap()
+            .unwrap()
+            .path();
         let script = r#"
 import sys, meshio, numpy as np
 m = meshio.read(sys.argv[1])
@@ -114,21 +178,37 @@ print(repr(float(m.points[order][:, :].sum())))
 print(repr(float(pd["velocity"].sum())), repr(float(pd["density"][order].ravel()[0])))
 print(sorted(pd.keys()))
 "#;
-        let out = Command::new(python).arg("-c").arg(script).arg(&vtu).output().unwrap();
-        assert!(out.status.success(), "meshio failed: {}", String::from_utf8_lossy(&out.stderr));
+        let out = Command::new(python)
+            .arg("-c")
+            .arg(script)
+            .arg(&vtu)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "meshio failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let text = String::from_utf8(out.stdout).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0].parse::<usize>().unwrap(), expected.len());
         let c = expected.core;
         let x_sum: f64 = expected.fields.scalar(c.x).iter().sum();
         let read_sum: f64 = lines[1].parse().unwrap();
-        assert!((read_sum - x_sum).abs() < 1e-9 * x_sum.abs().max(1.0), "positions {read_sum} vs {x_sum}");
+        assert!(
+            (read_sum - x_sum).abs() < 1e-9 * x_sum.abs().max(1.0),
+            "positions {read_sum} vs {x_sum}"
+        );
         let id = expected.fields.ints(c.id);
         let first = (0..expected.len()).min_by_key(|&i| id[i]).unwrap();
         let rho0: f64 = lines[2].split_whitespace().nth(1).unwrap().parse().unwrap();
         assert_eq!(rho0, expected.fields.scalar(c.rho)[first]);
         for name in ["velocity", "pressure", "density", "id", "kind", "fluid"] {
-            assert!(lines[3].contains(&format!("'{name}'")), "{name} missing from {}", lines[3]);
+            assert!(
+                lines[3].contains(&format!("'{name}'")),
+                "{name} missing from {}",
+                lines[3]
+            );
         }
     }
 }

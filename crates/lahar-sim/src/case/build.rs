@@ -7,7 +7,9 @@ use super::error::{CaseError, Locator};
 use super::schema::{CaseFile, Shape};
 use crate::geometry::{Region, fill, lattice_dims, tank_outer, tank_walls};
 use crate::materials::Fluid;
-use crate::model::{DensityDiffusion, DtCoefficients, LeavingPolicy, Model, Physics, search_radius};
+use crate::model::{
+    DensityDiffusion, DtCoefficients, LeavingPolicy, Model, Physics, search_radius,
+};
 use crate::particles::{Kind, Particles};
 use crate::probes::{Gauge, Probe};
 use crate::space::Space;
@@ -475,10 +477,16 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     }));
     let delta = cx.default_f64("density_diffusion.delta", f.density_diffusion.delta, 0.1);
     cx.non_negative("density_diffusion.delta", delta)?;
-    let hydrostatic_correction = f.density_diffusion.hydrostatic_correction.unwrap_or_else(|| {
-        cx.defaults.push(("density_diffusion.hydrostatic_correction".into(), "true".into()));
-        true
-    });
+    let hydrostatic_correction = f
+        .density_diffusion
+        .hydrostatic_correction
+        .unwrap_or_else(|| {
+            cx.defaults.push((
+                "density_diffusion.hydrostatic_correction".into(),
+                "true".into(),
+            ));
+            true
+        });
     let mut fluids = Vec::new();
     for (i, fl) in f.fluids.iter().enumerate() {
         let key = format!("fluid[{i}]");

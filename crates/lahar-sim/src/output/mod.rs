@@ -5,4 +5,5 @@
 pub mod atomic;
 pub mod checkpoint;
 pub mod csv;
+pub mod plot;
 pub mod vtu;

@@ -79,7 +79,9 @@ pub fn particle_terms<const D: usize>(model: &Model<D>, nl: &NeighbourList, a: u
     let support2 = 4.0 * h * h;
     let phys = &model.physics;
     let mat_a = &model.fluids[fluid[a] as usize];
-    let diffusion = phys.density_diffusion.map(|d| (d.delta * h * mat_a.c0, d.hydrostatic_correction));
+    let diffusion = phys
+        .density_diffusion
+        .map(|d| (d.delta * h * mat_a.c0, d.hydrostatic_correction));
     let accel = phys.external_acceleration();
 
     let mut t = Terms::<D> {

@@ -53,7 +53,10 @@ pub fn temp_dir(tag: &str) -> PathBuf {
 }
 
 /// Every field of two runs' particles, compared bit for bit after ordering by id.
-pub fn assert_bit_identical(a: &lahar_sim::particles::Particles, b: &lahar_sim::particles::Particles) {
+pub fn assert_bit_identical(
+    a: &lahar_sim::particles::Particles,
+    b: &lahar_sim::particles::Particles,
+) {
     assert_eq!(a.len(), b.len(), "particle counts differ");
     let order = |p: &lahar_sim::particles::Particles| {
         let id = p.fields.ints(p.core.id);
@@ -70,7 +73,11 @@ pub fn assert_bit_identical(a: &lahar_sim::particles::Particles, b: &lahar_sim::
         for (&i, &j) in oa.iter().zip(&ob) {
             for k in 0..c {
                 let (x, y) = (fa.data[i * c + k], fb.data[j * c + k]);
-                assert!(x.to_bits() == y.to_bits(), "field {} differs: {x} vs {y}", fa.name);
+                assert!(
+                    x.to_bits() == y.to_bits(),
+                    "field {} differs: {x} vs {y}",
+                    fa.name
+                );
             }
         }
     }

@@ -1,0 +1,110 @@
+//! Validations: shipped cases run against analytic solutions or experiments, each giving
+//! numbers (a [`Report`]) and PNG figures.
+
+pub mod hydrostatic;
+pub mod poiseuille;
+pub mod spheric;
+
+use crate::backend::Cpu;
+use crate::case::{self, Case};
+use crate::run::{Ended, Run, RunError};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+/// Figures of one validation: named numbers in order, whether the stated bar was met, and
+/// the figures written.
+#[derive(Clone, Debug, Default)]
+pub struct Report {
+    pub case: String,
+    pub values: Vec<(String, String)>,
+    pub passed: bool,
+    pub figures: Vec<PathBuf>,
+    pub notes: Vec<String>,
+}
+
+impl Report {
+    pub fn new(case: &str) -> Self {
+        Report {
+            case: case.to_string(),
+            passed: true,
+            ..Default::default()
+        }
+    }
+
+    pub fn value(&mut self, key: &str, v: impl std::fmt::Display) {
+        self.values.push((key.to_string(), v.to_string()));
+    }
+
+    /// The machine-readable line `result: case=... key=value ...`.
+    pub fn result_line(&self) -> String {
+        let mut s = format!("result: case={}", self.case);
+        for (k, v) in &self.values {
+            let _ = write!(s, " {k}={v}");
+        }
+        let _ = write!(s, " passed={}", self.passed);
+        s
+    }
+}
+
+pub type ValidationResult = Result<Report, Box<dyn std::error::Error>>;
+
+/// Runs a case to its end in `dir`, resuming from a checkpoint there when one exists (so a
+/// long validation survives interruption), with checkpoints every `checkpoint_every`.
+pub fn run_to_end<const D: usize>(
+    case: &Case,
+    dir: &Path,
+    checkpoint_every: Option<f64>,
+    stop: &AtomicBool,
+    mut on_step: impl FnMut(f64, f64),
+) -> Result<Run<D, Cpu>, Box<dyn std::error::Error>> {
+    let setup = case::build::<D>(case)?;
+    let mut run = if dir.join("checkpoint.bin").is_file() && dir.join("case.toml").is_file() {
+        let saved = std::fs::read_to_string(dir.join("case.toml"))?;
+        if saved != case.source {
+            return Err(format!(
+                "{} holds a run of a different case: remove it or pick another --out",
+                dir.display()
+            )
+            .into());
+        }
+        Run::resume(case, setup, Cpu::default(), dir)?
+    } else {
+        Run::create(case, setup, Cpu::default(), dir, checkpoint_every)?
+    };
+    let end = run.settings.end_time;
+    match run
+        .advance(end, stop, |r, _| on_step(r.sim.time, end))
+        .map_err(|e: RunError| e.to_string())?
+    {
+        Ended::Reached => Ok(run),
+        Ended::Interrupted => Err(format!(
+            "interrupted at t = {:.4} s; run the same command again to resume",
+            run.sim.time
+        )
+        .into()),
+    }
+}
+
+/// Replaces `old` by `new` in a case's source (resolution overrides) and re-parses it.
+pub fn with_replaced(
+    case: &Case,
+    key: &str,
+    value: f64,
+) -> Result<Case, Box<dyn std::error::Error>> {
+    let mut out = String::new();
+    let mut done = false;
+    for line in case.source.lines() {
+        if !done && line.trim_start().starts_with(&format!("{key} =")) {
+            out.push_str(&format!("{key} = {value:e}\n"));
+            done = true;
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    if !done {
+        return Err(format!("{}: no `{key}` to replace", case.path.display()).into());
+    }
+    Ok(Case::parse(&case.path, out)?)
+}

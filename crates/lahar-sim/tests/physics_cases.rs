@@ -1,0 +1,176 @@
+//! Physics against analytic solutions on short, coarse runs, every shipped case for a few
+//! steps, the instability diagnostic, and the position-precision requirement.
+
+mod common;
+
+use common::*;
+use lahar_sim::case::{self, Case};
+use lahar_sim::particles::Kind;
+use lahar_sim::simulation::Failure;
+use lahar_sim::validation::poiseuille;
+
+#[test]
+fn every_shipped_case_builds_and_runs_a_few_steps() {
+    let dir = repo_root().join("cases");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            e.ok()?
+                .path()
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 6, "{names:?}");
+    for name in names {
+        let case = shipped(&name);
+        let before = match case.dimension() {
+            2 => few_steps::<2>(&case),
+            _ => few_steps::<3>(&case),
+        };
+        assert!(before.0 > 0, "{name}: no fluid");
+        assert_eq!(
+            before.0, before.1,
+            "{name}: fluid particles lost in 3 steps"
+        );
+    }
+}
+
+fn few_steps<const D: usize>(case: &Case) -> (usize, usize) {
+    let mut run = quiet::<D>(case);
+    let n0 = run.sim.model.particles.count_kind(Kind::FLUID);
+    steps(&mut run, 3);
+    (n0, run.sim.model.particles.count_kind(Kind::FLUID))
+}
+
+#[test]
+fn still_water_keeps_its_hydrostatic_pressure() {
+    // Half the validation: 1 s, before the start's acoustic waves have quite died out.
+    // Layer-mean pressures within 3 % of rho g H (the 2 s validation reaches 1.3 %).
+    let case = shipped("hydrostatic_2d");
+    let mut run = quiet::<2>(&case);
+    while run.sim.time < 1.0 {
+        run.sim.step().unwrap_or_else(|e| panic!("{e}"));
+    }
+    let m = &run.sim.model;
+    let c = m.particles.core;
+    let (x, p, kind) = (
+        m.particles.fields.vector::<2>(c.x),
+        m.particles.fields.scalar(c.p),
+        m.particles.fields.ints(c.kind),
+    );
+    let (h, dp) = (0.5, m.dp);
+    let scale = 1000.0 * 9.81 * h;
+    let mut layers = std::collections::BTreeMap::<i64, (f64, f64, f64)>::new();
+    for i in (0..x.len()).filter(|&i| kind[i] == Kind::FLUID && x[i][1] < h - 2.0 * m.h()) {
+        let e = layers.entry((x[i][1] / dp).floor() as i64).or_default();
+        e.0 += p[i];
+        e.1 += x[i][1];
+        e.2 += 1.0;
+        assert!(
+            x[i][1] > 0.0 && x[i][0] > 0.0 && x[i][0] < 1.0,
+            "particle through a wall at {:?}",
+            x[i]
+        );
+    }
+    for (ps, zs, n) in layers.values() {
+        let err = (ps / n - 1000.0 * 9.81 * (h - zs / n)).abs() / scale;
+        assert!(err < 0.03, "layer at z = {:.3}: error {err:.4}", zs / n);
+    }
+    assert_eq!(run.sim.removed, 0);
+}
+
+#[test]
+fn poiseuille_flow_matches_the_analytic_profile() {
+    // 20 particles across (the shipped case), to the end time: within 1 % (L2) of the
+    // analytic profile (the validation measures 0.66 %, falling to 0.31 % at 40 across).
+    let case = shipped("poiseuille_2d");
+    let (errors, profile, peak, _) = poiseuille::errors_at(&case).unwrap();
+    assert!(errors.l2 < 0.01, "L2 error {:.4}", errors.l2);
+    assert!(errors.linf < 0.02, "Linf error {:.4}", errors.linf);
+    let fastest = profile.iter().map(|p| p.1).fold(0.0, f64::max);
+    assert!(
+        (fastest / peak - 1.0).abs() < 0.03,
+        "peak {fastest:e} vs {peak:e}"
+    );
+}
+
+#[test]
+fn an_unstable_run_stops_with_a_diagnostic() {
+    // A time step 30 times the sound limit blows the dam break up within a few steps.
+    let case = shipped_with(
+        "dam_break_2d",
+        &[
+            ("dp = 0.01", "dp = 0.04"),
+            ("end = 2.0", "end = 2.0\nsound_coefficient = 9.0"),
+        ],
+    );
+    let mut run = quiet::<2>(&case);
+    let mut failure = None;
+    for _ in 0..2000 {
+        if let Err(f) = run.sim.step() {
+            failure = Some(f);
+            break;
+        }
+    }
+    let Some(Failure::Unstable(i)) = failure else {
+        panic!("no instability detected: {failure:?}")
+    };
+    let text = Failure::Unstable(i.clone()).to_string();
+    assert!(
+        text.contains(&format!("particle {}", i.id)) && text.contains("largest term"),
+        "{text}"
+    );
+    assert!(i.terms.len() == 6 && i.term.1 > 0.0);
+    // State n was restored: the last good state is finite.
+    let c = run.sim.model.particles.core;
+    assert!(
+        run.sim
+            .model
+            .particles
+            .fields
+            .scalar(c.x)
+            .iter()
+            .all(|v| v.is_finite())
+    );
+}
+
+#[test]
+fn nanometre_steps_are_not_lost_a_metre_from_the_origin() {
+    let case = shipped_with("poiseuille_2d", &[]);
+    let mut setup = case::build::<2>(&case).unwrap();
+    let m = &mut setup.model;
+    let c = m.particles.core;
+    // Move the channel 1 m from the origin, then advance one particle by 1e-9 m.
+    let shift = 1.0;
+    for x in m.particles.fields.vector_mut::<2>(c.x) {
+        x[1] += shift;
+    }
+    m.space = lahar_sim::space::Space::new(
+        [0.0, shift],
+        [0.8e-3, shift + 1.0e-3],
+        [true, false],
+        [0.0, shift - 2e-4],
+        [0.8e-3, shift + 1.2e-3],
+        m.search_radius(),
+    )
+    .unwrap();
+    let i = (0..m.particles.len())
+        .find(|&i| m.particles.fields.ints(c.kind)[i] == Kind::FLUID)
+        .unwrap();
+    let before = m.particles.fields.vector::<2>(c.x)[i];
+    let dt = 1e-3;
+    m.particles.fields.vector_mut::<2>(c.v)[i] = [0.0, 1e-9 / dt];
+    lahar_sim::passes::integrate::save_state(m);
+    for a in m.particles.fields.vector_mut::<2>(c.a) {
+        *a = [0.0, 0.0];
+    }
+    lahar_sim::passes::integrate::corrector(m, dt);
+    let after = m.particles.fields.vector::<2>(c.x)[i];
+    let moved = after[1] - before[1];
+    assert!(
+        (moved - 1e-9).abs() < 1e-15,
+        "moved {moved:e} instead of 1e-9"
+    );
+}
