@@ -13,9 +13,13 @@ use rayon::prelude::*;
 
 pub trait Backend<const D: usize> {
     fn name(&self) -> &'static str;
-    /// Sorts particles by (cell, id), drops fluid particles that left the domain (returns how
-    /// many) and rebuilds the neighbour lists.
-    fn prepare(&mut self, model: &mut Model<D>) -> usize;
+    /// Brings the neighbour lists up to date: when none exist yet, a particle has moved more
+    /// than [`Model::rebuild_displacement`] since the last build or a fluid particle has left
+    /// the domain, sorts particles by (cell, id), drops those that left (returns how many)
+    /// and rebuilds the lists.
+    fn update_neighbours(&mut self, model: &mut Model<D>) -> usize;
+    /// Rebuilds the lists exactly as last built, from the positions saved then (restart).
+    fn restore_neighbours(&mut self, model: &mut Model<D>);
     /// One force evaluation at the current state: EOS → wall → force.
     fn evaluate(&mut self, model: &mut Model<D>);
     fn dt_limits(&self, model: &Model<D>) -> DtLimits;
@@ -69,6 +73,19 @@ impl PassTimings {
     }
 }
 
+/// Whether a particle has moved further than the lists' skin allows, or a fluid particle
+/// has left the domain.
+fn needs_rebuild<const D: usize>(model: &Model<D>) -> bool {
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let (x, built, kind) = (f.vector::<D>(c.x), f.vector::<D>(c.x_built), f.ints(c.kind));
+    let limit2 = model.rebuild_displacement().powi(2);
+    (0..x.len()).into_par_iter().any(|i| {
+        let d = model.space.delta(&x[i], &built[i]);
+        dot(&d, &d) > limit2 || (kind[i] == Kind::FLUID && !model.space.contains(&x[i]))
+    })
+}
+
 fn timed<R>(slot: &mut f64, f: impl FnOnce() -> R) -> R {
     let start = std::time::Instant::now();
     let r = f();
@@ -95,6 +112,9 @@ impl Cpu {
             .collect();
         let removed = f.len() - kept.len();
         f.gather(&kept);
+        let x = f.take(c.x);
+        f.restore(c.x_built, x.clone());
+        f.restore(c.x, x);
         let kind = f.ints(c.kind);
         self.neighbours = neighbours::build(&model.space, f.vector::<D>(c.x), radius, |a| {
             kind[a] == Kind::FLUID
@@ -108,11 +128,29 @@ impl<const D: usize> Backend<D> for Cpu {
         "cpu"
     }
 
-    fn prepare(&mut self, model: &mut Model<D>) -> usize {
+    fn update_neighbours(&mut self, model: &mut Model<D>) -> usize {
         let mut slot = self.timings.prepare;
-        let removed = timed(&mut slot, || self.sort_and_list(model));
+        let removed = timed(&mut slot, || {
+            if self.neighbours.start.len() == model.particles.len() + 1 && !needs_rebuild(model) {
+                0
+            } else {
+                self.sort_and_list(model)
+            }
+        });
         self.timings.prepare = slot;
         removed
+    }
+
+    fn restore_neighbours(&mut self, model: &mut Model<D>) {
+        let c = model.particles.core;
+        let f = &model.particles.fields;
+        let kind = f.ints(c.kind);
+        self.neighbours = neighbours::build(
+            &model.space,
+            f.vector::<D>(c.x_built),
+            model.search_radius(),
+            |a| kind[a] == Kind::FLUID,
+        );
     }
 
     fn evaluate(&mut self, model: &mut Model<D>) {

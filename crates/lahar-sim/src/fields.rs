@@ -12,13 +12,25 @@ pub struct RealId(pub usize);
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct IntId(pub usize);
 
-/// What a field is for: writers output `State` and `Derived` fields, checkpoints keep `State`
-/// fields only (everything else is recomputed from them at the next evaluation).
+/// What a field is for: writers output `State` and `Derived` fields; checkpoints keep `State`
+/// and `Internal` fields (everything else is recomputed from them at the next evaluation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Role {
     State,
     Derived,
+    /// Solver bookkeeping that a restart needs but users do not.
+    Internal,
     Scratch,
+}
+
+impl Role {
+    pub fn written(self) -> bool {
+        matches!(self, Role::State | Role::Derived)
+    }
+
+    pub fn checkpointed(self) -> bool {
+        matches!(self, Role::State | Role::Internal)
+    }
 }
 
 #[derive(Clone, Debug)]

@@ -1,6 +1,9 @@
 //! Lahar's solver library: the model (particles, materials, physics terms), the simulation
 //! (time stepping, dt control), backends that run the named passes, case files and output.
 
+// Component loops `for k in 0..D` over several fixed-size vectors read as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
 pub mod backend;
 pub mod case;
 pub mod diagnostics;

@@ -80,18 +80,23 @@ impl<const D: usize> Model<D> {
         self.kernel.h
     }
 
-    /// Search radius of the neighbour lists: the kernel support plus a skin that covers the
-    /// predictor's half-step displacement.
+    /// Search radius of the neighbour lists: the kernel support plus a skin, so that lists
+    /// stay valid over several steps.
     pub fn search_radius(&self) -> f64 {
         search_radius(self.kernel.h)
     }
 
-    pub fn skin(&self) -> f64 {
-        self.search_radius() - self.kernel.support()
+    /// Lists are rebuilt once a particle has moved this far since the last build (two
+    /// particles approaching each other by this much use up the skin).
+    pub fn rebuild_displacement(&self) -> f64 {
+        0.5 * (self.search_radius() - self.kernel.support())
     }
 }
 
-/// `2h + 0.1h`: see [`Model::search_radius`].
+/// Skin of the neighbour lists, in units of h.
+pub const SKIN: f64 = 0.3;
+
+/// `(2 + SKIN) h`: see [`Model::search_radius`].
 pub fn search_radius(h: f64) -> f64 {
-    2.1 * h
+    (2.0 + SKIN) * h
 }

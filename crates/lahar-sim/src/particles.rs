@@ -39,6 +39,9 @@ pub struct Core {
     pub drho: RealId,
     pub v_mirror: RealId,
     pub x_n: RealId,
+    /// Positions when the neighbour lists were last built: they decide the next rebuild and
+    /// let a restart rebuild the very same lists.
+    pub x_built: RealId,
     pub v_n: RealId,
     pub rho_n: RealId,
     pub id: IntId,
@@ -68,6 +71,7 @@ impl Particles {
             drho: f.add_real("density_rate", 1, Role::Derived),
             v_mirror: f.add_real("wall_velocity", dim, Role::Scratch),
             x_n: f.add_real("position_n", dim, Role::Scratch),
+            x_built: f.add_real("position_at_list_build", dim, Role::Internal),
             v_n: f.add_real("velocity_n", dim, Role::Scratch),
             rho_n: f.add_real("density_n", 1, Role::Scratch),
             id: f.add_int("id", Role::State),

@@ -151,6 +151,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         sim.time = clock.time;
         sim.step = clock.step;
         sim.removed = clock.removed as usize;
+        sim.backend.restore_neighbours(&mut sim.model);
         sim.initial_limits();
         let mut run = Run {
             sim,
@@ -170,11 +171,13 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         checkpoint_every: Option<f64>,
         clock: Option<&Clock>,
     ) -> Outputs {
-        let series = |file: &str, header: String| {
+        // Rows kept on resume, in the order of `Outputs::row_counts`.
+        let kept =
+            |slot: usize| clock.and_then(|c| c.rows.get(slot)).copied().unwrap_or(0) as usize;
+        let series = |file: &str, header: String, slot: usize| {
             let path = dir.join(file);
             match clock {
-                Some(c) => CsvSeries::resume(path.clone(), header.clone(), c.time)
-                    .unwrap_or_else(|_| CsvSeries::new(path, header)),
+                Some(_) => CsvSeries::resume(path, header, kept(slot)),
                 None => CsvSeries::new(path, header),
             }
         };
@@ -207,7 +210,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             {
                 s.next = next.next().unwrap_or(s.next);
             }
-            collection = read_collection(&dir.join(format!("{}.pvd", case.name())), c.time);
+            collection = read_collection(&dir.join(format!("{}.pvd", case.name())), kept(3));
         }
         Outputs {
             dir: dir.to_path_buf(),
@@ -217,11 +220,11 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             diag,
             checkpoint,
             collection,
-            probes_csv: (!self.probes.is_empty()).then(|| series("probes.csv", probe_header)),
-            gauges_csv: (!self.gauges.is_empty()).then(|| series("gauges.csv", gauge_header)),
+            probes_csv: (!self.probes.is_empty()).then(|| series("probes.csv", probe_header, 0)),
+            gauges_csv: (!self.gauges.is_empty()).then(|| series("gauges.csv", gauge_header, 1)),
             diag_csv: series(
                 "diagnostics.csv",
-                "t,step,dt,limit,limit_particle,dt_force,dt_sound,dt_viscous,kinetic_energy,fluid_particles,removed,volume".into(),
+                "t,step,dt,limit,limit_particle,dt_force,dt_sound,dt_viscous,kinetic_energy,fluid_particles,removed,volume".into(), 2,
             ),
         }
     }
@@ -279,7 +282,9 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             o.vtu.advance(t);
         }
         if o.checkpoint.is_some_and(|c| c.due(t)) && self.sim.step > 0 {
-            o.checkpoint.as_mut().map(|c| c.advance(t));
+            if let Some(c) = o.checkpoint.as_mut() {
+                c.advance(t);
+            }
             self.write_checkpoint(o)?;
         }
         Ok(())
@@ -297,7 +302,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                     row.push_str(&format!(",{:.6e}", s.velocity[k]));
                 }
             }
-            csv.push(t, row);
+            csv.push(row);
         }
         if let Some(csv) = o.gauges_csv.as_mut() {
             let mut row = format!("{t:.6}");
@@ -312,7 +317,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                     .collect();
                 row.push_str(&format!(",{:.6e}", g.level(&points, &fractions)));
             }
-            csv.push(t, row);
+            csv.push(row);
         }
     }
 
@@ -341,7 +346,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                 s.kinetic_energy, s.fluid_particles, self.sim.removed, s.volume
             ),
         };
-        o.diag_csv.push(t, row);
+        o.diag_csv.push(row);
     }
 
     fn snapshot(&mut self, o: &mut Outputs) -> Result<(), RunError> {
@@ -384,6 +389,12 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             step: self.sim.step,
             removed: self.sim.removed as u64,
             schedules,
+            rows: vec![
+                o.probes_csv.as_ref().map_or(0, |c| c.len()) as u64,
+                o.gauges_csv.as_ref().map_or(0, |c| c.len()) as u64,
+                o.diag_csv.len() as u64,
+                o.collection.len() as u64,
+            ],
         };
         let path = o.dir.join(CHECKPOINT);
         checkpoint::write(&path, &self.sim.model.particles.fields, &clock).map_err(io_err(&path))
@@ -418,8 +429,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
     }
 }
 
-/// Entries of an existing collection up to `until` (for resume).
-fn read_collection(path: &Path, until: f64) -> Vec<(f64, String)> {
+/// The first `count` entries of an existing collection (for resume).
+fn read_collection(path: &Path, count: usize) -> Vec<(f64, String)> {
     let Ok(text) = std::fs::read_to_string(path) else {
         return Vec::new();
     };
@@ -433,7 +444,8 @@ fn read_collection(path: &Path, until: f64) -> Vec<(f64, String)> {
                 .parse()
                 .ok()?;
             let file = l.split("file=\"").nth(1)?.split('"').next()?.to_string();
-            (t <= until).then_some((t, file))
+            Some((t, file))
         })
+        .take(count)
         .collect()
 }

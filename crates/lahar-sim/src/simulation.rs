@@ -91,7 +91,7 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
 
     /// The dt limits at the current state, without stepping (for `lahar check`).
     pub fn initial_limits(&mut self) -> DtLimits {
-        self.backend.prepare(&mut self.model);
+        self.backend.update_neighbours(&mut self.model);
         self.backend.evaluate(&mut self.model);
         self.backend.dt_limits(&self.model)
     }
@@ -99,7 +99,7 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
     /// Advances one step. On failure state n is restored, so the caller can write it.
     pub fn step(&mut self) -> Result<StepInfo, Failure> {
         let m = &mut self.model;
-        let removed = self.backend.prepare(m);
+        let mut removed = self.backend.update_neighbours(m);
         self.removed += removed;
         if self.removed as f64 > m.leaving.max_fraction * m.initial_fluid as f64 {
             return Err(Failure::TooManyLeft {
@@ -113,11 +113,9 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         let limits = self.backend.dt_limits(m);
         let dt = limits.dt();
         self.backend.predictor(m, dt);
-        if self.max_pair_approach(dt) > self.model.skin() {
-            // The half step moved particles further than the lists' skin covers.
-            self.backend.prepare(&mut self.model);
-        }
-        let m = &mut self.model;
+        let at_predictor = self.backend.update_neighbours(m);
+        removed += at_predictor;
+        self.removed += at_predictor;
         self.backend.evaluate(m);
         self.backend.corrector(m, dt);
         if let Some((index, quantity)) = self.find_unstable() {
@@ -132,17 +130,6 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         };
         self.last = Some(info);
         Ok(info)
-    }
-
-    /// Upper bound of how much closer any pair came during the predictor: `dt * max |v^n|`.
-    fn max_pair_approach(&self, dt: f64) -> f64 {
-        let c = self.model.particles.core;
-        let v = self.model.particles.fields.vector::<D>(c.v_n);
-        let vmax2 = v
-            .iter()
-            .map(|v| crate::vector::dot(v, v))
-            .fold(0.0, f64::max);
-        dt * vmax2.sqrt()
     }
 
     /// The first fluid particle (lowest id) whose state is non-finite or whose density is out

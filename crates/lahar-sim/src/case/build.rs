@@ -491,7 +491,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     for (i, fl) in f.fluids.iter().enumerate() {
         let key = format!("fluid[{i}]");
         let gamma = cx.default_f64(&format!("{key}.gamma"), fl.gamma, 7.0);
-        if !(gamma >= 1.0) {
+        if gamma.is_nan() || gamma < 1.0 {
             return Err(cx.err(
                 &format!("{key}.gamma"),
                 format!("must be at least 1, found {gamma}"),
@@ -680,7 +680,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                 ),
             ));
         }
-        if !(g.top > g.bottom) {
+        if g.top.is_nan() || g.bottom.is_nan() || g.top <= g.bottom {
             return Err(cx.err(&format!("{key}.top"), "top must exceed bottom"));
         }
         let mut base = [0.0; D];

@@ -1,13 +1,13 @@
-//! Checkpoints: the state fields of the registry plus the clock, in a versioned binary file.
+//! Checkpoints: the state (and internal) fields of the registry plus the clock, in a versioned binary file.
 //! Restoring one and stepping on gives bit-identical results to the uninterrupted run, since
 //! every derived field is recomputed from the state at the next evaluation.
 
-use crate::fields::{Fields, Role};
+use crate::fields::Fields;
 use std::io::{self, Read};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"LAHARCKP";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The clock and counters saved beside the fields.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,6 +18,9 @@ pub struct Clock {
     pub removed: u64,
     /// Next due time of each output schedule, in the writer order of the run.
     pub schedules: Vec<f64>,
+    /// Rows of each output series (and entries of the collection) written so far, so that a
+    /// resumed run keeps exactly those.
+    pub rows: Vec<u64>,
 }
 
 pub fn write(path: &Path, fields: &Fields, clock: &Clock) -> io::Result<()> {
@@ -32,16 +35,20 @@ pub fn write(path: &Path, fields: &Fields, clock: &Clock) -> io::Result<()> {
     for s in &clock.schedules {
         b.extend_from_slice(&s.to_le_bytes());
     }
+    b.extend_from_slice(&(clock.rows.len() as u32).to_le_bytes());
+    for r in &clock.rows {
+        b.extend_from_slice(&r.to_le_bytes());
+    }
     b.extend_from_slice(&(fields.len() as u64).to_le_bytes());
     let real: Vec<_> = fields
         .real
         .iter()
-        .filter(|f| f.role == Role::State)
+        .filter(|f| f.role.checkpointed())
         .collect();
     let int: Vec<_> = fields
         .int
         .iter()
-        .filter(|f| f.role == Role::State)
+        .filter(|f| f.role.checkpointed())
         .collect();
     b.extend_from_slice(&(real.len() as u32).to_le_bytes());
     for f in real {
@@ -124,6 +131,9 @@ pub fn read(path: &Path, fields: &mut Fields) -> io::Result<Clock> {
     let schedules = (0..r.u32()?)
         .map(|_| r.f64())
         .collect::<io::Result<Vec<_>>>()?;
+    let rows = (0..r.u32()?)
+        .map(|_| r.u64())
+        .collect::<io::Result<Vec<_>>>()?;
     let n = r.u64()? as usize;
     fields.resize(n);
     let mut seen = Vec::new();
@@ -161,13 +171,13 @@ pub fn read(path: &Path, fields: &mut Fields) -> io::Result<Clock> {
     let missing: Vec<&str> = fields
         .real
         .iter()
-        .filter(|f| f.role == Role::State)
+        .filter(|f| f.role.checkpointed())
         .map(|f| f.name)
         .chain(
             fields
                 .int
                 .iter()
-                .filter(|f| f.role == Role::State)
+                .filter(|f| f.role.checkpointed())
                 .map(|f| f.name),
         )
         .filter(|name| !seen.iter().any(|s| s == name))
@@ -181,5 +191,6 @@ pub fn read(path: &Path, fields: &mut Fields) -> io::Result<Clock> {
         step,
         removed,
         schedules,
+        rows,
     })
 }

@@ -1,12 +1,12 @@
 //! CSV time series kept in memory and rewritten atomically on each flush: a reader never
-//! sees a half-written row, and a resumed run keeps exactly the rows up to its restart time.
+//! sees a half-written row, and a resumed run keeps exactly the rows up to its checkpoint.
 
 use std::path::{Path, PathBuf};
 
 pub struct CsvSeries {
     path: PathBuf,
     header: String,
-    rows: Vec<(f64, String)>,
+    rows: Vec<String>,
 }
 
 impl CsvSeries {
@@ -18,27 +18,31 @@ impl CsvSeries {
         }
     }
 
-    /// Reopens a series written by an earlier run, keeping the rows with `t <= until`
-    /// (the first column is the time).
-    pub fn resume(path: PathBuf, header: String, until: f64) -> std::io::Result<Self> {
+    /// Reopens a series written by an earlier run, keeping its first `rows` rows (those
+    /// written up to the checkpoint).
+    pub fn resume(path: PathBuf, header: String, rows: usize) -> Self {
         let mut s = CsvSeries::new(path, header);
         if let Ok(text) = std::fs::read_to_string(&s.path) {
-            for line in text.lines().skip(1) {
-                let t: f64 = line
-                    .split(',')
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .unwrap_or(f64::INFINITY);
-                if t <= until {
-                    s.rows.push((t, line.to_string()));
-                }
-            }
+            s.rows = text
+                .lines()
+                .skip(1)
+                .take(rows)
+                .map(|l| l.to_string())
+                .collect();
         }
-        Ok(s)
+        s
     }
 
-    pub fn push(&mut self, t: f64, row: String) {
-        self.rows.push((t, row));
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    pub fn push(&mut self, row: String) {
+        self.rows.push(row);
     }
 
     pub fn path(&self) -> &Path {
@@ -49,7 +53,7 @@ impl CsvSeries {
         let mut text = String::with_capacity(self.header.len() + 64 * self.rows.len());
         text.push_str(&self.header);
         text.push('\n');
-        for (_, r) in &self.rows {
+        for r in &self.rows {
             text.push_str(r);
             text.push('\n');
         }

@@ -1,7 +1,6 @@
 //! VTK XML unstructured grids (`.vtu`, appended raw binary) with one vertex cell per
 //! particle, and the `.pvd` collection that lists them by time. ParaView opens both.
 
-use crate::fields::Role;
 use crate::particles::Particles;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -33,7 +32,7 @@ pub fn write(path: &Path, particles: &Particles, dim: usize, time: f64) -> std::
     };
     let core = particles.core;
     for (idx, field) in f.real.iter().enumerate() {
-        if field.role == Role::Scratch || idx == core.x.0 {
+        if !field.role.written() || idx == core.x.0 {
             continue;
         }
         let comps = if field.comps == 1 { 1 } else { 3 };
@@ -44,7 +43,7 @@ pub fn write(path: &Path, particles: &Particles, dim: usize, time: f64) -> std::
             field.name
         );
     }
-    for field in f.int.iter().filter(|f| f.role != Role::Scratch) {
+    for field in f.int.iter().filter(|f| f.role.written()) {
         let bytes: Vec<u8> = field.data.iter().flat_map(|v| v.to_le_bytes()).collect();
         let off = append(&mut blob, &bytes);
         let _ = writeln!(

@@ -19,11 +19,11 @@ pub struct Errors {
     pub linf: f64,
 }
 
-/// Runs one resolution to the case's end and measures the profile error; returns the
-/// (y, u) points and the analytic peak too.
-pub fn errors_at(
-    case: &Case,
-) -> Result<(Errors, Vec<(f64, f64)>, f64, f64), Box<dyn std::error::Error>> {
+/// One resolution's outcome: its errors, the (y, u) points, the analytic peak and the gap.
+pub type Profile = (Errors, Vec<(f64, f64)>, f64, f64);
+
+/// Runs one resolution to the case's end and measures the profile error.
+pub fn errors_at(case: &Case) -> Result<Profile, Box<dyn std::error::Error>> {
     let setup = case::build::<2>(case)?;
     let gap = setup.model.space.max[1] - setup.model.space.min[1];
     let y0 = setup.model.space.min[1];
