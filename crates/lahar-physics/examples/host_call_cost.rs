@@ -8,7 +8,11 @@ use std::hint::black_box;
 use std::time::Instant;
 
 fn plain_f(q: f64, f_norm: f64) -> f64 {
-    if q < 2.0 { f_norm * (q - 2.0).powi(3) } else { 0.0 }
+    if q < 2.0 {
+        f_norm * (q - 2.0).powi(3)
+    } else {
+        0.0
+    }
 }
 
 fn plain_pressure(m_b: f64, p_a: f64, rho_a: f64, p_b: f64, rho_b: f64, f: f64) -> f64 {
@@ -17,7 +21,11 @@ fn plain_pressure(m_b: f64, p_a: f64, rho_a: f64, p_b: f64, rho_b: f64, f: f64) 
 
 fn plain_morris(m_b: f64, mu_a: f64, mu_b: f64, rho_a: f64, rho_b: f64, f: f64) -> f64 {
     let sum = mu_a + mu_b;
-    if sum > 0.0 { m_b * 4.0 * mu_a * mu_b / (sum * rho_a * rho_b) * f } else { 0.0 }
+    if sum > 0.0 {
+        m_b * 4.0 * mu_a * mu_b / (sum * rho_a * rho_b) * f
+    } else {
+        0.0
+    }
 }
 
 fn run(label: &str, n: usize, pair: impl Fn(f64, f64) -> f64) -> (f64, f64) {
@@ -28,7 +36,11 @@ fn run(label: &str, n: usize, pair: impl Fn(f64, f64) -> f64) -> (f64, f64) {
         sum += pair(black_box(q), black_box(1000.0 + (i % 7) as f64));
     }
     let t = start.elapsed().as_secs_f64();
-    println!("{label}: {n} pair evaluations in {:.3} s ({:.2} ns each), sum {sum:e}", t, t * 1e9 / n as f64);
+    println!(
+        "{label}: {n} pair evaluations in {:.3} s ({:.2} ns each), sum {sum:e}",
+        t,
+        t * 1e9 / n as f64
+    );
     (t, sum)
 }
 
@@ -37,12 +49,22 @@ fn main() {
     let n = 50_000_000;
     let (cube_t, cube_sum) = run("cube functions", n, |q, p| {
         let f = wendland_f(q, k.f_norm);
-        pressure(0.001, p, 1000.0, 1000.0, 1001.0, f) + morris_viscosity(0.001, 1e-3, 1e-3, 1000.0, 1001.0, f)
+        pressure(0.001, p, 1000.0, 1000.0, 1001.0, f)
+            + morris_viscosity(0.001, 1e-3, 1e-3, 1000.0, 1001.0, f)
     });
     let (plain_t, plain_sum) = run("plain Rust    ", n, |q, p| {
         let f = plain_f(q, k.f_norm);
-        plain_pressure(0.001, p, 1000.0, 1000.0, 1001.0, f) + plain_morris(0.001, 1e-3, 1e-3, 1000.0, 1001.0, f)
+        plain_pressure(0.001, p, 1000.0, 1000.0, 1001.0, f)
+            + plain_morris(0.001, 1e-3, 1e-3, 1000.0, 1001.0, f)
     });
-    println!("ratio cube/plain = {:.3}; sums identical: {}", cube_t / plain_t, cube_sum == plain_sum);
-    println!("result: bench=host_call_cost ratio={:.3} identical={}", cube_t / plain_t, cube_sum == plain_sum);
+    println!(
+        "ratio cube/plain = {:.3}; sums identical: {}",
+        cube_t / plain_t,
+        cube_sum == plain_sum
+    );
+    println!(
+        "result: bench=host_call_cost ratio={:.3} identical={}",
+        cube_t / plain_t,
+        cube_sum == plain_sum
+    );
 }

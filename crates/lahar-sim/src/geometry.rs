@@ -134,10 +134,22 @@ pub fn fill<const D: usize>(region: &Region<D>, dp: f64, thickness: Option<f64>)
         Region::Box { .. } => hi,
         _ => std::array::from_fn(|k| lo[k] + ((hi[k] - lo[k]) / dp).ceil() * dp),
     };
+    lattice_where(&lo, &hi, dp, |x| {
+        let d = region.depth(x);
+        d > 0.0 && thickness.is_none_or(|t| d < t)
+    })
+}
+
+/// The lattice points of the box `[lo, hi]` that `keep` accepts.
+fn lattice_where<const D: usize>(
+    lo: &Vector<D>,
+    hi: &Vector<D>,
+    dp: f64,
+    keep: impl Fn(&Vector<D>) -> bool,
+) -> Vec<Vector<D>> {
     let mut out = Vec::new();
-    for_each_lattice_point(&lo, &hi, dp, |x| {
-        let d = region.depth(&x);
-        if d > 0.0 && thickness.is_none_or(|t| d < t) {
+    for_each_lattice_point(lo, hi, dp, |x| {
+        if keep(&x) {
             out.push(x);
         }
     });
@@ -158,13 +170,7 @@ pub fn tank_walls<const D: usize>(
         min: *min,
         max: *max,
     };
-    let mut out = Vec::new();
-    for_each_lattice_point(&lo, &hi, dp, |x| {
-        if !inner.contains(&x) {
-            out.push(x);
-        }
-    });
-    out
+    lattice_where(&lo, &hi, dp, |x| !inner.contains(x))
 }
 
 pub fn tank_outer<const D: usize>(

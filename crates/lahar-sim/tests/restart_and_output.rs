@@ -124,6 +124,18 @@ fn python_with_meshio() -> Option<&'static str> {
     None
 }
 
+/// Writes the initial outputs of a case into `dir` and returns the particles written.
+fn initial_snapshot<const D: usize>(
+    case: &lahar_sim::case::Case,
+    dir: &std::path::Path,
+) -> lahar_sim::particles::Particles {
+    let setup = case::build::<D>(case).unwrap();
+    let mut run = Run::create(case, setup, Cpu::default(), dir, None).unwrap();
+    run.advance(0.0, &AtomicBool::new(false), |_, _| {})
+        .unwrap();
+    run.sim.model.particles.clone()
+}
+
 #[test]
 fn vtu_files_are_read_back_by_meshio() {
     let Some(python) = python_with_meshio() else {
@@ -138,29 +150,9 @@ fn vtu_files_are_read_back_by_meshio() {
     ] {
         let dir = temp_dir(&format!("vtu{dim}"));
         let expected = if dim == 2 {
-            let mut run = Run::create(
-                &case,
-                case::build::<2>(&case).unwrap(),
-                Cpu::default(),
-                &dir,
-                None,
-            )
-            .unwrap();
-            run.advance(0.0, &AtomicBool::new(false), |_, _| {})
-                .unwrap();
-            run.sim.model.particles.clone()
+            initial_snapshot::<2>(&case, &dir)
         } else {
-            let mut run = Run::create(
-                &case,
-                case::build::<3>(&case).unwrap(),
-                Cpu::default(),
-                &dir,
-                None,
-            )
-            .unwrap();
-            run.advance(0.0, &AtomicBool::new(false), |_, _| {})
-                .unwrap();
-            run.sim.model.particles.clone()
+            initial_snapshot::<3>(&case, &dir)
         };
         let vtu = std::fs::read_dir(dir.join("vtu"))
             .unwrap()

@@ -84,45 +84,18 @@ fn advance_pairs<const D: usize>(model: &mut Model<D>, step: f64) {
     }
 }
 
-/// Predictor: `x* = x^n + dt/2 v^n`, `f* = f^n + dt/2 rate^n`.
-pub fn predictor<const D: usize>(model: &mut Model<D>, dt: f64) {
-    let c = model.particles.core;
-    let half = 0.5 * dt;
-    {
-        let space = &model.space;
-        let f = &mut model.particles.fields;
-        let mut x = f.take(c.x);
-        let (xn, vn, kind) = (f.vector::<D>(c.x_n), f.vector::<D>(c.v_n), f.ints(c.kind));
-        x.as_chunks_mut::<D>()
-            .0
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, x)| {
-                if kind[i] == Kind::FLUID {
-                    for k in 0..D {
-                        x[k] = xn[i][k] + half * vn[i][k];
-                    }
-                    space.wrap(x);
-                }
-            });
-        f.restore(c.x, x);
-    }
-    advance_pairs(model, half);
-}
-
-/// Corrector: `f^{n+1} = f^n + dt rate*`, then `x^{n+1} = x^n + dt/2 (v^n + v^{n+1})`.
-pub fn corrector<const D: usize>(model: &mut Model<D>, dt: f64) {
-    advance_pairs(model, dt);
+/// `x = x^n + step (v^n + v) / 2` for fluid particles, wrapped into periodic axes.
+fn advance_positions<const D: usize>(model: &mut Model<D>, step: f64) {
     let c = model.particles.core;
     let space = &model.space;
     let f = &mut model.particles.fields;
     let mut x = f.take(c.x);
-    let (xn, vn, v, kind) = (
+    let (xn, vn, v) = (
         f.vector::<D>(c.x_n),
         f.vector::<D>(c.v_n),
         f.vector::<D>(c.v),
-        f.ints(c.kind),
     );
+    let kind = f.ints(c.kind);
     x.as_chunks_mut::<D>()
         .0
         .par_iter_mut()
@@ -130,10 +103,24 @@ pub fn corrector<const D: usize>(model: &mut Model<D>, dt: f64) {
         .for_each(|(i, x)| {
             if kind[i] == Kind::FLUID {
                 for k in 0..D {
-                    x[k] = xn[i][k] + dt * 0.5 * (vn[i][k] + v[i][k]);
+                    x[k] = xn[i][k] + step * (0.5 * (vn[i][k] + v[i][k]));
                 }
                 space.wrap(x);
             }
         });
     f.restore(c.x, x);
+}
+
+/// Predictor: `x* = x^n + dt/2 v^n`, `f* = f^n + dt/2 rate^n` (positions first, while
+/// `v` still equals `v^n`).
+pub fn predictor<const D: usize>(model: &mut Model<D>, dt: f64) {
+    advance_positions(model, 0.5 * dt);
+    advance_pairs(model, 0.5 * dt);
+}
+
+/// Corrector: `f^{n+1} = f^n + dt rate*`, then `x^{n+1} = x^n + dt/2 (v^n + v^{n+1})`,
+/// which is `x^n + dt (v^n + dt/2 a*)`.
+pub fn corrector<const D: usize>(model: &mut Model<D>, dt: f64) {
+    advance_pairs(model, dt);
+    advance_positions(model, dt);
 }
