@@ -6,7 +6,7 @@ mod resolve;
 mod validate;
 
 use clap::{Parser, Subcommand};
-use lahar_sim::backend::Cpu;
+use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
 use lahar_sim::run::{Ended, Run};
@@ -155,8 +155,9 @@ fn run_dim<const D: usize>(
         .unwrap_or(run.settings.end_time)
         .min(run.settings.end_time);
     eprintln!(
-        "lahar: {} ({D}-D), {particles} particles ({fluid} fluid), {} threads, from t = {:.4} s to {end} s, output in {}",
+        "lahar: {} ({D}-D), {particles} particles ({fluid} fluid), {} backend, {} threads, from t = {:.4} s to {end} s, output in {}",
         case.name(),
+        Backend::<D>::name(&run.sim.backend),
         rayon::current_num_threads(),
         run.sim.time,
         dir.display()

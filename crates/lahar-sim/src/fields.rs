@@ -139,14 +139,6 @@ impl Fields {
         self.real[id.0].data = data;
     }
 
-    pub fn real_by_name(&self, name: &str) -> Option<&RealField> {
-        self.real.iter().find(|f| f.name == name)
-    }
-
-    pub fn int_by_name(&self, name: &str) -> Option<&IntField> {
-        self.int.iter().find(|f| f.name == name)
-    }
-
     /// Reorders (and drops) particles: new particle `i` is old particle `order[i]`.
     pub fn gather(&mut self, order: &[u32]) {
         for f in &mut self.real {

@@ -79,25 +79,6 @@ impl<const D: usize> Region<D> {
     pub fn contains(&self, x: &Vector<D>) -> bool {
         self.depth(x) > 0.0
     }
-
-    pub fn volume(&self) -> f64 {
-        let (lo, hi) = self.bounds();
-        match self {
-            Region::Box { .. } => (0..D).map(|k| hi[k] - lo[k]).product(),
-            Region::Ball { radius, .. } => {
-                if D == 2 {
-                    std::f64::consts::PI * radius * radius
-                } else {
-                    4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)
-                }
-            }
-            Region::Cylinder {
-                radius,
-                half_length,
-                ..
-            } => std::f64::consts::PI * radius * radius * 2.0 * half_length,
-        }
-    }
 }
 
 /// Number of lattice points along each axis of a box.

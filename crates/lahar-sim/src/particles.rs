@@ -13,14 +13,6 @@ pub enum Kind {
 impl Kind {
     pub const FLUID: u32 = Kind::Fluid as u32;
     pub const WALL: u32 = Kind::Wall as u32;
-
-    pub fn name(code: u32) -> &'static str {
-        match code {
-            Kind::FLUID => "fluid",
-            Kind::WALL => "wall",
-            _ => "unknown",
-        }
-    }
 }
 
 /// Handles to the core fields. `*_n` hold state n while a step is in progress, so the last

@@ -423,10 +423,6 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         self.outputs = Some(o);
         result
     }
-
-    pub fn output_dir(&self) -> Option<&Path> {
-        self.outputs.as_ref().map(|o| o.dir.as_path())
-    }
 }
 
 /// The first `count` entries of an existing collection (for resume).

@@ -76,10 +76,6 @@ impl<const D: usize> Space<D> {
         })
     }
 
-    pub fn grid(&self) -> &Grid<D> {
-        &self.grid
-    }
-
     /// `x_a - x_b`, the nearest image across periodic axes.
     #[inline(always)]
     pub fn delta(&self, a: &Vector<D>, b: &Vector<D>) -> Vector<D> {
