@@ -614,8 +614,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         cx.err(
             "domain.periodic",
             format!(
-                "periodic axis {} is {} m long: it needs at least 3 cells of {:.4} m (the search radius 2.1h), found {}",
-                AXES[e.axis], e.period, e.radius, e.cells
+                "periodic axis {} is {} m long: it needs at least 3 cells of {:.4} m (the neighbour search radius {}h), found {}",
+                AXES[e.axis], e.period, e.radius, 2.0 + crate::model::SKIN, e.cells
             ),
         )
     })?;

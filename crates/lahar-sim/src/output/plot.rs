@@ -52,6 +52,19 @@ fn register_font() -> Result<(), String> {
     .clone()
 }
 
+/// A tick label with three significant digits.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if !(1e-2..1e4).contains(&a) {
+        format!("{v:.2e}")
+    } else {
+        let digits = (2 - a.log10().floor() as i32).max(0) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
 const COLOURS: [RGBColor; 6] = [BLUE, RED, BLACK, GREEN, MAGENTA, CYAN];
 
 /// Draws `panels` in a grid of `columns` columns into a PNG.
@@ -98,7 +111,13 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
         }
     };
     if panel.log_log {
-        ((x0 / 1.2, x1 * 1.2), (y0 / 1.5, y1 * 1.5))
+        // Whole decades, so that the axes carry labelled ticks.
+        let decade_lo = |v: f64| 10f64.powf(v.log10().floor());
+        let decade_hi = |v: f64| 10f64.powf(v.log10().ceil().max(v.log10().floor() + 1.0));
+        (
+            (decade_lo(x0), decade_hi(x1)),
+            (decade_lo(y0), decade_hi(y1)),
+        )
     } else {
         (
             (x0 - pad(x0, x1), x1 + pad(x0, x1)),
@@ -125,6 +144,10 @@ fn draw<'a>(
                 .configure_mesh()
                 .x_desc(panel.x_label.as_str())
                 .y_desc(panel.y_label.as_str())
+                .x_labels(6)
+                .y_labels(6)
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
                 .label_style(("sans-serif", 14))
                 .draw()?;
             for (i, s) in panel.series.iter().enumerate() {

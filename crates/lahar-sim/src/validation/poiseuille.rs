@@ -19,7 +19,8 @@ pub struct Errors {
     pub linf: f64,
 }
 
-/// One resolution's outcome: its errors, the (y, u) points, the analytic peak and the gap.
+/// One resolution's outcome: its errors, the (y - y_wall, u) points, the analytic peak and
+/// the gap.
 pub type Profile = (Errors, Vec<(f64, f64)>, f64, f64);
 
 /// Runs one resolution to the case's end and measures the profile error.
@@ -51,7 +52,7 @@ pub fn errors_at(case: &Case) -> Result<Profile, Box<dyn std::error::Error>> {
         l2 += e * e;
         linf = linf.max(e);
         n += 1.0;
-        profile.push((x[i][1], v[i][0]));
+        profile.push((x[i][1] - y0, v[i][0]));
     }
     Ok((
         Errors {
@@ -103,15 +104,14 @@ pub fn validate(case: &Case, resolutions: &[f64], dir: &Path) -> ValidationResul
         .iter()
         .map(|(dp, pts)| Series {
             name: format!("{} particles across", (gap / dp).round()),
-            points: pts.iter().map(|&(y, u)| (u, y)).collect(),
+            points: pts.iter().map(|&(y, u)| (u / peak, y / gap)).collect(),
             style: Style::Points,
         })
         .collect();
-    let y0 = 0.0;
     let exact: Vec<(f64, f64)> = (0..=50)
         .map(|i| {
-            let y = y0 + gap * i as f64 / 50.0;
-            (4.0 * peak * (y / gap) * (1.0 - y / gap), y)
+            let s = i as f64 / 50.0;
+            (4.0 * s * (1.0 - s), s)
         })
         .collect();
     series.push(Series {
@@ -141,8 +141,8 @@ pub fn validate(case: &Case, resolutions: &[f64], dir: &Path) -> ValidationResul
         &[
             Panel {
                 title: "Poiseuille: velocity profiles".into(),
-                x_label: "u (m/s)".into(),
-                y_label: "y (m)".into(),
+                x_label: "u / u_max".into(),
+                y_label: "y / L".into(),
                 series,
                 log_log: false,
             },
