@@ -103,6 +103,8 @@ pub fn validate(
     let t_exp = exp.column("t_s").ok_or("reference has no t_s column")?;
     let mut r = Report::new(&case.name());
     r.value("dp", case.file.particles.dp);
+    r.value("particles", run.sim.model.particles.len());
+    r.value("lost", run.sim.removed);
     let mut panels_h = Vec::new();
     let mut panels_p = Vec::new();
     for k in 1..=4 {
