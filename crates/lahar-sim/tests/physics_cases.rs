@@ -174,3 +174,41 @@ fn nanometre_steps_are_not_lost_a_metre_from_the_origin() {
         "moved {moved:e} instead of 1e-9"
     );
 }
+
+#[test]
+fn a_fluid_shape_replaces_the_fluid_it_overlaps() {
+    // A drop inside a pool: no two fluid particles may share a place.
+    let case = shipped_with(
+        "hydrostatic_2d",
+        &[(
+            "[[probe]]",
+            "[[geometry]]\nshape = \"sphere\"\ncenter = [0.5, 0.25]\nradius = 0.1\nfluid = \"water\"\n\n[[probe]]",
+        )],
+    );
+    let setup = case::build::<2>(&case).unwrap();
+    let c = setup.model.particles.core;
+    let f = &setup.model.particles.fields;
+    let (x, kind) = (f.vector::<2>(c.x), f.ints(c.kind));
+    let fluid: Vec<[f64; 2]> = (0..x.len())
+        .filter(|&i| kind[i] == Kind::FLUID)
+        .map(|i| x[i])
+        .collect();
+    let dp = setup.model.dp;
+    let mut closest = f64::INFINITY;
+    for (i, a) in fluid.iter().enumerate() {
+        for b in &fluid[i + 1..] {
+            closest = closest.min((a[0] - b[0]).hypot(a[1] - b[1]));
+        }
+    }
+    // Lattices of different shapes may be offset by dp/2 at their interface, never closer.
+    assert!(
+        closest > 0.49 * dp,
+        "two fluid particles {closest:e} m apart"
+    );
+    // The pool keeps its particles outside the drop.
+    assert!(
+        fluid.len() > 1200 && fluid.len() < 1300,
+        "{} fluid particles",
+        fluid.len()
+    );
+}

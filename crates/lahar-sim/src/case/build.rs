@@ -120,6 +120,8 @@ struct Piece<const D: usize> {
     points: Vec<Vector<D>>,
     /// Region where fluid from other primitives is removed.
     solid: Vec<Region<D>>,
+    /// A fluid piece's region: it replaces fluid of earlier pieces there.
+    fills: Option<Region<D>>,
 }
 
 pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
@@ -267,6 +269,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                     fluid: fl,
                     points: fill(&region, dp, None),
                     solid: vec![],
+                    fills: Some(region),
                 }
             }
             Shape::WallBox { min, max } => {
@@ -277,12 +280,23 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                         "wall box extends beyond the period of a periodic axis",
                     ));
                 }
+                if let Some(k) = (0..D).find(|&k| hi[k] - lo[k] < thickness - eps) {
+                    return Err(cx.err(
+                        &key,
+                        format!(
+                            "wall box is {:.2} dp thick along {}: the kernel support needs {layers} layers",
+                            (hi[k] - lo[k]) / dp,
+                            AXES[k]
+                        ),
+                    ));
+                }
                 let region = Region::Box { min: lo, max: hi };
                 Piece {
                     kind: Kind::WALL,
                     fluid: 0,
                     points: fill(&region, dp, None),
                     solid: vec![region],
+                    fills: None,
                 }
             }
             Shape::ObstacleBox { min, max } => {
@@ -296,6 +310,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                     fluid: 0,
                     points: fill(&region, dp, Some(thickness)),
                     solid: vec![region],
+                    fills: None,
                 }
             }
             Shape::Tank { min, max, walls } => {
@@ -352,6 +367,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                     fluid: 0,
                     points,
                     solid,
+                    fills: None,
                 }
             }
             Shape::Cylinder {
@@ -426,7 +442,18 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         pieces.push(piece);
     }
     check_wall_overlap(&cx, &pieces, dp)?;
+    warnings.extend(off_lattice_warnings::<D>(case, dp, &periodic));
 
+    // A fluid shape replaces the fluid of earlier shapes where they overlap (a drop in a
+    // pool), so no two fluid particles share a place.
+    for j in 1..pieces.len() {
+        let (earlier, later) = pieces.split_at_mut(j);
+        if let Some(region) = &later[0].fills {
+            for p in earlier.iter_mut().filter(|p| p.kind == Kind::FLUID) {
+                p.points.retain(|x| !region.contains(x));
+            }
+        }
+    }
     // Fluid inside solids is removed.
     let solids: Vec<Region<D>> = pieces
         .iter()
@@ -752,6 +779,7 @@ fn round_piece<const D: usize>(
                 fluid: fl,
                 points: fill(&region, dp, None),
                 solid: vec![],
+                fills: Some(region),
             }
         }
         None => Piece {
@@ -759,6 +787,7 @@ fn round_piece<const D: usize>(
             fluid: 0,
             points: fill(&region, dp, Some(thickness)),
             solid: vec![region],
+            fills: None,
         },
     })
 }
@@ -799,6 +828,38 @@ fn build_probes<const D: usize>(
         });
     }
     Ok(probes)
+}
+
+/// Boxes (and periods) that are not a whole number of dp: their particles cannot all sit at
+/// dp/2 from both faces.
+fn off_lattice_warnings<const D: usize>(case: &Case, dp: f64, periodic: &[bool; D]) -> Vec<String> {
+    let f = &case.file;
+    // (key, min, max, axes to check)
+    type Span<'a, const D: usize> = (String, &'a [f64], &'a [f64], [bool; D]);
+    let mut spans: Vec<Span<D>> = vec![("domain".into(), &f.domain.min, &f.domain.max, *periodic)];
+    for (i, shape) in f.geometry.iter().enumerate() {
+        if let Shape::FluidBox { min, max, .. }
+        | Shape::WallBox { min, max }
+        | Shape::ObstacleBox { min, max }
+        | Shape::Tank { min, max, .. } = shape
+        {
+            spans.push((format!("geometry[{i}]"), min, max, [true; D]));
+        }
+    }
+    let mut out = Vec::new();
+    for (key, min, max, axes) in spans {
+        for k in (0..D).filter(|&k| axes[k]) {
+            let n = (max[k] - min[k]) / dp;
+            if (n - n.round()).abs() > 0.05 {
+                out.push(format!(
+                    "{}: {key} spans {n:.2} dp along {}: particles there do not sit at dp/2 from both faces",
+                    case.path.display(),
+                    AXES[k]
+                ));
+            }
+        }
+    }
+    out
 }
 
 /// Height of a set of lattice points along a direction, surfaces included.

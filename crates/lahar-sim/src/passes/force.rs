@@ -82,7 +82,8 @@ pub fn particle_terms<const D: usize>(model: &Model<D>, nl: &NeighbourList, a: u
     let diffusion = phys
         .density_diffusion
         .map(|d| (d.delta * h * mat_a.c0, d.hydrostatic_correction));
-    let accel = phys.external_acceleration();
+    // Hydrostatic equilibrium follows gravity; a body force drives flow instead.
+    let g = phys.gravity;
 
     let mut t = Terms::<D> {
         external: phys.external_acceleration(),
@@ -105,7 +106,7 @@ pub fn particle_terms<const D: usize>(model: &Model<D>, nl: &NeighbourList, a: u
             && fluid[b] == fluid[a]
         {
             let hydro = if hydrostatic {
-                pair::hydrostatic_density_difference(mat_a.rho0, dot(&accel, &r), mat_a.c0)
+                pair::hydrostatic_density_difference(mat_a.rho0, dot(&g, &r), mat_a.c0)
             } else {
                 0.0
             };
