@@ -74,19 +74,18 @@ impl<const D: usize> Gauge<D> {
             .collect()
     }
 
-    /// The level: the first height (from the bottom) where the fraction falls below 0.5,
-    /// interpolated between samples; `bottom` when there is no fluid at the bottom.
+    /// The level: the highest sample where the fraction is at least 0.5, interpolated with
+    /// the sample above it; `bottom` when no sample reaches 0.5. Scanning from the top keeps
+    /// the kernel's truncation at the floor (fraction about 0.5 there) from reading as dry.
     pub fn level(&self, points: &[Vector<D>], fractions: &[f64]) -> f64 {
-        if fractions.first().is_none_or(|&f| f < 0.5) {
+        let Some(i) = fractions.iter().rposition(|&f| f >= 0.5) else {
             return self.bottom;
+        };
+        if i + 1 == fractions.len() {
+            return points[i][D - 1];
         }
-        for i in 1..fractions.len() {
-            if fractions[i] < 0.5 {
-                let (z0, z1) = (points[i - 1][D - 1], points[i][D - 1]);
-                let (f0, f1) = (fractions[i - 1], fractions[i]);
-                return z0 + (f0 - 0.5) / (f0 - f1) * (z1 - z0);
-            }
-        }
-        self.top
+        let (z0, z1) = (points[i][D - 1], points[i + 1][D - 1]);
+        let (f0, f1) = (fractions[i], fractions[i + 1]);
+        z0 + (f0 - 0.5) / (f0 - f1) * (z1 - z0)
     }
 }

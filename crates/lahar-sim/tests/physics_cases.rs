@@ -212,3 +212,26 @@ fn a_fluid_shape_replaces_the_fluid_it_overlaps() {
         fluid.len()
     );
 }
+
+#[test]
+fn a_gauge_reads_the_water_level() {
+    let case = shipped("hydrostatic_2d");
+    let run = quiet::<2>(&case);
+    let g = &run.gauges[0];
+    let points = g.points();
+    let fractions: Vec<f64> =
+        lahar_sim::backend::Backend::<2>::sample(&run.sim.backend, &run.sim.model, &points)
+            .iter()
+            .map(|s| s.fraction)
+            .collect();
+    // Near the floor the kernel is cut by the wall; the level must not read as dry there.
+    let level = g.level(&points, &fractions);
+    assert!(
+        (level - 0.5).abs() < 0.25 * run.sim.model.dp,
+        "level {level} for 0.5 m of water"
+    );
+    // Synthetic: floor-truncated first sample, water to between the 4th and 5th samples.
+    let z: Vec<[f64; 2]> = (0..6).map(|i| [0.0, 0.1 * i as f64]).collect();
+    let level = g.level(&z, &[0.45, 0.9, 1.0, 0.8, 0.3, 0.0]);
+    assert!((level - 0.36).abs() < 1e-12, "{level}");
+}

@@ -140,15 +140,19 @@ pub fn validate(
         if k == 1 {
             let (te, pe) = peak(t_exp, &e, 0.3, 0.7);
             let (tsim, psim) = peak(ts, s, 0.3, 0.7);
+            let smooth = moving_average(ts, s, 0.01);
+            let (tsm, psm) = peak(ts, &smooth, 0.3, 0.7);
             r.value("P1_peak_t_exp", format!("{te:.3}"));
             r.value("P1_peak_exp", format!("{pe:.0}"));
             r.value("P1_peak_t", format!("{tsim:.3}"));
             r.value("P1_peak", format!("{psim:.0}"));
+            r.value("P1_peak_10ms_t", format!("{tsm:.3}"));
+            r.value("P1_peak_10ms", format!("{psm:.0}"));
         }
         panels_p.push(panel(&name, "pressure (Pa)", t_exp, &e, ts, s, end));
     }
     r.notes.push(format!(
-        "RMS of (simulation - experiment) on the experiment's times over 0-{end} s, divided by the experiment's range per gauge; pressure offsets of the experiment removed (mean over t < 0.05 s); P1 peak searched in 0.3-0.7 s"
+        "RMS of (simulation - experiment) on the experiment's times over 0-{end} s, divided by the experiment's range per gauge; pressure offsets of the experiment removed (mean over t < 0.05 s); P1 peak searched in 0.3-0.7 s, raw and averaged over 10 ms"
     ));
     let fh = dir.join("spheric_test2_heights.png");
     let fp = dir.join("spheric_test2_pressures.png");
@@ -156,6 +160,25 @@ pub fn validate(
     plot::panels(&fp, &panels_p, 2)?;
     r.figures = vec![fh, fp];
     Ok(r)
+}
+
+/// Centred moving average over `window` seconds (the instantaneous SPH pressure carries
+/// acoustic spikes that a sensor of finite size and bandwidth does not see).
+pub fn moving_average(t: &[f64], y: &[f64], window: f64) -> Vec<f64> {
+    let (mut lo, mut hi, mut sum) = (0usize, 0usize, 0.0);
+    t.iter()
+        .map(|&tc| {
+            while hi < t.len() && t[hi] <= tc + 0.5 * window {
+                sum += y[hi];
+                hi += 1;
+            }
+            while t[lo] < tc - 0.5 * window {
+                sum -= y[lo];
+                lo += 1;
+            }
+            sum / (hi - lo) as f64
+        })
+        .collect()
 }
 
 fn mean_before(t: &[f64], y: &[f64], until: f64) -> f64 {
