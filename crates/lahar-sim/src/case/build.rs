@@ -124,6 +124,30 @@ struct Piece<const D: usize> {
     fills: Option<Region<D>>,
 }
 
+impl<const D: usize> Piece<D> {
+    /// A region filled with fluid.
+    fn fluid(fluid: u32, region: Region<D>, dp: f64) -> Self {
+        Piece {
+            kind: Kind::FLUID,
+            fluid,
+            points: fill(&region, dp, None),
+            solid: vec![],
+            fills: Some(region),
+        }
+    }
+
+    /// A solid region: wall particles within `thickness` of its surface (all of it for `None`).
+    fn solid(region: Region<D>, dp: f64, thickness: Option<f64>) -> Self {
+        Piece {
+            kind: Kind::WALL,
+            fluid: 0,
+            points: fill(&region, dp, thickness),
+            solid: vec![region],
+            fills: None,
+        }
+    }
+}
+
 pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     let f: &CaseFile = &case.file;
     let mut cx = Ctx {
@@ -209,7 +233,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
             format!("unknown boundary model `{model_name}` (available: adami)"),
         ));
     }
-    let min_layers = (2.0 * h / dp).ceil() as u32;
+    // Tolerance: 2h/dp = 3 must not round up to 4 layers through 3.0000000000000004.
+    let min_layers = (2.0 * h / dp - 1e-9).ceil() as u32;
     let layers = match f.boundary.layers {
         Some(l) if l < min_layers => {
             return Err(cx.err("boundary.layers", format!("{l} layers do not cover the kernel support 2h = {:.4} m: at least {min_layers}", 2.0 * h)));
@@ -263,14 +288,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                     return Err(cx.err(&key, "fluid box lies outside the domain"));
                 }
                 let fl = fluid_id(&cx, &format!("{key}.fluid"), fluid)?;
-                let region = Region::Box { min: lo, max: hi };
-                Piece {
-                    kind: Kind::FLUID,
-                    fluid: fl,
-                    points: fill(&region, dp, None),
-                    solid: vec![],
-                    fills: Some(region),
-                }
+                Piece::fluid(fl, Region::Box { min: lo, max: hi }, dp)
             }
             Shape::WallBox { min, max } => {
                 let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
@@ -290,28 +308,14 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                         ),
                     ));
                 }
-                let region = Region::Box { min: lo, max: hi };
-                Piece {
-                    kind: Kind::WALL,
-                    fluid: 0,
-                    points: fill(&region, dp, None),
-                    solid: vec![region],
-                    fills: None,
-                }
+                Piece::solid(Region::Box { min: lo, max: hi }, dp, None)
             }
             Shape::ObstacleBox { min, max } => {
                 let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
                 if !inside_domain(&lo, &hi) {
                     return Err(cx.err(&key, "obstacle lies outside the domain"));
                 }
-                let region = Region::Box { min: lo, max: hi };
-                Piece {
-                    kind: Kind::WALL,
-                    fluid: 0,
-                    points: fill(&region, dp, Some(thickness)),
-                    solid: vec![region],
-                    fills: None,
-                }
+                Piece::solid(Region::Box { min: lo, max: hi }, dp, Some(thickness))
             }
             Shape::Tank { min, max, walls } => {
                 let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
@@ -774,21 +778,9 @@ fn round_piece<const D: usize>(
     Ok(match fluid {
         Some(name) => {
             let fl = fluid_id(cx, &format!("{key}.fluid"), name)?;
-            Piece {
-                kind: Kind::FLUID,
-                fluid: fl,
-                points: fill(&region, dp, None),
-                solid: vec![],
-                fills: Some(region),
-            }
+            Piece::fluid(fl, region, dp)
         }
-        None => Piece {
-            kind: Kind::WALL,
-            fluid: 0,
-            points: fill(&region, dp, Some(thickness)),
-            solid: vec![region],
-            fills: None,
-        },
+        None => Piece::solid(region, dp, Some(thickness)),
     })
 }
 
