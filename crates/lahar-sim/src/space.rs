@@ -163,3 +163,62 @@ impl<const D: usize> Space<D> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn periodic_x() -> Space<2> {
+        Space::new(
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [true, false],
+            [0.0, -0.1],
+            [1.0, 1.1],
+            0.2,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn differences_take_the_nearest_image_across_a_periodic_axis() {
+        let s = periodic_x();
+        let r = s.delta(&[0.95, 0.5], &[0.05, 0.5]);
+        assert!((r[0] + 0.1).abs() < 1e-12 && r[1] == 0.0, "{r:?}");
+        // Not across the non-periodic axis.
+        assert!((s.delta(&[0.5, 0.95], &[0.5, 0.05])[1] - 0.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn positions_wrap_into_the_period_and_cells_tile_it() {
+        let s = periodic_x();
+        let mut x = [1.02, 0.5];
+        s.wrap(&mut x);
+        assert!((x[0] - 0.02).abs() < 1e-12);
+        // 1 m period, radius 0.2 m: 5 cells of exactly 0.2 m.
+        assert_eq!(s.grid.dims[0], 5);
+        let mut seen = Vec::new();
+        s.for_each_adjacent_cell(&[0, 3], |c| seen.push(c));
+        seen.sort();
+        seen.dedup();
+        assert_eq!(
+            seen.len(),
+            9,
+            "the wrapped neighbourhood visits 9 distinct cells"
+        );
+    }
+
+    #[test]
+    fn a_period_shorter_than_three_cells_is_refused() {
+        let e = Space::<2>::new(
+            [0.0, 0.0],
+            [0.5, 1.0],
+            [true, false],
+            [0.0, 0.0],
+            [0.5, 1.0],
+            0.2,
+        )
+        .unwrap_err();
+        assert_eq!((e.axis, e.cells), (0, 2));
+    }
+}

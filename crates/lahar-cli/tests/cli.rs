@@ -1,0 +1,110 @@
+//! The `lahar` binary as a user runs it: exit codes, messages and machine-readable lines.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn lahar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lahar"))
+        .args(args)
+        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
+        .output()
+        .expect("lahar runs")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+#[test]
+fn check_reports_counts_defaults_and_the_initial_time_step() {
+    let o = lahar(&["check", "hydrostatic_2d"]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    for needle in [
+        "particles: 1718 total, 1250 fluid, 468 wall",
+        "memory estimate",
+        "fluid[0].c0 =",
+        "initial dt =",
+        "limited by sound",
+    ] {
+        assert!(t.contains(needle), "`{needle}` missing from:\n{t}");
+    }
+}
+
+#[test]
+fn a_bad_case_exits_non_zero_with_file_key_and_reason() {
+    let o = lahar(&["check", "crates/lahar-sim/tests/bad_cases/negative_dp.toml"]);
+    let t = text(&o);
+    assert!(!o.status.success());
+    assert!(
+        t.contains("negative_dp.toml:")
+            && t.contains("key `particles.dp`")
+            && t.contains("must be positive"),
+        "{t}"
+    );
+    assert!(!t.contains("panicked"), "{t}");
+}
+
+#[test]
+fn bench_ends_with_a_result_line_per_thread_count() {
+    let o = lahar(&["bench", "poiseuille_2d", "--steps", "3", "--threads", "1,2"]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    let last = t
+        .lines()
+        .rfind(|l| l.starts_with("result:"))
+        .expect("result line");
+    for key in [
+        "case=poiseuille_2d",
+        "threads1_ms_per_step=",
+        "threads2_particle_steps_per_s=",
+        "particles=416",
+    ] {
+        assert!(last.contains(key), "`{key}` missing from {last}");
+    }
+}
+
+#[test]
+fn run_writes_paraview_output_and_resume_continues_it() {
+    let dir = std::env::temp_dir().join(format!("lahar-cli-run-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let o = lahar(&[
+        "run",
+        "poiseuille_2d",
+        "--out",
+        d,
+        "--until",
+        "0.05",
+        "--threads",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    for f in [
+        "poiseuille_2d.pvd",
+        "diagnostics.csv",
+        "probes.csv",
+        "checkpoint.bin",
+        "case.toml",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let o = lahar(&["resume", d, "--until", "0.1"]);
+    let t = text(&o);
+    assert!(o.status.success() && t.contains("from t = 0.05"), "{t}");
+    let rows = std::fs::read_to_string(dir.join("diagnostics.csv")).unwrap();
+    let last_t: f64 = rows
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(last_t >= 0.1, "diagnostics end at {last_t}");
+}
