@@ -46,25 +46,32 @@ fn run(label: &str, n: usize, pair: impl Fn(f64, f64) -> f64) -> (f64, f64) {
 
 fn main() {
     let k = KernelConsts::new(3, 0.013);
-    let n = 50_000_000;
-    let (cube_t, cube_sum) = run("cube functions", n, |q, p| {
+    let n = 20_000_000;
+    let cube = |q: f64, p: f64| {
         let f = wendland_f(q, k.f_norm);
         pressure(0.001, p, 1000.0, 1000.0, 1001.0, f)
             + morris_viscosity(0.001, 1e-3, 1e-3, 1000.0, 1001.0, f)
-    });
-    let (plain_t, plain_sum) = run("plain Rust    ", n, |q, p| {
+    };
+    let plain = |q: f64, p: f64| {
         let f = plain_f(q, k.f_norm);
         plain_pressure(0.001, p, 1000.0, 1000.0, 1001.0, f)
             + plain_morris(0.001, 1e-3, 1e-3, 1000.0, 1001.0, f)
-    });
+    };
+    // Interleaved repetitions, best of each: a busy machine slows single runs at random.
+    let (mut best_cube, mut best_plain, mut identical) = (f64::INFINITY, f64::INFINITY, true);
+    for _ in 0..5 {
+        let (tc, sc) = run("cube functions", n, cube);
+        let (tp, sp) = run("plain Rust    ", n, plain);
+        best_cube = best_cube.min(tc);
+        best_plain = best_plain.min(tp);
+        identical &= sc == sp;
+    }
     println!(
-        "ratio cube/plain = {:.3}; sums identical: {}",
-        cube_t / plain_t,
-        cube_sum == plain_sum
+        "ratio cube/plain (best of 5) = {:.3}; sums identical: {identical}",
+        best_cube / best_plain
     );
     println!(
-        "result: bench=host_call_cost ratio={:.3} identical={}",
-        cube_t / plain_t,
-        cube_sum == plain_sum
+        "result: bench=host_call_cost ratio={:.3} identical={identical}",
+        best_cube / best_plain
     );
 }
