@@ -20,6 +20,18 @@ fn coarse_dam_break() -> lahar_sim::case::Case {
     )
 }
 
+/// A fresh 2-D run of `case` writing into `dir`.
+fn start(case: &lahar_sim::case::Case, dir: &std::path::Path) -> Run<2, Cpu> {
+    Run::create(
+        case,
+        case::build::<2>(case).unwrap(),
+        Cpu::default(),
+        dir,
+        None,
+    )
+    .unwrap()
+}
+
 #[test]
 fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
     let case = coarse_dam_break();
@@ -27,25 +39,11 @@ fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
     let (t1, t2) = (0.02, 0.04);
 
     let whole_dir = temp_dir("whole");
-    let mut whole = Run::create(
-        &case,
-        case::build::<2>(&case).unwrap(),
-        Cpu::default(),
-        &whole_dir,
-        None,
-    )
-    .unwrap();
+    let mut whole = start(&case, &whole_dir);
     assert_eq!(whole.advance(t2, &stop, |_, _| {}).unwrap(), Ended::Reached);
 
     let split_dir = temp_dir("split");
-    let mut first = Run::create(
-        &case,
-        case::build::<2>(&case).unwrap(),
-        Cpu::default(),
-        &split_dir,
-        None,
-    )
-    .unwrap();
+    let mut first = start(&case, &split_dir);
     first.advance(t1, &stop, |_, _| {}).unwrap();
     let stopped_at = first.sim.time;
     drop(first);
