@@ -165,8 +165,6 @@ impl<const D: usize> Backend<D> for Cpu {
     }
 
     fn refresh_derived(&mut self, model: &mut Model<D>) {
-        // The corrector may have moved particles past the skin since the last check.
-        self.update_neighbours(model);
         passes::eos::run(model);
         passes::wall::run(model, &self.neighbours);
     }

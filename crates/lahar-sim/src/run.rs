@@ -359,7 +359,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
     }
 
     fn write_vtu(&mut self, path: &Path) -> Result<(), RunError> {
-        self.sim.backend.refresh_derived(&mut self.sim.model);
+        self.sim.refresh_for_output();
         vtu::write(path, &self.sim.model.particles, D, self.sim.time).map_err(io_err(path))
     }
 

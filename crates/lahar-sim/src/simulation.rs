@@ -96,6 +96,14 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         self.backend.dt_limits(&self.model)
     }
 
+    /// Brings the derived fields that output shows up to date with the current state. The
+    /// corrector may have moved particles past the lists' skin, so the lists are checked
+    /// first (and particles that left are removed and counted, as the next step would).
+    pub fn refresh_for_output(&mut self) {
+        self.removed += self.backend.update_neighbours(&mut self.model);
+        self.backend.refresh_derived(&mut self.model);
+    }
+
     /// Advances one step. On failure state n is restored, so the caller can write it.
     pub fn step(&mut self) -> Result<StepInfo, Failure> {
         let m = &mut self.model;
