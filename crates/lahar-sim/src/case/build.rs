@@ -73,6 +73,19 @@ impl Ctx<'_> {
         Ok(from_slice(v))
     }
 
+    /// Centre and radius of a round shape.
+    fn ball<const D: usize>(
+        &self,
+        key: &str,
+        center: &[f64],
+        radius: f64,
+    ) -> Result<(Vector<D>, f64), CaseError> {
+        Ok((
+            self.vector::<D>(&format!("{key}.center"), center)?,
+            self.positive(&format!("{key}.radius"), radius)?,
+        ))
+    }
+
     fn positive(&self, key: &str, v: f64) -> Result<f64, CaseError> {
         if v.is_finite() && v > 0.0 {
             Ok(v)
@@ -381,8 +394,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                 length,
                 fluid,
             } => {
-                let c = cx.vector::<D>(&format!("{key}.center"), center)?;
-                let r = cx.positive(&format!("{key}.radius"), *radius)?;
+                let (c, r) = cx.ball::<D>(&key, center, *radius)?;
                 let region = if D == 2 {
                     if axis.is_some() || length.is_some() {
                         return Err(cx.err(
@@ -426,8 +438,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                 radius,
                 fluid,
             } => {
-                let c = cx.vector::<D>(&format!("{key}.center"), center)?;
-                let r = cx.positive(&format!("{key}.radius"), *radius)?;
+                let (c, r) = cx.ball::<D>(&key, center, *radius)?;
                 round_piece(
                     &cx,
                     &key,
