@@ -209,14 +209,15 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
     );
     for f in &m.fluids {
         println!(
-            "fluid {}: rho0 = {} kg/m^3, gamma = {}, c0 = {:.4} m/s, B = {:.4e} Pa, mu = {:e} Pa s",
+            "fluid {}: rho0 = {} kg/m^3, gamma = {}, c0 = {:.4} m/s, B = {:.4e} Pa, T0 = {} K",
             f.name,
             f.rho0,
             f.gamma,
             f.c0,
             f.stiffness(),
-            f.mu
+            f.temperature
         );
+        println!("  rheology: {}", f.rheology);
     }
     for p in &setup.probes {
         println!(

@@ -9,14 +9,20 @@ use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// hydrostatic_2d, hydrostatic_3d, poiseuille_2d or spheric_test2 (or a case file of one).
+    /// hydrostatic_2d, hydrostatic_3d, spheric_test2, or a Poiseuille case: poiseuille_2d,
+    /// poiseuille_bingham (2-D, or its narrow 3-D box with --dim 3), poiseuille_power_law_2d,
+    /// poiseuille_shear_thickening_2d, poiseuille_herschel_bulkley_2d (or a case file of one).
     case: String,
-    /// Particle spacing (overrides the case's; for poiseuille_2d, the one resolution to run).
+    /// Particle spacing (overrides the case's; not for Poiseuille cases: use --resolutions).
     #[arg(long)]
     dp: Option<f64>,
-    /// poiseuille_2d: particles across the gap, e.g. 20,40,80.
-    #[arg(long, value_delimiter = ',', default_value = "20,40,80")]
+    /// Poiseuille cases: particles across the gap (per metre for the 1 m gap of the
+    /// non-Newtonian cases); default 20,40,80 for poiseuille_2d, else 16,32.
+    #[arg(long, alias = "ppm", value_delimiter = ',')]
     resolutions: Vec<u32>,
+    /// poiseuille_bingham: 2 (default) or 3 (the narrow periodic box).
+    #[arg(long, default_value_t = 2)]
+    dim: u32,
     /// Directory holding spheric_test2_marin_exp.csv (default ../shared/validation/spheric_test2).
     #[arg(long)]
     reference: Option<PathBuf>,
@@ -46,9 +52,22 @@ pub fn run(args: &Args) -> CliResult {
             .num_threads(n)
             .build_global()?;
     }
-    let mut case = resolve::case(&args.case)?;
+    let chosen = match (args.case.as_str(), args.dim) {
+        ("poiseuille_bingham", 2) => "poiseuille_bingham_2d",
+        ("poiseuille_bingham", 3) => "poiseuille_bingham_narrow",
+        ("poiseuille_bingham", d) => return Err(format!("--dim must be 2 or 3, found {d}").into()),
+        (other, _) => other,
+    };
+    let mut case = resolve::case(chosen)?;
     let name = case.name();
-    if let (Some(dp), false) = (args.dp, name == "poiseuille_2d") {
+    let poiseuille = name.starts_with("poiseuille");
+    if let Some(dp) = args.dp {
+        if poiseuille {
+            return Err(
+                "Poiseuille validations take --resolutions (particles across the gap), not --dp"
+                    .into(),
+            );
+        }
         case = validation::with_replaced(&case, "dp", dp)?;
     }
     let dir = args.out.clone().unwrap_or_else(|| {
@@ -57,26 +76,35 @@ pub fn run(args: &Args) -> CliResult {
     });
     let stop = crate::stop_flag();
     let mut bar: Option<Progress> = None;
+    let mut last = f64::NEG_INFINITY;
     let mut progress = |t: f64, end: f64| {
+        // A validation of several resolutions starts again from t = 0 for each.
+        if t < last {
+            bar = None;
+        }
+        last = t;
         let b = bar.get_or_insert_with(|| Progress::new(t, end));
         b.tick(t);
     };
     let report: Report = match name.as_str() {
         "hydrostatic_2d" => hydrostatic::validate::<2>(&case, &dir, &stop, &mut progress)?,
         "hydrostatic_3d" => hydrostatic::validate::<3>(&case, &dir, &stop, &mut progress)?,
-        "poiseuille_2d" => {
-            let gap = case.file.domain.max[1] - case.file.domain.min[1];
-            let dps: Vec<f64> = match args.dp {
-                Some(dp) => vec![dp],
-                None => args.resolutions.iter().map(|&n| gap / n as f64).collect(),
+        _ if poiseuille => {
+            let resolutions = match (args.resolutions.is_empty(), name.as_str()) {
+                (false, _) => args.resolutions.clone(),
+                (true, "poiseuille_2d") => vec![20, 40, 80],
+                (true, _) => vec![16, 32],
             };
-            poiseuille::validate(&case, &dps, &dir)?
+            match case.dimension() {
+                2 => poiseuille::validate::<2>(&case, &resolutions, &dir, &stop, &mut progress)?,
+                _ => poiseuille::validate::<3>(&case, &resolutions, &dir, &stop, &mut progress)?,
+            }
         }
         "spheric_test2" => {
             let reference = args.reference.clone().unwrap_or_else(default_reference);
             spheric::validate(&case, &reference, &dir, &stop, &mut progress)?
         }
-        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, poiseuille_2d, spheric_test2)").into()),
+        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, poiseuille_*)").into()),
     };
     for (k, v) in &report.values {
         println!("{k:>24} = {v}");

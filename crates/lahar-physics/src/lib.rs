@@ -6,6 +6,7 @@ pub mod eos;
 pub mod kernel;
 pub mod math;
 pub mod pair;
+pub mod rheology;
 pub mod timestep;
 pub mod wall;
 

@@ -159,3 +159,116 @@ fn f32_and_f64_formulas_agree() {
     let p32 = cole_pressure(1003.0f32, 1000.0, 2.0e5, 7.0) as f64;
     assert!((p64 - p32).abs() < 1e-3 * p64.abs());
 }
+
+mod rheology {
+    use lahar_physics::rheology::*;
+
+    fn close(a: f64, b: f64, rel: f64) -> bool {
+        (a - b).abs() <= rel * b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn papanastasiou_phi_is_one_at_zero_and_continuous_across_its_series() {
+        assert_eq!(papanastasiou_phi(0.0), 1.0);
+        assert!(close(papanastasiou_phi(1.0), 1.0 - (-1.0f64).exp(), 1e-15));
+        // Both branches meet at the switch (x = 1e-3) to the series' truncation error.
+        let below: f64 = papanastasiou_phi(1.0e-3 * (1.0 - 1e-12));
+        let above: f64 = papanastasiou_phi(1.0e-3 * (1.0 + 1e-12));
+        assert!((below - above).abs() < 1e-10, "{below} vs {above}");
+        assert!(close(
+            papanastasiou_phi(1.0e-4),
+            1.0 - 5.0e-5 + 1.0e-8 / 6.0,
+            1e-14
+        ));
+        assert!(close(papanastasiou_phi(1490.0), 1.0 / 1490.0, 1e-15));
+    }
+
+    #[test]
+    fn power_law_viscosity_matches_hand_values_and_stays_finite_at_rest() {
+        assert!(close(power_law_viscosity(0.1, 0.5, 4.0), 0.05, 1e-14));
+        assert!(close(power_law_viscosity(0.1, 1.5, 4.0), 0.2, 1e-14));
+        // Newtonian: exactly K, even at zero shear rate (no 0 * ln 0).
+        assert_eq!(power_law_viscosity(0.1, 1.0, 0.0), 0.1);
+        // Shear thickening at rest: zero, not NaN.
+        assert_eq!(power_law_viscosity(0.1, 1.5, 0.0), 0.0);
+    }
+
+    #[test]
+    fn papanastasiou_viscosity_matches_hand_values() {
+        // At rest: K + tau0 m_r = 0.1 + 0.01 * 1490 = 15.0, then the cap.
+        assert!(close(
+            papanastasiou_viscosity(0.1, 1.0, 0.01, 1490.0, 0.0, 0.0, f64::INFINITY),
+            15.0,
+            1e-14
+        ));
+        assert_eq!(
+            papanastasiou_viscosity(0.1, 1.0, 0.01, 1490.0, 0.0, 0.0, 10.0),
+            10.0
+        );
+        // Sheared: K + tau0 (1 - exp(-m_r gd)) / gd = 0.1 + 0.01 at gd = 1.
+        assert!(close(
+            papanastasiou_viscosity(0.1, 1.0, 0.01, 1490.0, 1.0, 0.0, 15.0),
+            0.11,
+            1e-14
+        ));
+        // Herschel–Bulkley, n = 0.5 at gd = 0.04: 0.1 * 5 + 0.005 (1 - e^-60) / 0.04.
+        let mu = papanastasiou_viscosity(0.1, 0.5, 0.005, 1500.0, 0.04, 1e-5, 15.0);
+        assert!(close(mu, 0.625, 1e-12), "{mu}");
+        // gd_min holds the power-law term of a shear-thinning fluid at rest.
+        assert!(close(
+            papanastasiou_viscosity(0.1, 0.5, 0.0, 1.0, 0.0, 1.0e-4, f64::INFINITY),
+            10.0,
+            1e-12
+        ));
+    }
+
+    #[test]
+    fn bi_viscosity_matches_hand_values_without_dividing_by_zero() {
+        assert_eq!(bi_viscosity(0.1, 1.0, 0.01, 0.0, 0.0, 15.0), 15.0);
+        assert!(close(
+            bi_viscosity(0.1, 1.0, 0.01, 0.1, 0.0, 15.0),
+            0.2,
+            1e-14
+        ));
+        assert_eq!(bi_viscosity(0.1, 1.0, 0.01, 1.0e-4, 0.0, 15.0), 15.0);
+        assert!(close(
+            bi_viscosity(0.1, 0.5, 0.005, 0.04, 1e-5, 15.0),
+            0.625,
+            1e-12
+        ));
+        // Newtonian (tau0 = 0) at rest, uncapped: K, not the cap and not NaN.
+        assert_eq!(bi_viscosity(0.1, 1.0, 0.0, 0.0, 0.0, f64::INFINITY), 0.1);
+        assert_eq!(bi_viscosity(0.1, 1.5, 0.0, 0.0, 0.0, f64::INFINITY), 0.0);
+    }
+
+    #[test]
+    fn shear_rate_of_simple_shear_is_its_velocity_gradient() {
+        // v_x = 3 z: D_xz = D_zx = 3, D:D = 18.
+        assert!(close(shear_rate(18.0), 3.0, 1e-15));
+        assert_eq!(shear_rate(0.0), 0.0);
+    }
+
+    #[test]
+    fn temperature_laws_match_hand_values() {
+        // The paper's convection viscosity: 1e-3 at T = 0 rising with b = -0.1 per K.
+        assert!(close(
+            exponential_law(1.0e-3, -0.1, 100.0, 0.0),
+            1.0e-3 * 22026.465794806718,
+            1e-13
+        ));
+        assert!(close(
+            exponential_law(2.0, 0.5, 3.0, 1.0),
+            2.0 / std::f64::consts::E,
+            1e-15
+        ));
+        // VFT for a basaltic melt: log10 mu = -4.55 + 4703 / (1400 - 591) = 1.2633498...
+        let ln10 = std::f64::consts::LN_10;
+        let mu = vft_law(-4.55, 4703.0, 591.0, 1400.0, ln10, f64::MAX);
+        assert!(close(mu, 18.337909, 1e-6), "{mu}");
+        assert_eq!(
+            vft_law(-4.55, 4703.0, 591.0, 591.0, ln10, f64::MAX),
+            f64::MAX
+        );
+        assert_eq!(table_segment(15.0, 10.0, 1.0, 20.0, 3.0), 2.0);
+    }
+}

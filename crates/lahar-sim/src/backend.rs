@@ -20,11 +20,11 @@ pub trait Backend<const D: usize> {
     fn update_neighbours(&mut self, model: &mut Model<D>) -> usize;
     /// Rebuilds the lists exactly as last built, from the positions saved then (restart).
     fn restore_neighbours(&mut self, model: &mut Model<D>);
-    /// One force evaluation at the current state: EOS → wall → force.
+    /// One force evaluation at the current state: EOS → wall → viscosity → force.
     fn evaluate(&mut self, model: &mut Model<D>);
     fn dt_limits(&self, model: &Model<D>) -> DtLimits;
     /// Recomputes the derived fields of the current state that output shows (fluid pressure,
-    /// wall pressure and density) without computing rates.
+    /// wall pressure and density, effective viscosity, shear rate) without computing rates.
     fn refresh_derived(&mut self, model: &mut Model<D>);
     fn save_state(&mut self, model: &mut Model<D>);
     fn restore_state(&mut self, model: &mut Model<D>);
@@ -44,6 +44,7 @@ pub struct PassTimings {
     pub prepare: f64,
     pub eos: f64,
     pub wall: f64,
+    pub viscosity: f64,
     pub force: f64,
     pub integrate: f64,
 }
@@ -55,6 +56,7 @@ impl PassTimings {
             ("sort+neighbours", self.prepare),
             ("eos", self.eos),
             ("wall", self.wall),
+            ("viscosity", self.viscosity),
             ("force", self.force),
             ("integrate+dt", self.integrate),
         ];
@@ -157,6 +159,7 @@ impl<const D: usize> Backend<D> for Cpu {
         let (t, nl) = (&mut self.timings, &self.neighbours);
         timed(&mut t.eos, || passes::eos::run(model));
         timed(&mut t.wall, || passes::wall::run(model, nl));
+        timed(&mut t.viscosity, || passes::viscosity::run(model, nl));
         timed(&mut t.force, || passes::force::run(model, nl));
     }
 
@@ -167,6 +170,7 @@ impl<const D: usize> Backend<D> for Cpu {
     fn refresh_derived(&mut self, model: &mut Model<D>) {
         passes::eos::run(model);
         passes::wall::run(model, &self.neighbours);
+        passes::viscosity::run(model, &self.neighbours);
     }
 
     fn save_state(&mut self, model: &mut Model<D>) {

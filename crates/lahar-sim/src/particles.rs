@@ -24,6 +24,9 @@ pub struct Core {
     pub rho: RealId,
     pub p: RealId,
     pub m: RealId,
+    /// Temperature (K); constant until the heat equation joins.
+    pub t: RealId,
+    /// Effective viscosity `mu_eff` of the current state (PHYSICS.md §4).
     pub mu: RealId,
     /// Sound speed `c(rho)` of the current density.
     pub c: RealId,
@@ -46,6 +49,8 @@ pub struct Core {
 pub struct Particles {
     pub fields: Fields,
     pub core: Core,
+    /// Shear rate, registered only when some fluid's viscosity depends on it.
+    pub shear_rate: Option<RealId>,
 }
 
 impl Particles {
@@ -57,6 +62,7 @@ impl Particles {
             rho: f.add_real("density", 1, Role::State),
             p: f.add_real("pressure", 1, Role::Derived),
             m: f.add_real("mass", 1, Role::State),
+            t: f.add_real("temperature", 1, Role::State),
             mu: f.add_real("viscosity", 1, Role::Derived),
             c: f.add_real("sound_speed", 1, Role::Scratch),
             a: f.add_real("acceleration", dim, Role::Derived),
@@ -71,7 +77,18 @@ impl Particles {
             fluid: f.add_int("fluid", Role::State),
             body: f.add_int("body", Role::State),
         };
-        Particles { fields: f, core }
+        Particles {
+            fields: f,
+            core,
+            shear_rate: None,
+        }
+    }
+
+    /// Registers the shear-rate field (non-Newtonian fluids), once.
+    pub fn enable_shear_rate(&mut self) -> RealId {
+        *self
+            .shear_rate
+            .get_or_insert_with(|| self.fields.add_real("shear_rate", 1, Role::Derived))
     }
 
     pub fn len(&self) -> usize {

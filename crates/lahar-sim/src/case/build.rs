@@ -43,20 +43,20 @@ pub struct Setup<const D: usize> {
 /// Bytes of the neighbour list and sort keys per neighbour, beside the fields.
 const BYTES_PER_NEIGHBOUR: usize = 4;
 
-struct Ctx<'a> {
+pub(super) struct Ctx<'a> {
     loc: Locator<'a>,
-    defaults: Vec<(String, String)>,
+    pub(super) defaults: Vec<(String, String)>,
 }
 
 impl Ctx<'_> {
-    fn default_f64(&mut self, key: &str, given: Option<f64>, value: f64) -> f64 {
+    pub(super) fn default_f64(&mut self, key: &str, given: Option<f64>, value: f64) -> f64 {
         given.unwrap_or_else(|| {
             self.defaults.push((key.to_string(), format!("{value}")));
             value
         })
     }
 
-    fn err(&self, key: &str, reason: impl Into<String>) -> CaseError {
+    pub(super) fn err(&self, key: &str, reason: impl Into<String>) -> CaseError {
         self.loc.at(key, reason)
     }
 
@@ -86,7 +86,7 @@ impl Ctx<'_> {
         ))
     }
 
-    fn positive(&self, key: &str, v: f64) -> Result<f64, CaseError> {
+    pub(super) fn positive(&self, key: &str, v: f64) -> Result<f64, CaseError> {
         if v.is_finite() && v > 0.0 {
             Ok(v)
         } else {
@@ -94,7 +94,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn non_negative(&self, key: &str, v: f64) -> Result<f64, CaseError> {
+    pub(super) fn non_negative(&self, key: &str, v: f64) -> Result<f64, CaseError> {
         if v.is_finite() && v >= 0.0 {
             Ok(v)
         } else {
@@ -539,24 +539,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
                 format!("must be at least 1, found {gamma}"),
             ));
         }
-        let mu = match (fl.viscosity, fl.kinematic_viscosity) {
-            (Some(_), Some(_)) => {
-                return Err(cx.err(
-                    &key,
-                    "give either viscosity (dynamic) or kinematic_viscosity, not both",
-                ));
-            }
-            (Some(mu), None) => cx.non_negative(&format!("{key}.viscosity"), mu)?,
-            (None, Some(nu)) => {
-                cx.non_negative(&format!("{key}.kinematic_viscosity"), nu)? * fl.rho0
-            }
-            (None, None) => {
-                return Err(cx.err(
-                    &key,
-                    "missing viscosity (dynamic, Pa s) or kinematic_viscosity (m^2/s)",
-                ));
-            }
-        };
+        let rheology = super::rheology::rheology(&mut cx, &key, fl)?;
+        let temperature = cx.default_f64(&format!("{key}.temperature"), fl.temperature, 293.15);
+        let temperature = cx.positive(&format!("{key}.temperature"), temperature)?;
         let u = match f.sound_speed.velocity {
             Some(u) => cx.positive("sound_speed.velocity", u)?,
             None if g_norm > 0.0 => (2.0 * g_norm * column).sqrt(),
@@ -574,7 +559,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
             None => largest_extent,
         };
         let d = 0.01;
-        let nu = mu / fl.rho0;
+        // The viscosity of the flow at its characteristic shear rate U / L.
+        let nu = rheology.viscosity(u / length, temperature) / fl.rho0;
         let auto_c0 = (10.0 * u)
             .max((nu * u / (length * d)).sqrt())
             .max((accel * length / d).sqrt());
@@ -603,12 +589,16 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
             rho0: fl.rho0,
             gamma,
             c0,
-            mu,
+            rheology,
+            temperature,
         });
     }
 
     // Particles, with hydrostatic initial density below each fluid piece's free surface.
     let mut particles = Particles::new(D);
+    if fluids.iter().any(|f| f.rheology.needs_shear_rate()) {
+        particles.enable_shear_rate();
+    }
     let total: usize = pieces.iter().map(|p| p.points.len()).sum();
     particles.fields.resize(total);
     let c = particles.core;
@@ -637,7 +627,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
             };
             fl.scalar_mut(c.rho)[i] = rho;
             fl.scalar_mut(c.m)[i] = mat.rho0 * dp.powi(D as i32);
-            fl.scalar_mut(c.mu)[i] = mat.mu;
+            fl.scalar_mut(c.t)[i] = mat.temperature;
             fl.ints_mut(c.id)[i] = i as u32;
             fl.ints_mut(c.kind)[i] = p.kind;
             fl.ints_mut(c.fluid)[i] = p.fluid;

@@ -3,6 +3,7 @@
 
 pub mod build;
 pub mod error;
+mod rheology;
 pub mod schema;
 
 pub use build::{RunSettings, Setup, build};

@@ -65,10 +65,103 @@ pub struct FluidSpec {
     pub gamma: Option<f64>,
     /// Default: automatic (PHYSICS.md §2, Morris et al. 1997).
     pub c0: Option<f64>,
-    /// Dynamic viscosity (Pa s); exclusive with `kinematic_viscosity`.
-    pub viscosity: Option<f64>,
-    /// Kinematic viscosity (m^2/s).
-    pub kinematic_viscosity: Option<f64>,
+    /// Newtonian dynamic viscosity (Pa s); exclusive with `kinematic_viscosity` and `rheology`.
+    pub viscosity: Option<ParameterSpec>,
+    /// Newtonian kinematic viscosity (m^2/s).
+    pub kinematic_viscosity: Option<ParameterSpec>,
+    /// A non-Newtonian fluid (PHYSICS.md §4).
+    pub rheology: Option<RheologySpec>,
+    /// Initial temperature of the fluid's particles (K); default 293.15.
+    pub temperature: Option<f64>,
+}
+
+/// The Herschel–Bulkley family, `tau = tau0 + K gd^n`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RheologySpec {
+    pub model: RheologyModel,
+    /// K (Pa s^n).
+    pub consistency: ParameterSpec,
+    /// n: power_law and herschel_bulkley only.
+    pub index: Option<ParameterSpec>,
+    /// tau0 (Pa): bingham and herschel_bulkley only.
+    pub yield_stress: Option<ParameterSpec>,
+    /// How the yield stress is made finite at rest (required with a yield stress).
+    pub regularisation: Option<RegularisationSpec>,
+    /// m_r (s), with the papanastasiou regularisation.
+    pub regularisation_time: Option<f64>,
+    /// gd_min (1/s); default 0, required above 0 for n < 1.
+    pub min_shear_rate: Option<f64>,
+    /// mu_max (Pa s); default none, required with bi_viscosity.
+    pub max_viscosity: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RheologyModel {
+    PowerLaw,
+    Bingham,
+    HerschelBulkley,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RegularisationSpec {
+    Papanastasiou,
+    BiViscosity,
+}
+
+/// A rheological parameter: a number, or a law of temperature.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParameterSpec {
+    Value(f64),
+    Law(LawSpec),
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LawSpec {
+    /// `value exp(-b (T - reference_temperature))` (Pearson).
+    Exponential {
+        value: f64,
+        b: f64,
+        reference_temperature: f64,
+    },
+    /// `log10 p = a + b / (T - c)`, T in kelvin (Vogel–Fulcher–Tammann).
+    Vft { a: f64, b: f64, c: f64 },
+    /// Piecewise linear in T, held at the end values outside.
+    Table {
+        temperature: Vec<f64>,
+        value: Vec<f64>,
+    },
+}
+
+impl<'de> Deserialize<'de> for ParameterSpec {
+    // Written out rather than `#[serde(untagged)]`, whose one message for every mistake
+    // ("did not match any variant") would hide which key of a law is wrong.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = ParameterSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or a temperature law { law = \"exponential\" | \"vft\" | \"table\", ... }")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<ParameterSpec, E> {
+                Ok(ParameterSpec::Value(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<ParameterSpec, E> {
+                Ok(ParameterSpec::Value(v as f64))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<ParameterSpec, A::Error> {
+                LawSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(ParameterSpec::Law)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 /// Inputs of the automatic sound speed.

@@ -1,5 +1,6 @@
 //! The named passes of one force evaluation, in the order every backend runs them:
-//! equation of state → wall (Adami extrapolation) → force (continuity, momentum) → dt reduce,
+//! equation of state → wall (Adami extrapolation) → viscosity (effective viscosity of
+//! each particle) → force (continuity, momentum) → dt reduce,
 //! then the integrator stages. Each pass is one rayon loop here and one kernel on a GPU, and
 //! calls the `lahar-physics` formulas.
 
@@ -7,4 +8,5 @@ pub mod eos;
 pub mod force;
 pub mod integrate;
 pub mod timestep;
+pub mod viscosity;
 pub mod wall;

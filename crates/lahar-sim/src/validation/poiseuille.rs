@@ -1,14 +1,25 @@
-//! Body-force driven plane Poiseuille flow (`poiseuille_2d`): the steady profile against
-//! `u(y) = f y (L - y) / (2 nu)` (no-slip planes at the wall surfaces, dp/2 beyond the last
-//! fluid layer), with L1, L2 and Linf errors at several resolutions and the observed order.
+//! Body-force driven plane Poiseuille flow of a Herschel–Bulkley fluid (Newtonian, power
+//! law, Bingham: PHYSICS.md §8) between plates normal to the last axis, flowing along x: the
+//! steady profile against the analytic one, with L1, L2 and Linf errors at several
+//! resolutions and the observed order. The no-slip planes are the wall surfaces, dp/2 beyond
+//! the last fluid layer.
+//!
+//! Steady state: each resolution runs to the case's end time; the run counts as steady when
+//! the kinetic energy changed by less than [`STEADY_TOLERANCE`] (relative) over the last
+//! [`STEADY_WINDOW`] of it.
 
-use super::{Report, ValidationResult, with_replaced};
-use crate::backend::Cpu;
+use super::{Report, ValidationResult, run_to_end, with_replaced};
 use crate::case::{self, Case};
+use crate::materials::Rheology;
 use crate::output::plot::{self, Panel, Series, Style};
 use crate::particles::Kind;
-use crate::run::Run;
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+/// Largest relative change of the kinetic energy over the last [`STEADY_WINDOW`] seconds of
+/// a steady run (about 0.25 % in velocity).
+pub const STEADY_TOLERANCE: f64 = 5e-3;
+pub const STEADY_WINDOW: f64 = 1.0;
 
 /// Errors of one resolution, relative to the analytic peak velocity.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,130 +30,261 @@ pub struct Errors {
     pub linf: f64,
 }
 
-/// One resolution's outcome: its errors, the (y - y_wall, u) points, the analytic peak and
-/// the gap.
-pub type Profile = (Errors, Vec<(f64, f64)>, f64, f64);
+/// The analytic steady profile between no-slip planes `2 half_gap` apart, driven by the
+/// pressure gradient `g = rho a`, with `z` measured from the mid-plane:
+/// `u = n/(n+1) (G/K)^(1/n) [(L - z0)^(1+1/n) - (|z| - z0)^(1+1/n)]` outside the plug
+/// `|z| < z0 = tau0 / G`, and the plug's velocity inside it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Analytic {
+    pub k: f64,
+    pub n: f64,
+    pub tau0: f64,
+    pub g: f64,
+    pub half_gap: f64,
+}
 
-/// Runs one resolution to the case's end and measures the profile error.
-pub fn errors_at(case: &Case) -> Result<Profile, Box<dyn std::error::Error>> {
-    let setup = case::build::<2>(case)?;
-    let gap = setup.model.space.max[1] - setup.model.space.min[1];
-    let y0 = setup.model.space.min[1];
-    let nu = setup.model.fluids[0].mu / setup.model.fluids[0].rho0;
-    let force = setup.model.physics.body_force[0];
-    let end = setup.run.end_time;
-    let mut run = Run::quiet(setup, Cpu::default());
-    while run.sim.time < end {
-        run.sim.step()?;
+impl Analytic {
+    pub fn of(rheology: &Rheology, temperature: f64, g: f64, half_gap: f64) -> Self {
+        Analytic {
+            k: rheology.consistency.at(temperature),
+            n: rheology.index.at(temperature),
+            tau0: rheology.yield_stress.at(temperature),
+            g,
+            half_gap,
+        }
     }
+
+    /// Plug half-width `tau0 / G`.
+    pub fn plug(&self) -> f64 {
+        (self.tau0 / self.g).min(self.half_gap)
+    }
+
+    pub fn velocity(&self, z: f64) -> f64 {
+        let (n, z0) = (self.n, self.plug());
+        let e = 1.0 + 1.0 / n;
+        n / (n + 1.0)
+            * (self.g / self.k).powf(1.0 / n)
+            * ((self.half_gap - z0).powf(e) - (z.abs().min(self.half_gap).max(z0) - z0).powf(e))
+    }
+
+    pub fn peak(&self) -> f64 {
+        self.velocity(0.0)
+    }
+
+    /// Shear rate `(G (|z| - z0) / K)^(1/n)` (zero in the plug).
+    pub fn shear_rate(&self, z: f64) -> f64 {
+        (self.g * (z.abs() - self.plug()).max(0.0) / self.k).powf(1.0 / self.n)
+    }
+}
+
+/// One resolution's outcome.
+pub struct Profile {
+    pub errors: Errors,
+    /// (distance from the lower no-slip plane, u, effective viscosity) of every fluid particle.
+    pub points: Vec<(f64, f64, f64)>,
+    pub analytic: Analytic,
+    pub gap: f64,
+    /// Relative change of the kinetic energy over the last [`STEADY_WINDOW`] seconds.
+    pub steadiness: f64,
+    pub end_time: f64,
+}
+
+/// Relative kinetic-energy change over the last `window` seconds of a `diagnostics.csv`.
+fn steadiness(diagnostics: &str, window: f64) -> Option<f64> {
+    let rows: Vec<(f64, f64)> = diagnostics
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let cols: Vec<&str> = l.split(',').collect();
+            Some((cols.first()?.parse().ok()?, cols.get(8)?.parse().ok()?))
+        })
+        .collect();
+    let &(t_end, ke_end) = rows.last()?;
+    let &(_, ke_before) = rows.iter().rev().find(|(t, _)| *t <= t_end - window)?;
+    Some((ke_end - ke_before).abs() / ke_end.max(f64::MIN_POSITIVE))
+}
+
+/// Runs one resolution to the case's end in `dir` (resuming from a checkpoint there) and
+/// measures the profile error.
+pub fn profile_at<const D: usize>(
+    case: &Case,
+    dir: &Path,
+    stop: &AtomicBool,
+    on_step: impl FnMut(f64, f64),
+) -> Result<Profile, Box<dyn std::error::Error>> {
+    let setup = case::build::<D>(case)?;
+    let z = D - 1;
+    let (lo, gap) = (
+        setup.model.space.min[z],
+        setup.model.space.max[z] - setup.model.space.min[z],
+    );
+    let fluid = &setup.model.fluids[0];
+    let analytic = Analytic::of(
+        &fluid.rheology,
+        fluid.temperature,
+        fluid.rho0 * setup.model.physics.body_force[0],
+        0.5 * gap,
+    );
+    let checkpoint_every = (setup.run.end_time / 20.0).max(setup.run.vtu_interval);
+    let run = run_to_end::<D>(case, dir, Some(checkpoint_every), stop, on_step)?;
+    let steadiness = steadiness(
+        &std::fs::read_to_string(dir.join("diagnostics.csv"))?,
+        STEADY_WINDOW,
+    )
+    .unwrap_or(f64::INFINITY);
     let m = &run.sim.model;
     let c = m.particles.core;
-    let (x, v, kind) = (
-        m.particles.fields.vector::<2>(c.x),
-        m.particles.fields.vector::<2>(c.v),
+    let (x, v, mu, kind) = (
+        m.particles.fields.vector::<D>(c.x),
+        m.particles.fields.vector::<D>(c.v),
+        m.particles.fields.scalar(c.mu),
         m.particles.fields.ints(c.kind),
     );
-    let exact = |y: f64| force * (y - y0) * (gap - (y - y0)) / (2.0 * nu);
-    let peak = exact(y0 + 0.5 * gap);
+    let peak = analytic.peak();
     let (mut l1, mut l2, mut linf, mut n) = (0.0, 0.0, 0.0f64, 0.0);
-    let mut profile = Vec::new();
+    let mut points = Vec::new();
     for i in (0..x.len()).filter(|&i| kind[i] == Kind::FLUID) {
-        let e = (v[i][0] - exact(x[i][1])).abs() / peak;
+        let height = x[i][z] - lo;
+        let e = (v[i][0] - analytic.velocity(height - 0.5 * gap)).abs() / peak;
         l1 += e;
         l2 += e * e;
         linf = linf.max(e);
         n += 1.0;
-        profile.push((x[i][1] - y0, v[i][0]));
+        points.push((height, v[i][0], mu[i]));
     }
-    Ok((
-        Errors {
+    Ok(Profile {
+        errors: Errors {
             dp: m.dp,
             l1: l1 / n,
             l2: (l2 / n).sqrt(),
             linf,
         },
-        profile,
-        peak,
+        points,
+        analytic,
         gap,
-    ))
+        steadiness,
+        end_time: run.sim.time,
+    })
 }
 
-pub fn validate(case: &Case, resolutions: &[f64], dir: &Path) -> ValidationResult {
-    let mut results = Vec::new();
+/// Largest L2 error (relative to the peak velocity) at 32 particles across the gap and finer.
+pub const L2_BAR: f64 = 0.02;
+
+/// Runs every resolution (particles across the gap) in `dir/n<N>`, compares each with the
+/// analytic profile and writes the profiles and the errors against resolution.
+pub fn validate<const D: usize>(
+    case: &Case,
+    resolutions: &[u32],
+    dir: &Path,
+    stop: &AtomicBool,
+    mut on_step: impl FnMut(f64, f64),
+) -> ValidationResult {
     let mut profiles = Vec::new();
-    let (mut peak, mut gap) = (0.0, 0.0);
-    for &dp in resolutions {
-        let c = with_replaced(case, "dp", dp)?;
-        let (e, profile, p, g) = errors_at(&c)?;
+    for &across in resolutions {
+        let gap = case.file.domain.max[D - 1] - case.file.domain.min[D - 1];
+        let c = with_replaced(case, "dp", gap / across as f64)?;
+        let p = profile_at::<D>(&c, &dir.join(format!("n{across}")), stop, &mut on_step)?;
+        let e = p.errors;
         eprintln!(
-            "poiseuille: dp = {dp:e}: L1 {:.4e} L2 {:.4e} Linf {:.4e}",
-            e.l1, e.l2, e.linf
+            "{}: {across} particles across: L1 {:.4e} L2 {:.4e} Linf {:.4e}, kinetic energy change over the last {STEADY_WINDOW} s {:.2e}",
+            case.name(),
+            e.l1,
+            e.l2,
+            e.linf,
+            p.steadiness
         );
-        results.push(e);
-        profiles.push((dp, profile));
-        (peak, gap) = (p, g);
+        profiles.push((across, p));
     }
     let mut r = Report::new(&case.name());
-    for e in &results {
-        let n = (gap / e.dp).round();
-        r.value(&format!("n{n}_L1"), format!("{:.4e}", e.l1));
-        r.value(&format!("n{n}_L2"), format!("{:.4e}", e.l2));
-        r.value(&format!("n{n}_Linf"), format!("{:.4e}", e.linf));
+    let first = &profiles[0].1;
+    let a = first.analytic;
+    r.value("u_max_analytic", format!("{:.5e}", a.peak()));
+    r.value("plug_half_width", format!("{:.4}", a.plug()));
+    let rheology = &case::build::<D>(case)?.model.fluids[0].rheology;
+    if rheology.min_shear_rate > 0.0 {
+        // Where the analytic shear rate is below gd_min, the power-law term is held.
+        let capped = 2.0 * a.k * rheology.min_shear_rate.powf(a.n) / (a.g * first.gap);
+        r.value("capped_fraction_of_gap", format!("{capped:.3e}"));
     }
-    for w in results.windows(2) {
-        let order = (w[0].l2 / w[1].l2).ln() / (w[0].dp / w[1].dp).ln();
+    for (across, p) in &profiles {
+        let e = p.errors;
+        r.value(&format!("n{across}_L1"), format!("{:.4e}", e.l1));
+        r.value(&format!("n{across}_L2"), format!("{:.4e}", e.l2));
+        r.value(&format!("n{across}_Linf"), format!("{:.4e}", e.linf));
         r.value(
-            &format!("order_L2_{:.0}_{:.0}", gap / w[0].dp, gap / w[1].dp),
+            &format!("n{across}_steadiness"),
+            format!("{:.2e}", p.steadiness),
+        );
+    }
+    for w in profiles.windows(2) {
+        let (e0, e1) = (w[0].1.errors, w[1].1.errors);
+        let order = (e0.l2 / e1.l2).ln() / (e0.dp / e1.dp).ln();
+        r.value(
+            &format!("order_L2_{}_{}", w[0].0, w[1].0),
             format!("{order:.2}"),
         );
     }
-    r.passed = results.windows(2).all(|w| w[1].l2 < w[0].l2) && results.iter().all(|e| e.l2 < 0.05);
-    r.notes.push("errors relative to the analytic peak velocity, over all fluid particles at the end time; bar: L2 < 5 % and falling with resolution".into());
+    let finest = profiles.iter().map(|p| p.0).max().unwrap_or(0);
+    r.passed = profiles
+        .windows(2)
+        .all(|w| w[1].1.errors.l2 < w[0].1.errors.l2)
+        && profiles
+            .iter()
+            .filter(|(n, _)| *n >= 32 || *n == finest)
+            .all(|(_, p)| p.errors.l2 < L2_BAR)
+        && profiles
+            .iter()
+            .all(|(_, p)| p.steadiness < STEADY_TOLERANCE);
+    r.notes.push(format!(
+        "errors relative to the analytic peak velocity, over all fluid particles at t = {} s; bar: L2 < {} % at 32 particles across and finer, falling with resolution, kinetic energy steady to {STEADY_TOLERANCE:e} over the last {STEADY_WINDOW} s",
+        first.end_time,
+        100.0 * L2_BAR
+    ));
     std::fs::create_dir_all(dir)?;
-    let figure = dir.join("poiseuille_2d.png");
+    let figure = dir.join(format!("{}.png", case.name()));
+    let peak = a.peak();
     let mut series: Vec<Series> = profiles
         .iter()
-        .map(|(dp, pts)| Series {
-            name: format!("{} particles across", (gap / dp).round()),
-            points: pts.iter().map(|&(y, u)| (u / peak, y / gap)).collect(),
+        .map(|(across, p)| Series {
+            name: format!("{across} particles across"),
+            points: p
+                .points
+                .iter()
+                .map(|&(z, u, _)| (u / peak, z / p.gap))
+                .collect(),
             style: Style::Points,
-        })
-        .collect();
-    let exact: Vec<(f64, f64)> = (0..=50)
-        .map(|i| {
-            let s = i as f64 / 50.0;
-            (4.0 * s * (1.0 - s), s)
         })
         .collect();
     series.push(Series {
         name: "analytic".into(),
-        points: exact,
+        points: (0..=200)
+            .map(|i| {
+                let s = i as f64 / 200.0;
+                (a.velocity((s - 0.5) * first.gap) / peak, s)
+            })
+            .collect(),
         style: Style::Line,
     });
+    let norm = |name: &str, pick: fn(&Errors) -> f64| Series {
+        name: name.into(),
+        points: profiles
+            .iter()
+            .map(|(n, p)| (*n as f64, pick(&p.errors)))
+            .collect(),
+        style: Style::Line,
+    };
     let errors = vec![
-        Series {
-            name: "L1".into(),
-            points: results.iter().map(|e| (gap / e.dp, e.l1)).collect(),
-            style: Style::Line,
-        },
-        Series {
-            name: "L2".into(),
-            points: results.iter().map(|e| (gap / e.dp, e.l2)).collect(),
-            style: Style::Line,
-        },
-        Series {
-            name: "Linf".into(),
-            points: results.iter().map(|e| (gap / e.dp, e.linf)).collect(),
-            style: Style::Line,
-        },
+        norm("L1", |e| e.l1),
+        norm("L2", |e| e.l2),
+        norm("Linf", |e| e.linf),
     ];
     plot::panels(
         &figure,
         &[
             Panel {
-                title: "Poiseuille: velocity profiles".into(),
+                title: format!("{}: velocity profiles", case.name()),
                 x_label: "u / u_max".into(),
-                y_label: "y / L".into(),
+                y_label: "z / gap".into(),
                 series,
                 log_log: false,
             },
@@ -151,7 +293,7 @@ pub fn validate(case: &Case, resolutions: &[f64], dir: &Path) -> ValidationResul
                 x_label: "particles across the gap".into(),
                 y_label: "error / u_max".into(),
                 series: errors,
-                log_log: results.len() > 1,
+                log_log: profiles.len() > 1,
             },
         ],
         2,
