@@ -15,8 +15,11 @@ pub struct Args {
     /// Case file or shipped case name.
     case: String,
     /// Particle spacing (overrides the case's dp).
-    #[arg(long, conflicts_with = "particles")]
+    #[arg(long, conflicts_with_all = ["particles", "ppm"])]
     dp: Option<f64>,
+    /// Resolutions in particles per metre (dp = 1/ppm), each benchmarked in turn, e.g. 16,32,64.
+    #[arg(long, value_delimiter = ',', conflicts_with = "particles")]
+    ppm: Vec<f64>,
     /// Target total particle count (dp is scaled to reach it).
     #[arg(long)]
     particles: Option<usize>,
@@ -31,6 +34,14 @@ pub struct Args {
     threads: Vec<usize>,
 }
 
+/// The paper's Table 2 (Bingham Poiseuille on one NVIDIA TITAN X Maxwell, GPUSPH):
+/// particles per metre, particles, dt (s), time ratio (simulated : wall).
+const PAPER_TABLE_2: [(f64, f64, f64, f64); 3] = [
+    (16.0, 6.1e3, 5.5e-5, 1.0 / 20.0),
+    (32.0, 4.1e4, 1.4e-5, 1.0 / 170.0),
+    (64.0, 3.0e5, 3.5e-6, 1.0 / 3000.0),
+];
+
 pub fn run(args: &Args) -> CliResult {
     let mut case = resolve::case(&args.case)?;
     if let Some(dp) = args.dp {
@@ -39,7 +50,22 @@ pub fn run(args: &Args) -> CliResult {
     if let Some(n) = args.particles {
         with_dim!(case, scale_to_count(&mut case, n))?;
     }
-    with_dim!(case, bench_dim(&case, args))
+    if args.ppm.is_empty() {
+        return with_dim!(case, bench_dim(&case, args));
+    }
+    for &ppm in &args.ppm {
+        case.file.particles.dp = 1.0 / ppm;
+        with_dim!(case, bench_dim(&case, args))?;
+        if case.name() == "poiseuille_bingham"
+            && let Some((_, n, dt, ratio)) = PAPER_TABLE_2.iter().find(|r| r.0 == ppm)
+        {
+            println!(
+                "  paper (GPUSPH, one 2015 TITAN X): {n:.1e} particles, dt {dt:.1e} s, time ratio {}",
+                crate::progress::ratio_text(*ratio)
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Adjusts dp until the case builds about `target` particles.
@@ -89,7 +115,7 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
         let pss = total as f64 * args.steps as f64 / wall;
         let fss = fluid as f64 * args.steps as f64 / wall;
         println!(
-            "{} dp={} threads={n}: {total} particles ({fluid} fluid), {} steps, {:.2} ms/step, {:.3e} particle-steps/s ({:.3e} fluid), dt {:.3e} s, time ratio {:.4}, {:.1} neighbours/particle",
+            "{} dp={} threads={n}: {total} particles ({fluid} fluid), {} steps, {:.2} ms/step, {:.3e} particle-steps/s ({:.3e} fluid), dt {:.3e} s, time ratio {}, {:.1} neighbours/particle",
             case.name(),
             case.file.particles.dp,
             args.steps,
@@ -97,11 +123,11 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
             pss,
             fss,
             dt,
-            dt / per_step,
+            crate::progress::ratio_text(dt / per_step),
             pairs as f64 / total as f64
         );
         println!("  time per step: {}", timings.breakdown(args.steps));
-        results.push((n, total, fluid, per_step, pss, fss));
+        results.push((n, total, fluid, per_step, pss, fss, dt));
     }
     let mut line = format!(
         "result: case={} dp={} steps={}",
@@ -109,10 +135,11 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
         case.file.particles.dp,
         args.steps
     );
-    for (n, total, fluid, per_step, pss, fss) in results {
+    for (n, total, fluid, per_step, pss, fss, dt) in results {
         line.push_str(&format!(
-            " particles={total} fluid={fluid} threads{n}_ms_per_step={:.3} threads{n}_particle_steps_per_s={pss:.4e} threads{n}_fluid_steps_per_s={fss:.4e}",
-            per_step * 1e3
+            " particles={total} fluid={fluid} dt={dt:.4e} threads{n}_ms_per_step={:.3} threads{n}_particle_steps_per_s={pss:.4e} threads{n}_fluid_steps_per_s={fss:.4e} threads{n}_time_ratio={:.4e}",
+            per_step * 1e3,
+            dt / per_step
         ));
     }
     println!("{line}");

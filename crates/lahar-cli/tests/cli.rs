@@ -69,6 +69,33 @@ fn bench_ends_with_a_result_line_per_thread_count() {
 }
 
 #[test]
+fn bench_of_the_bingham_box_sits_beside_the_papers_table_2() {
+    let o = lahar(&[
+        "bench",
+        "poiseuille_bingham",
+        "--ppm",
+        "16",
+        "--steps",
+        "1",
+        "--warmup",
+        "0",
+        "--threads",
+        "1",
+    ]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    // 16 x 16 x (16 + 2 x 3 wall layers) particles, at the viscous limit 0.125 h^2 / (mu_max / rho).
+    assert!(
+        t.contains("particles=5632") && t.contains("dt=7.3242e-5"),
+        "{t}"
+    );
+    assert!(
+        t.contains("paper (GPUSPH, one 2015 TITAN X): 6.1e3 particles, dt 5.5e-5 s"),
+        "{t}"
+    );
+}
+
+#[test]
 fn run_writes_paraview_output_and_resume_continues_it() {
     let dir = std::env::temp_dir().join(format!("lahar-cli-run-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -211,3 +211,14 @@ fn a_coarse_bingham_poiseuille_flow_has_the_analytic_plug_and_peak() {
         a.plug()
     );
 }
+
+#[test]
+fn a_shorter_period_moves_the_domain_and_the_shapes_on_it() {
+    let case = shipped("poiseuille_bingham_2d");
+    let narrow = lahar_sim::validation::with_period(&case, 0, 0.75).unwrap();
+    let model = setup::<2>(&narrow).model;
+    assert_eq!(model.space.max[0], 0.75);
+    // 12 x 16 fluid particles and 3 wall layers of 12 under each plate.
+    assert_eq!(model.particles.count_kind(Kind::FLUID), 192);
+    assert_eq!(model.particles.count_kind(Kind::WALL), 72);
+}

@@ -108,3 +108,34 @@ pub fn with_replaced(
     }
     Ok(Case::parse(&case.path, out)?)
 }
+
+/// Sets the period of axis `axis` to `length`: the domain's `max` and every geometry `max`
+/// that sat on the old period move with it (flows that depend only on the other axes).
+pub fn with_period(
+    case: &Case,
+    axis: usize,
+    length: f64,
+) -> Result<Case, Box<dyn std::error::Error>> {
+    let mut doc: toml_edit::DocumentMut = case.source.parse()?;
+    let (lo, hi) = (case.file.domain.min[axis], case.file.domain.max[axis]);
+    let new_hi = lo + length;
+    let moved = |max: &mut toml_edit::Item| {
+        if let Some(v) = max.get_mut(axis)
+            && v.as_float().or_else(|| v.as_integer().map(|i| i as f64)) == Some(hi)
+        {
+            *v = toml_edit::value(new_hi);
+        }
+    };
+    moved(&mut doc["domain"]["max"]);
+    if let Some(shapes) = doc
+        .get_mut("geometry")
+        .and_then(|g| g.as_array_of_tables_mut())
+    {
+        for shape in shapes.iter_mut() {
+            if let Some(max) = shape.get_mut("max") {
+                moved(max);
+            }
+        }
+    }
+    Ok(Case::parse(&case.path, doc.to_string())?)
+}

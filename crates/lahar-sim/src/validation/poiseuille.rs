@@ -4,11 +4,14 @@
 //! resolutions and the observed order. The no-slip planes are the wall surfaces, dp/2 beyond
 //! the last fluid layer.
 //!
+//! The steady flow depends only on the wall-normal coordinate, so each resolution runs in the
+//! narrowest periodic box the neighbour search allows: three cells along every periodic axis.
+//!
 //! Steady state: each resolution runs to the case's end time; the run counts as steady when
 //! the kinetic energy changed by less than [`STEADY_TOLERANCE`] (relative) over the last
 //! [`STEADY_WINDOW`] of it.
 
-use super::{Report, ValidationResult, run_to_end, with_replaced};
+use super::{Report, ValidationResult, run_to_end, with_period, with_replaced};
 use crate::case::{self, Case};
 use crate::materials::Rheology;
 use crate::output::plot::{self, Panel, Series, Style};
@@ -167,6 +170,20 @@ pub fn profile_at<const D: usize>(
     })
 }
 
+/// The case with each periodic axis three neighbour cells long, in whole particle spacings.
+fn narrowest<const D: usize>(case: &Case) -> Result<Case, Box<dyn std::error::Error>> {
+    let model = case::build::<D>(case)?.model;
+    let (dp, cell) = (model.dp, model.search_radius());
+    let length = (3.0 * cell / dp - 1e-9).ceil() * dp;
+    let mut out = case.clone();
+    for axis in (0..D).filter(|&k| model.space.periodic[k]) {
+        if model.space.max[axis] - model.space.min[axis] > length + 1e-9 * dp {
+            out = with_period(&out, axis, length)?;
+        }
+    }
+    Ok(out)
+}
+
 /// Largest L2 error (relative to the peak velocity) at 32 particles across the gap and finer.
 pub const L2_BAR: f64 = 0.02;
 
@@ -182,7 +199,7 @@ pub fn validate<const D: usize>(
     let mut profiles = Vec::new();
     for &across in resolutions {
         let gap = case.file.domain.max[D - 1] - case.file.domain.min[D - 1];
-        let c = with_replaced(case, "dp", gap / across as f64)?;
+        let c = narrowest::<D>(&with_replaced(case, "dp", gap / across as f64)?)?;
         let p = profile_at::<D>(&c, &dir.join(format!("n{across}")), stop, &mut on_step)?;
         let e = p.errors;
         eprintln!(
