@@ -82,10 +82,18 @@ pub fn velocity_gradient<const D: usize>(
         let v_b = if kind[b] == Kind::WALL { &vm[b] } else { &v[b] };
         let v_ab = sub(&v[a], v_b);
         for i in 0..D {
+            let (wv, wr) = (w * v_ab[i], w * r[i]);
             for j in 0..D {
-                grad[i][j] += w * v_ab[i] * r[j];
-                moment[i][j] += w * r[i] * r[j];
+                grad[i][j] += wv * r[j];
             }
+            for j in i..D {
+                moment[i][j] += wr * r[j];
+            }
+        }
+    }
+    for i in 1..D {
+        for j in 0..i {
+            moment[i][j] = moment[j][i];
         }
     }
     let det = determinant(&moment);
@@ -129,7 +137,10 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                 .enumerate()
                 .for_each(|(a, (mu, gd))| {
                     if kind[a] == Kind::FLUID {
-                        *gd = shear_rate_of(&velocity_gradient(m, nl, a));
+                        // A Newtonian fluid beside a non-Newtonian one needs no gradient.
+                        if m.fluids[fluid[a] as usize].rheology.needs_shear_rate() {
+                            *gd = shear_rate_of(&velocity_gradient(m, nl, a));
+                        }
                         *mu = viscosity_at(a, *gd);
                     }
                 }),
