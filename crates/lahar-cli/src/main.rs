@@ -57,6 +57,8 @@ enum Command {
     Bench(bench::Args),
     /// Run a validation against its analytic or experimental reference.
     Validate(validate::Args),
+    /// List the compute devices this machine offers: CPU threads, CUDA GPUs, wgpu adapters.
+    Info,
 }
 
 fn main() -> ExitCode {
@@ -77,6 +79,10 @@ fn main() -> ExitCode {
         Command::Check { case } => check(&case),
         Command::Bench(args) => bench::run(&args),
         Command::Validate(args) => validate::run(&args),
+        Command::Info => {
+            info();
+            Ok(())
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -85,6 +91,20 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+fn info() {
+    println!("cpu: {} threads", rayon::current_num_threads());
+    match lahar_gpu::device::cuda_devices() {
+        Ok(list) if list.is_empty() => println!("cuda: the driver reports no device"),
+        Ok(list) => list.iter().for_each(|d| println!("{d}")),
+        Err(why) => println!("cuda: none ({why})"),
+    }
+    let adapters = lahar_gpu::device::wgpu_devices();
+    if adapters.is_empty() {
+        println!("wgpu: no adapter (no Vulkan, Metal or DX12 driver found)");
+    }
+    adapters.iter().for_each(|d| println!("{d}"));
 }
 
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;

@@ -134,6 +134,10 @@ impl<const D: usize> Space<D> {
         idx
     }
 
+    pub fn grid(&self) -> &Grid<D> {
+        &self.grid
+    }
+
     pub fn cell_count(&self) -> usize {
         self.grid.dims.iter().product()
     }

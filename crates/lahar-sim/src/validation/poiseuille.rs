@@ -9,7 +9,7 @@
 //!
 //! Steady state: each resolution runs to the case's end time; the run counts as steady when
 //! the kinetic energy changed by less than [`STEADY_TOLERANCE`] (relative) over the last
-//! [`STEADY_WINDOW`] of it.
+//! [`STEADY_FRACTION`] of it (the last second of the paper's 7 s).
 
 use super::{Report, ValidationResult, run_to_end, with_period, with_replaced};
 use crate::case::{self, Case};
@@ -19,10 +19,10 @@ use crate::particles::Kind;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-/// Largest relative change of the kinetic energy over the last [`STEADY_WINDOW`] seconds of
-/// a steady run (about 0.25 % in velocity).
+/// Largest relative change of the kinetic energy over the last [`STEADY_FRACTION`] of a
+/// steady run (about 0.25 % in velocity).
 pub const STEADY_TOLERANCE: f64 = 5e-3;
-pub const STEADY_WINDOW: f64 = 1.0;
+pub const STEADY_FRACTION: f64 = 1.0 / 7.0;
 
 /// Errors of one resolution, relative to the analytic peak velocity.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,7 +87,7 @@ pub struct Profile {
     pub points: Vec<(f64, f64, f64)>,
     pub analytic: Analytic,
     pub gap: f64,
-    /// Relative change of the kinetic energy over the last [`STEADY_WINDOW`] seconds.
+    /// Relative change of the kinetic energy over the last [`STEADY_FRACTION`] of the run.
     pub steadiness: f64,
     pub end_time: f64,
 }
@@ -132,7 +132,7 @@ pub fn profile_at<const D: usize>(
     let run = run_to_end::<D>(case, dir, Some(checkpoint_every), stop, on_step)?;
     let steadiness = steadiness(
         &std::fs::read_to_string(dir.join("diagnostics.csv"))?,
-        STEADY_WINDOW,
+        STEADY_FRACTION * run.sim.time,
     )
     .unwrap_or(f64::INFINITY);
     let m = &run.sim.model;
@@ -203,11 +203,12 @@ pub fn validate<const D: usize>(
         let p = profile_at::<D>(&c, &dir.join(format!("n{across}")), stop, &mut on_step)?;
         let e = p.errors;
         eprintln!(
-            "{}: {across} particles across: L1 {:.4e} L2 {:.4e} Linf {:.4e}, kinetic energy change over the last {STEADY_WINDOW} s {:.2e}",
+            "{}: {across} particles across: L1 {:.4e} L2 {:.4e} Linf {:.4e}, kinetic energy change over the last {:.3} s {:.2e}",
             case.name(),
             e.l1,
             e.l2,
             e.linf,
+            STEADY_FRACTION * p.end_time,
             p.steadiness
         );
         profiles.push((across, p));
@@ -253,7 +254,7 @@ pub fn validate<const D: usize>(
             .iter()
             .all(|(_, p)| p.steadiness < STEADY_TOLERANCE);
     r.notes.push(format!(
-        "errors relative to the analytic peak velocity, over all fluid particles at t = {} s; bar: L2 < {} % at 32 particles across and finer, falling with resolution, kinetic energy steady to {STEADY_TOLERANCE:e} over the last {STEADY_WINDOW} s",
+        "errors relative to the analytic peak velocity, over all fluid particles at t = {} s; bar: L2 < {} % at 32 particles across and finer, falling with resolution, kinetic energy steady to {STEADY_TOLERANCE:e} over the last seventh of the run",
         first.end_time,
         100.0 * L2_BAR
     ));

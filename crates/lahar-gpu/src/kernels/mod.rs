@@ -1,0 +1,4 @@
+//! Kernels of the named passes, one per pass, each calling the lahar-physics formulas.
+
+pub mod eos;
+pub mod force;

@@ -1,0 +1,284 @@
+//! CPU/GPU parity on Mesa's lavapipe (a software Vulkan device): the GPU kernels in f32
+//! against the CPU passes in f64 on the particles of shipped cases.
+
+use cubecl::prelude::*;
+use cubecl::wgpu::{WgpuDevice, WgpuRuntime};
+use lahar_sim::case::{self, Case};
+use lahar_sim::model::Model;
+use lahar_sim::particles::Kind;
+use std::path::Path;
+
+fn shipped(name: &str) -> Case {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
+    Case::load(&root.join(format!("{name}.toml"))).unwrap()
+}
+
+fn f32s(v: &[f64]) -> Vec<f32> {
+    v.iter().map(|&x| x as f32).collect()
+}
+
+/// Densities 3 % either side of rho0, varying from particle to particle.
+fn perturbed<const D: usize>(name: &str) -> Model<D> {
+    let mut model = case::build::<D>(&shipped(name)).unwrap().model;
+    let c = model.particles.core;
+    for (i, rho) in model
+        .particles
+        .fields
+        .scalar_mut(c.rho)
+        .iter_mut()
+        .enumerate()
+    {
+        *rho *= 1.0 + 0.03 * ((i as f64 * 0.37).sin());
+    }
+    model
+}
+
+#[test]
+fn eos_kernel_matches_the_cpu_pass() {
+    let mut model = perturbed::<2>("dam_break_2d");
+    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let c = model.particles.core;
+    let n = model.particles.len();
+    let f = &model.particles.fields;
+    let per_fluid = |g: fn(&lahar_sim::materials::Fluid) -> f64| -> Vec<f32> {
+        model.fluids.iter().map(|m| g(m) as f32).collect()
+    };
+    let rho = client.create_from_slice(f32::as_bytes(&f32s(f.scalar(c.rho))));
+    let fluid = client.create_from_slice(u32::as_bytes(f.ints(c.fluid)));
+    let kind = client.create_from_slice(u32::as_bytes(f.ints(c.kind)));
+    let nf = model.fluids.len();
+    let rho0 = client.create_from_slice(f32::as_bytes(&per_fluid(|m| m.rho0)));
+    let b = client.create_from_slice(f32::as_bytes(&per_fluid(|m| m.stiffness())));
+    let gamma = client.create_from_slice(f32::as_bytes(&per_fluid(|m| m.gamma)));
+    let c0 = client.create_from_slice(f32::as_bytes(&per_fluid(|m| m.c0)));
+    let p = client.empty(n * 4);
+    let cs = client.empty(n * 4);
+    // SAFETY: every handle holds the number of f32/u32 elements given beside it.
+    unsafe {
+        lahar_gpu::kernels::eos::eos::launch::<f32, WgpuRuntime>(
+            &client,
+            CubeCount::Static(n.div_ceil(256) as u32, 1, 1),
+            CubeDim::new_1d(256),
+            ArrayArg::from_raw_parts(rho, n),
+            ArrayArg::from_raw_parts(fluid, n),
+            ArrayArg::from_raw_parts(kind, n),
+            ArrayArg::from_raw_parts(rho0, nf),
+            ArrayArg::from_raw_parts(b, nf),
+            ArrayArg::from_raw_parts(gamma, nf),
+            ArrayArg::from_raw_parts(c0, nf),
+            ArrayArg::from_raw_parts(p.clone(), n),
+            ArrayArg::from_raw_parts(cs.clone(), n),
+        )
+    };
+    let p_gpu = f32::from_bytes(&client.read_one(p).unwrap()).to_vec();
+    let cs_gpu = f32::from_bytes(&client.read_one(cs).unwrap()).to_vec();
+    lahar_sim::passes::eos::run(&mut model);
+    let f = &model.particles.fields;
+    let stiffness = model.fluids[0].stiffness();
+    let kind = f.ints(c.kind);
+    for i in 0..n {
+        // f32 carries (rho/rho0)^7 to about 1e-7 relative; P = B (x^7 - 1) keeps that error
+        // in units of B, and c(rho) is of order c0.
+        if kind[i] == Kind::FLUID {
+            let dp = (p_gpu[i] as f64 - f.scalar(c.p)[i]).abs();
+            assert!(
+                dp < 2e-6 * stiffness,
+                "particle {i}: p {} vs {}",
+                p_gpu[i],
+                f.scalar(c.p)[i]
+            );
+        }
+        let dc = (cs_gpu[i] as f64 - f.scalar(c.c)[i]).abs();
+        assert!(
+            dc < 1e-6 * model.fluids[0].c0,
+            "particle {i}: c {} vs {}",
+            cs_gpu[i],
+            f.scalar(c.c)[i]
+        );
+    }
+}
+
+#[test]
+fn lavapipe_is_listed_as_a_software_adapter() {
+    let devices = lahar_gpu::device::wgpu_devices();
+    assert!(
+        devices
+            .iter()
+            .any(|d| d.software && d.name.contains("llvmpipe")),
+        "{devices:?}"
+    );
+}
+
+/// Uploads `v` as f32.
+fn upload(
+    client: &cubecl::client::ComputeClient<WgpuRuntime>,
+    v: &[f64],
+) -> (cubecl::server::Handle, usize) {
+    (client.create_from_slice(f32::as_bytes(&f32s(v))), v.len())
+}
+
+fn upload_u32(
+    client: &cubecl::client::ComputeClient<WgpuRuntime>,
+    v: &[u32],
+) -> (cubecl::server::Handle, usize) {
+    (client.create_from_slice(u32::as_bytes(v)), v.len())
+}
+
+fn arg(h: &(cubecl::server::Handle, usize)) -> ArrayArg<WgpuRuntime> {
+    // SAFETY: each handle was created from a slice of exactly that many 4-byte elements.
+    unsafe { ArrayArg::from_raw_parts(h.0.clone(), h.1) }
+}
+
+/// A moving, compressed state of a shipped case with the CPU's derived fields (pressure,
+/// wall extrapolation, viscosity) computed, and the CPU's accelerations and density rates.
+fn cpu_state<const D: usize>(name: &str) -> (Model<D>, Vec<f64>, Vec<f64>, Vec<u32>) {
+    use lahar_sim::backend::{Backend, Cpu};
+    let mut model = perturbed::<D>(name);
+    let mut cpu = Cpu::default();
+    cpu.update_neighbours(&mut model);
+    let c = model.particles.core;
+    for (i, v) in model
+        .particles
+        .fields
+        .vector_mut::<D>(c.v)
+        .iter_mut()
+        .enumerate()
+    {
+        *v = std::array::from_fn(|k| 0.3 * ((i * (k + 2)) as f64 * 0.71).sin());
+    }
+    cpu.evaluate(&mut model);
+    let f = &model.particles.fields;
+    (
+        model.clone(),
+        f.real[c.a.0].data.clone(),
+        f.scalar(c.drho).to_vec(),
+        cpu.neighbours.cell_start.clone(),
+    )
+}
+
+fn force_parity<const D: usize>(name: &str) {
+    let (model, acc_cpu, drho_cpu, cell_start) = cpu_state::<D>(name);
+    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let n = model.particles.len();
+    let grid = model.space.grid();
+    let per_axis = |g: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..D).map(g).collect() };
+    let origin = upload(&client, &per_axis(&|k| grid.origin[k]));
+    let cell = upload(&client, &per_axis(&|k| grid.cell[k]));
+    let dims = upload_u32(&client, &grid.dims.map(|d| d as u32));
+    let periodic = upload_u32(&client, &model.space.periodic.map(u32::from));
+    let period = upload(
+        &client,
+        &per_axis(&|k| model.space.max[k] - model.space.min[k]),
+    );
+    let starts = upload_u32(&client, &cell_start);
+    let x = upload(&client, &f.real[c.x.0].data);
+    let v = upload(&client, &f.real[c.v.0].data);
+    let vm = upload(&client, &f.real[c.v_mirror.0].data);
+    let rho = upload(&client, f.scalar(c.rho));
+    let p = upload(&client, f.scalar(c.p));
+    let m = upload(&client, f.scalar(c.m));
+    let mu = upload(&client, f.scalar(c.mu));
+    let cs = upload(&client, f.scalar(c.c));
+    let kind = upload_u32(&client, f.ints(c.kind));
+    let fluid = upload_u32(&client, f.ints(c.fluid));
+    let phys = &model.physics;
+    let dd = phys.density_diffusion;
+    let h = model.h();
+    let dhc = upload(
+        &client,
+        &model
+            .fluids
+            .iter()
+            .map(|fl| dd.map_or(0.0, |d| d.delta * h * fl.c0))
+            .collect::<Vec<_>>(),
+    );
+    let rho0 = upload(
+        &client,
+        &model.fluids.iter().map(|fl| fl.rho0).collect::<Vec<_>>(),
+    );
+    let c0 = upload(
+        &client,
+        &model.fluids.iter().map(|fl| fl.c0).collect::<Vec<_>>(),
+    );
+    let gravity = upload(&client, &phys.gravity);
+    let external = upload(&client, &phys.external_acceleration());
+    let acc = (client.empty(n * D * 4), n * D);
+    let drho = (client.empty(n * 4), n);
+    use lahar_gpu::kernels::force::{GridLaunch, StateLaunch, TermsLaunch, force};
+    force::launch::<f32, WgpuRuntime>(
+        &client,
+        CubeCount::Static(n.div_ceil(64) as u32, 1, 1),
+        CubeDim::new_1d(64),
+        StateLaunch::new(
+            arg(&x),
+            arg(&v),
+            arg(&vm),
+            arg(&rho),
+            arg(&p),
+            arg(&m),
+            arg(&mu),
+            arg(&cs),
+            arg(&kind),
+            arg(&fluid),
+        ),
+        GridLaunch::new(
+            arg(&origin),
+            arg(&cell),
+            arg(&dims),
+            arg(&periodic),
+            arg(&period),
+            arg(&starts),
+        ),
+        TermsLaunch::new(
+            arg(&dhc),
+            arg(&rho0),
+            arg(&c0),
+            arg(&gravity),
+            arg(&external),
+        ),
+        h as f32,
+        model.kernel.f_norm as f32,
+        phys.artificial_viscosity.unwrap_or(0.0) as f32,
+        u32::from(dd.is_some()),
+        u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
+        arg(&acc),
+        arg(&drho),
+        D as u32,
+    );
+    let acc_gpu = f32::from_bytes(&client.read_one(acc.0).unwrap()).to_vec();
+    let drho_gpu = f32::from_bytes(&client.read_one(drho.0).unwrap()).to_vec();
+    let kinds = f.ints(c.kind);
+    let scale_a = acc_cpu.iter().fold(0.0f64, |s, a| s.max(a.abs()));
+    let scale_d = drho_cpu.iter().fold(0.0f64, |s, a| s.max(a.abs()));
+    let (mut worst_a, mut worst_d) = (0.0f64, 0.0f64);
+    for i in (0..n).filter(|&i| kinds[i] == Kind::FLUID) {
+        for k in 0..D {
+            worst_a = worst_a.max((acc_gpu[i * D + k] as f64 - acc_cpu[i * D + k]).abs());
+        }
+        worst_d = worst_d.max((drho_gpu[i] as f64 - drho_cpu[i]).abs());
+    }
+    eprintln!(
+        "{name}: max |da| = {:.3e} of {scale_a:.3e}, max |drho| = {:.3e} of {scale_d:.3e}",
+        worst_a, worst_d
+    );
+    // f32 positions carry about 1e-7 relative (6e-8 m at 1 m): each r_ab of order dp is known
+    // to ~1e-5, and the pressure sum cancels to a few percent of its terms. Measured:
+    // 2.8e-5 (dam break), 1.6e-6 (3-D tank), 3.8e-7 (Bingham) of the largest value.
+    assert!(
+        worst_a < 1e-4 * scale_a,
+        "{name}: acceleration differs by {worst_a:e} (scale {scale_a:e})"
+    );
+    assert!(
+        worst_d < 1e-4 * scale_d,
+        "{name}: density rate differs by {worst_d:e} (scale {scale_d:e})"
+    );
+}
+
+#[test]
+fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
+    force_parity::<2>("dam_break_2d");
+    force_parity::<2>("poiseuille_bingham_2d");
+    force_parity::<3>("hydrostatic_3d");
+}
