@@ -3,8 +3,14 @@
 # runs every test in release mode.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# System packages (as root, when missing): DejaVu Sans for the text of the validation figures,
+# Mesa's lavapipe, the software Vulkan device the GPU tests run on without a GPU.
+if [ "$(id -u)" = 0 ] && { [ ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || ! ls /usr/share/vulkan/icd.d/lvp_icd* >/dev/null 2>&1; }; then
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update
+    apt-get install -y --no-install-recommends fonts-dejavu-core mesa-vulkan-drivers libvulkan1
+fi
 python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore meshio
-# The GPU tests run on a Vulkan device; without a GPU that is Mesa's lavapipe
-# (apt-get install mesa-vulkan-drivers libvulkan1), which wants a runtime directory.
+# lavapipe wants a runtime directory.
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 cargo test --release --workspace "$@"
