@@ -206,7 +206,8 @@ fn force_parity<const D: usize>(name: &str) {
     let external = upload(&client, &phys.external_acceleration());
     let acc = (client.empty(n * D * 4), n * D);
     let drho = (client.empty(n * 4), n);
-    use lahar_gpu::kernels::force::{GridLaunch, StateLaunch, TermsLaunch, force};
+    use lahar_gpu::kernels::cells::GridLaunch;
+    use lahar_gpu::kernels::force::{StateLaunch, TermsLaunch, force};
     force::launch::<f32, WgpuRuntime>(
         &client,
         CubeCount::Static(n.div_ceil(64) as u32, 1, 1),

@@ -3,61 +3,11 @@
 //! the CPU lists use (adjacent cells in the order of `Space::for_each_adjacent_cell`, then by
 //! position in the (cell, id) sort), so CPU and GPU sum the same terms in the same order.
 //!
-//! Vectors are stored with stride `dim`; the third component of a 2-D case reads as zero.
-
+use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component, delta};
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::kernel::wendland_f;
 use lahar_physics::pair;
-
-/// Component `k` of particle `i`'s vector, zero beyond the dimension.
-#[cube]
-fn component<F: Float>(a: &Array<F>, i: usize, k: u32, #[comptime] dim: u32) -> F {
-    let mut v = F::new(0.0);
-    if k < dim {
-        v = a[i * dim as usize + k as usize];
-    }
-    v
-}
-
-/// Nearest-image difference along one axis.
-#[cube]
-fn nearest<F: Float>(d: F, periodic: u32, period: F) -> F {
-    let mut r = d;
-    if periodic == 1u32 {
-        if d > period * F::new(0.5) {
-            r = d - period;
-        } else if d < F::new(0.0) - period * F::new(0.5) {
-            r = d + period;
-        }
-    }
-    r
-}
-
-/// The cell grid and periodic axes, one entry per axis.
-#[derive(CubeLaunch, CubeType)]
-pub struct Grid<F: Float> {
-    pub origin: Array<F>,
-    pub cell: Array<F>,
-    pub dims: Array<u32>,
-    pub periodic: Array<u32>,
-    pub period: Array<F>,
-    pub cell_start: Array<u32>,
-}
-
-/// Cell coordinate of `x` along axis `k`, clamped into the grid (as `Space::cell_coords`).
-#[cube]
-fn cell_of<F: Float>(x: F, grid: &Grid<F>, k: usize) -> u32 {
-    let c = F::floor((x - grid.origin[k]) / grid.cell[k]);
-    let mut ci = 0u32;
-    if c > F::new(0.0) {
-        ci = u32::cast_from(c);
-    }
-    if ci > grid.dims[k] - 1u32 {
-        ci = grid.dims[k] - 1u32;
-    }
-    ci
-}
 
 /// Per-particle state the force pass reads.
 #[derive(CubeLaunch, CubeType)]
@@ -124,76 +74,16 @@ pub fn force<F: Real>(
         let g0 = component::<F>(&terms.gravity, 0usize, 0u32, dim);
         let g1 = component::<F>(&terms.gravity, 0usize, 1u32, dim);
         let g2 = component::<F>(&terms.gravity, 0usize, 2u32, dim);
-        let mut total = 9u32;
-        if dim == 3 {
-            total = 27u32;
-        }
-        for code in 0..total {
-            // Offsets -1, 0, +1 per axis, axis 0 fastest, as `for_each_adjacent_cell`.
-            let o0 = code % 3u32;
-            let o1 = (code / 3u32) % 3u32;
-            let o2 = code / 9u32;
-            let mut valid = true;
-            let mut n0 = c0 + o0;
-            let mut n1 = c1 + o1;
-            let mut n2 = c2 + o2;
-            // n = c + o - 1, wrapped on periodic axes; off the grid elsewhere.
-            if n0 == 0u32 || n0 > grid.dims[0] {
-                if grid.periodic[0] == 1u32 {
-                    n0 = (n0 + grid.dims[0] - 1u32) % grid.dims[0];
-                } else {
-                    valid = false;
-                }
-            } else {
-                n0 -= 1u32;
-            }
-            if n1 == 0u32 || n1 > grid.dims[1] {
-                if grid.periodic[1] == 1u32 {
-                    n1 = (n1 + grid.dims[1] - 1u32) % grid.dims[1];
-                } else {
-                    valid = false;
-                }
-            } else {
-                n1 -= 1u32;
-            }
-            let mut cell = n0 + grid.dims[0] * n1;
-            if dim == 3 {
-                if n2 == 0u32 || n2 > grid.dims[2] {
-                    if grid.periodic[2] == 1u32 {
-                        n2 = (n2 + grid.dims[2] - 1u32) % grid.dims[2];
-                    } else {
-                        valid = false;
-                    }
-                } else {
-                    n2 -= 1u32;
-                }
-                cell = n0 + grid.dims[0] * (n1 + grid.dims[1] * n2);
-            }
-            if dim == 2 && o2 != 0u32 {
-                valid = false;
-            }
-            if valid {
+        let off_grid = cell_count::<F>(grid, dim);
+        for code in 0..adjacent_count(dim) {
+            let cell = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
+            if cell != off_grid {
                 let cell = cell as usize;
                 for b32 in grid.cell_start[cell]..grid.cell_start[cell + 1] {
                     let b = b32 as usize;
-                    let r0 = nearest::<F>(
-                        xa0 - component::<F>(&s.x, b, 0u32, dim),
-                        grid.periodic[0],
-                        grid.period[0],
-                    );
-                    let r1 = nearest::<F>(
-                        xa1 - component::<F>(&s.x, b, 1u32, dim),
-                        grid.periodic[1],
-                        grid.period[1],
-                    );
-                    let mut r2c = F::new(0.0);
-                    if dim == 3 {
-                        r2c = nearest::<F>(
-                            xa2 - component::<F>(&s.x, b, 2u32, dim),
-                            grid.periodic[2],
-                            grid.period[2],
-                        );
-                    }
+                    let r0 = delta::<F>(xa0, &s.x, b, 0u32, grid, dim);
+                    let r1 = delta::<F>(xa1, &s.x, b, 1u32, grid, dim);
+                    let r2c = delta::<F>(xa2, &s.x, b, 2u32, grid, dim);
                     let r2 = r0 * r0 + r1 * r1 + r2c * r2c;
                     if b != a && r2 < support2 && r2 > F::new(0.0) {
                         let fab = wendland_f::<F>(F::sqrt_of(r2) / h, f_norm);

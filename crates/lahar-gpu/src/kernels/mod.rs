@@ -1,4 +1,5 @@
 //! Kernels of the named passes, one per pass, each calling the lahar-physics formulas.
 
+pub mod cells;
 pub mod eos;
 pub mod force;

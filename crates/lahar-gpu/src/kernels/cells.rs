@@ -1,0 +1,137 @@
+//! The neighbour-cell walk every gather kernel shares: the cell grid, a particle's cell, its
+//! 3^D adjacent cells in the order of `Space::for_each_adjacent_cell` (axis 0 fastest,
+//! wrapping on periodic axes), and nearest-image differences.
+//!
+//! Vectors are stored with stride `dim`; the third component of a 2-D case reads as zero.
+
+use cubecl::prelude::*;
+
+/// The number of cells, which also marks an adjacent cell off a non-periodic edge of the grid.
+#[cube]
+pub fn cell_count<F: Float>(grid: &Grid<F>, #[comptime] dim: u32) -> u32 {
+    let mut n = grid.dims[0] * grid.dims[1];
+    if dim == 3 {
+        n *= grid.dims[2];
+    }
+    n
+}
+
+/// Component `k` of particle `i`'s vector, zero beyond the dimension.
+#[cube]
+pub fn component<F: Float>(a: &Array<F>, i: usize, k: u32, #[comptime] dim: u32) -> F {
+    let mut v = F::new(0.0);
+    if k < dim {
+        v = a[i * dim as usize + k as usize];
+    }
+    v
+}
+
+/// Nearest-image difference along one axis.
+#[cube]
+pub fn nearest<F: Float>(d: F, periodic: u32, period: F) -> F {
+    let mut r = d;
+    if periodic == 1u32 {
+        if d > period * F::new(0.5) {
+            r = d - period;
+        } else if d < F::new(0.0) - period * F::new(0.5) {
+            r = d + period;
+        }
+    }
+    r
+}
+
+/// The cell grid and periodic axes, one entry per axis.
+#[derive(CubeLaunch, CubeType)]
+pub struct Grid<F: Float> {
+    pub origin: Array<F>,
+    pub cell: Array<F>,
+    pub dims: Array<u32>,
+    pub periodic: Array<u32>,
+    pub period: Array<F>,
+    pub cell_start: Array<u32>,
+}
+
+/// Cell coordinate of `x` along axis `k`, clamped into the grid (as `Space::cell_coords`).
+#[cube]
+pub fn cell_of<F: Float>(x: F, grid: &Grid<F>, k: usize) -> u32 {
+    let c = F::floor((x - grid.origin[k]) / grid.cell[k]);
+    let mut ci = 0u32;
+    if c > F::new(0.0) {
+        ci = u32::cast_from(c);
+    }
+    if ci > grid.dims[k] - 1u32 {
+        ci = grid.dims[k] - 1u32;
+    }
+    ci
+}
+
+/// Number of adjacent cells, the particle's own included.
+#[cube]
+pub fn adjacent_count(#[comptime] dim: u32) -> u32 {
+    let mut total = 9u32;
+    if dim == 3 {
+        total = 27u32;
+    }
+    total
+}
+
+/// Neighbour coordinate `c + offset - 1` along axis `k`, wrapped on a periodic axis, or
+/// `off_grid`.
+#[cube]
+fn shifted<F: Float>(c: u32, offset: u32, grid: &Grid<F>, k: usize, off_grid: u32) -> u32 {
+    let n = c + offset;
+    let mut out = off_grid;
+    if n >= 1u32 && n <= grid.dims[k] {
+        out = n - 1u32;
+    } else if grid.periodic[k] == 1u32 {
+        out = (n + grid.dims[k] - 1u32) % grid.dims[k];
+    }
+    out
+}
+
+/// Index of adjacent cell number `code` (`0..adjacent_count`) of the cell `(c0, c1, c2)`, or
+/// [`cell_count`].
+#[cube]
+pub fn adjacent_cell<F: Float>(
+    code: u32,
+    c0: u32,
+    c1: u32,
+    c2: u32,
+    grid: &Grid<F>,
+    #[comptime] dim: u32,
+) -> u32 {
+    let none = cell_count::<F>(grid, dim);
+    let n0 = shifted::<F>(c0, code % 3u32, grid, 0usize, none);
+    let n1 = shifted::<F>(c1, (code / 3u32) % 3u32, grid, 1usize, none);
+    let mut cell = none;
+    if dim == 3 {
+        let n2 = shifted::<F>(c2, code / 9u32, grid, 2usize, none);
+        if n0 != none && n1 != none && n2 != none {
+            cell = n0 + grid.dims[0] * (n1 + grid.dims[1] * n2);
+        }
+    } else if n0 != none && n1 != none {
+        cell = n0 + grid.dims[0] * n1;
+    }
+    cell
+}
+
+/// Component `k` of `x_a - x_b`, the nearest image on periodic axes (zero beyond `dim`).
+#[cube]
+pub fn delta<F: Float>(
+    xa: F,
+    x: &Array<F>,
+    b: usize,
+    k: u32,
+    grid: &Grid<F>,
+    #[comptime] dim: u32,
+) -> F {
+    let mut r = F::new(0.0);
+    if k < dim {
+        r = nearest::<F>(
+            xa - component::<F>(x, b, k, dim),
+            grid.periodic[k as usize],
+            grid.period[k as usize],
+        );
+    }
+    r
+}
