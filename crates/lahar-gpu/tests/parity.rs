@@ -3,6 +3,7 @@
 
 use cubecl::prelude::*;
 use cubecl::wgpu::{WgpuDevice, WgpuRuntime};
+use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
@@ -131,8 +132,7 @@ fn arg(h: &(cubecl::server::Handle, usize)) -> ArrayArg<WgpuRuntime> {
 
 /// A moving, compressed state of a shipped case with the CPU's derived fields (pressure,
 /// wall extrapolation, viscosity) computed, and the CPU's accelerations and density rates.
-fn cpu_state<const D: usize>(name: &str) -> (Model<D>, Vec<f64>, Vec<f64>, Vec<u32>) {
-    use lahar_sim::backend::{Backend, Cpu};
+fn cpu_state<const D: usize>(name: &str) -> (Model<D>, Vec<f64>, Vec<f64>, Cpu) {
     let mut model = perturbed::<D>(name);
     let mut cpu = Cpu::default();
     cpu.update_neighbours(&mut model);
@@ -152,16 +152,17 @@ fn cpu_state<const D: usize>(name: &str) -> (Model<D>, Vec<f64>, Vec<f64>, Vec<u
         model.clone(),
         f.real[c.a.0].data.clone(),
         f.scalar(c.drho).to_vec(),
-        cpu.neighbours.cell_start.clone(),
+        cpu,
     )
 }
 
-fn force_parity<const D: usize>(name: &str) {
-    let (model, acc_cpu, drho_cpu, cell_start) = cpu_state::<D>(name);
-    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
-    let c = model.particles.core;
-    let f = &model.particles.fields;
-    let n = model.particles.len();
+/// The model's cell grid and the CPU sort's cell ranges, on the device.
+fn grid_of<const D: usize>(
+    client: &cubecl::client::ComputeClient<WgpuRuntime>,
+    model: &Model<D>,
+    cell_start: &[u32],
+) -> lahar_gpu::kernels::cells::GridLaunch<f32, WgpuRuntime> {
+    let client = client.clone();
     let grid = model.space.grid();
     let per_axis = |g: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..D).map(g).collect() };
     let origin = upload(&client, &per_axis(&|k| grid.origin[k]));
@@ -173,6 +174,23 @@ fn force_parity<const D: usize>(name: &str) {
         &per_axis(&|k| model.space.max[k] - model.space.min[k]),
     );
     let starts = upload_u32(&client, &cell_start);
+    lahar_gpu::kernels::cells::GridLaunch::new(
+        arg(&origin),
+        arg(&cell),
+        arg(&dims),
+        arg(&periodic),
+        arg(&period),
+        arg(&starts),
+    )
+}
+
+fn force_parity<const D: usize>(name: &str) {
+    let (model, acc_cpu, drho_cpu, cpu) = cpu_state::<D>(name);
+    let cell_start = &cpu.neighbours.cell_start;
+    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let n = model.particles.len();
     let x = upload(&client, &f.real[c.x.0].data);
     let v = upload(&client, &f.real[c.v.0].data);
     let vm = upload(&client, &f.real[c.v_mirror.0].data);
@@ -206,7 +224,6 @@ fn force_parity<const D: usize>(name: &str) {
     let external = upload(&client, &phys.external_acceleration());
     let acc = (client.empty(n * D * 4), n * D);
     let drho = (client.empty(n * 4), n);
-    use lahar_gpu::kernels::cells::GridLaunch;
     use lahar_gpu::kernels::force::{StateLaunch, TermsLaunch, force};
     force::launch::<f32, WgpuRuntime>(
         &client,
@@ -224,14 +241,7 @@ fn force_parity<const D: usize>(name: &str) {
             arg(&kind),
             arg(&fluid),
         ),
-        GridLaunch::new(
-            arg(&origin),
-            arg(&cell),
-            arg(&dims),
-            arg(&periodic),
-            arg(&period),
-            arg(&starts),
-        ),
+        grid_of(&client, &model, cell_start),
         TermsLaunch::new(
             arg(&dhc),
             arg(&rho0),
@@ -282,4 +292,122 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     force_parity::<2>("dam_break_2d");
     force_parity::<2>("poiseuille_bingham_2d");
     force_parity::<3>("hydrostatic_3d");
+}
+
+fn wall_parity<const D: usize>(name: &str) {
+    let (model, _, _, cpu) = cpu_state::<D>(name);
+    let cell_start = &cpu.neighbours.cell_start;
+    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let n = model.particles.len();
+    let per_fluid = |g: fn(&lahar_sim::materials::Fluid) -> f64| -> Vec<f64> {
+        model.fluids.iter().map(g).collect()
+    };
+    let x = upload(&client, &f.real[c.x.0].data);
+    let v = upload(&client, &f.real[c.v.0].data);
+    let a = upload(&client, &f.real[c.a.0].data);
+    let rho = upload(&client, f.scalar(c.rho));
+    let p = upload(&client, f.scalar(c.p));
+    let kind = upload_u32(&client, f.ints(c.kind));
+    let fluid = upload_u32(&client, f.ints(c.fluid));
+    let rho0 = upload(&client, &per_fluid(|m| m.rho0));
+    let b = upload(&client, &per_fluid(|m| m.stiffness()));
+    let gamma = upload(&client, &per_fluid(|m| m.gamma));
+    let external = upload(&client, &model.physics.external_acceleration());
+    let p_out = (client.empty(n * 4), n);
+    let rho_out = (client.empty(n * 4), n);
+    let vm_out = (client.empty(n * D * 4), n * D);
+    use lahar_gpu::kernels::wall::{FluidLaunch, wall};
+    wall::launch::<f32, WgpuRuntime>(
+        &client,
+        CubeCount::Static(n.div_ceil(64) as u32, 1, 1),
+        CubeDim::new_1d(64),
+        FluidLaunch::new(
+            arg(&x),
+            arg(&v),
+            arg(&a),
+            arg(&rho),
+            arg(&p),
+            arg(&kind),
+            arg(&fluid),
+            arg(&rho0),
+            arg(&b),
+            arg(&gamma),
+        ),
+        grid_of(&client, &model, cell_start),
+        arg(&external),
+        model.h() as f32,
+        model.kernel.w_norm as f32,
+        u32::from(model.physics.clamp_wall_pressure),
+        arg(&p_out),
+        arg(&rho_out),
+        arg(&vm_out),
+        D as u32,
+    );
+    let p_gpu = f32::from_bytes(&client.read_one(p_out.0).unwrap()).to_vec();
+    let rho_gpu = f32::from_bytes(&client.read_one(rho_out.0).unwrap()).to_vec();
+    let vm_gpu = f32::from_bytes(&client.read_one(vm_out.0).unwrap()).to_vec();
+    let kinds = f.ints(c.kind);
+    // A wall whose only fluid neighbours sit at the very edge of the support (r = 2h to
+    // rounding, as on a lattice with h = 1.5 dp) has a Shepard weight near 1e-60 in f64 and
+    // zero in f32: its pressure is then undefined, and acts on no fluid. Such walls are left out.
+    let x = &f.real[c.x.0].data;
+    let full = 1.0 / model.dp.powi(D as i32);
+    let weight = |w: usize| -> f64 {
+        cpu.neighbours
+            .of(w)
+            .iter()
+            .map(|&b| {
+                let r = model.space.delta(
+                    &std::array::from_fn(|k| x[w * D + k]),
+                    &std::array::from_fn(|k| x[b as usize * D + k]),
+                );
+                let q = r.iter().map(|v| v * v).sum::<f64>().sqrt() / model.h();
+                lahar_physics::kernel::wendland_w(q, model.kernel.w_norm)
+            })
+            .sum()
+    };
+    let walls: Vec<usize> = (0..n)
+        .filter(|&i| kinds[i] == Kind::WALL && weight(i) > 1e-6 * full)
+        .collect();
+    let max_abs = |v: &[f64], of: &[usize], comps: usize| {
+        of.iter()
+            .flat_map(|&i| (0..comps).map(move |k| v[i * comps + k].abs()))
+            .fold(0.0f64, f64::max)
+    };
+    let (p_cpu, rho_cpu, vm_cpu) = (f.scalar(c.p), f.scalar(c.rho), &f.real[c.v_mirror.0].data);
+    let scale_p = max_abs(p_cpu, &walls, 1);
+    let scale_v = max_abs(vm_cpu, &walls, D);
+    let (mut worst_p, mut worst_rho, mut worst_v) = (0.0f64, 0.0f64, 0.0f64);
+    for &w in &walls {
+        worst_p = worst_p.max((p_gpu[w] as f64 - p_cpu[w]).abs());
+        worst_rho = worst_rho.max((rho_gpu[w] as f64 / rho_cpu[w] - 1.0).abs());
+        for k in 0..D {
+            worst_v = worst_v.max((vm_gpu[w * D + k] as f64 - vm_cpu[w * D + k]).abs());
+        }
+    }
+    eprintln!(
+        "{name}: walls: max |dp| = {worst_p:.3e} of {scale_p:.3e}, max |drho/rho| = {worst_rho:.3e}, max |dv| = {worst_v:.3e} of {scale_v:.3e}"
+    );
+    // Shepard averages of f32 values: a few f32 roundings of the largest value.
+    assert!(
+        worst_p < 1e-5 * scale_p,
+        "{name}: wall pressure differs by {worst_p:e}"
+    );
+    assert!(
+        worst_rho < 1e-6,
+        "{name}: wall density differs by {worst_rho:e} (relative)"
+    );
+    assert!(
+        worst_v < 1e-5 * scale_v,
+        "{name}: mirror velocity differs by {worst_v:e}"
+    );
+}
+
+#[test]
+fn wall_kernel_matches_the_cpu_pass_in_2d_and_3d() {
+    wall_parity::<2>("dam_break_2d");
+    wall_parity::<2>("poiseuille_bingham_2d");
+    wall_parity::<3>("hydrostatic_3d");
 }

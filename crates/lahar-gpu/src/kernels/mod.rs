@@ -3,3 +3,4 @@
 pub mod cells;
 pub mod eos;
 pub mod force;
+pub mod wall;
