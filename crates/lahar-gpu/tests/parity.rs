@@ -173,7 +173,7 @@ fn grid_of<const D: usize>(
         &client,
         &per_axis(&|k| model.space.max[k] - model.space.min[k]),
     );
-    let starts = upload_u32(&client, &cell_start);
+    let starts = upload_u32(&client, cell_start);
     lahar_gpu::kernels::cells::GridLaunch::new(
         arg(&origin),
         arg(&cell),
