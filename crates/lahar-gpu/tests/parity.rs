@@ -411,3 +411,55 @@ fn wall_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     wall_parity::<2>("poiseuille_bingham_2d");
     wall_parity::<3>("hydrostatic_3d");
 }
+
+#[test]
+fn device_positions_keep_nanometre_steps_and_wrap_into_the_period() {
+    use lahar_gpu::kernels::integrate::{AxesLaunch, advance_positions};
+    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    // Particle 0 creeps at 1e-6 m/s one metre from the origin; particle 1 crosses the
+    // periodic end x = 2 of axis 0 (period [0, 2)); both in 2-D.
+    let n = 2;
+    let x0: Vec<f64> = vec![1.0, 1.0, 1.999, 0.5];
+    let v: Vec<f32> = vec![1.0e-6, 1.0e-6, 2.0, 0.0];
+    let mut a = client.create_from_slice(f64::as_bytes(&x0));
+    let mut b = client.empty(4 * 8);
+    let x32 = client.empty(4 * 4);
+    let vh = client.create_from_slice(f32::as_bytes(&v));
+    let kh = client.create_from_slice(u32::as_bytes(&[0u32, 0u32]));
+    let axis_min = client.create_from_slice(f64::as_bytes(&[0.0f64, 0.0]));
+    let period = client.create_from_slice(f64::as_bytes(&[2.0f64, 1.0]));
+    let periodic = client.create_from_slice(u32::as_bytes(&[1u32, 0]));
+    let raw = |h: &cubecl::server::Handle, len| unsafe {
+        // SAFETY: every buffer here holds `len` elements of the kernel argument's type.
+        ArrayArg::from_raw_parts(h.clone(), len)
+    };
+    for _ in 0..1000 {
+        advance_positions::launch::<f64, f32, WgpuRuntime>(
+            &client,
+            CubeCount::Static(1, 1, 1),
+            CubeDim::new_1d(32),
+            raw(&b, 4),
+            raw(&x32, 4),
+            raw(&a, 4),
+            raw(&vh, 4),
+            raw(&vh, 4),
+            raw(&kh, n),
+            AxesLaunch::new(raw(&axis_min, 2), raw(&period, 2), raw(&periodic, 2)),
+            1.0e-3,
+            2,
+        );
+        std::mem::swap(&mut a, &mut b);
+    }
+    let x = f64::from_bytes(&client.read_one(a).unwrap()).to_vec();
+    let single = f32::from_bytes(&client.read_one(x32).unwrap()).to_vec();
+    // 1000 steps of 1e-9 m (1e-6 m/s in f32: 3e-8 relative) on both axes of particle 0.
+    assert!((x[0] - 1.000001).abs() < 1e-13, "x = {}", x[0]);
+    assert!((x[1] - 1.000001).abs() < 1e-13, "y = {}", x[1]);
+    // Particle 1 moved 2 m along the periodic axis: back where it started, inside [0, 2).
+    assert!(
+        (x[2] - 1.999).abs() < 1e-9 && (0.0..2.0).contains(&x[2]),
+        "x = {}",
+        x[2]
+    );
+    assert_eq!(single[2], x[2] as f32);
+}

@@ -3,4 +3,5 @@
 pub mod cells;
 pub mod eos;
 pub mod force;
+pub mod integrate;
 pub mod wall;

@@ -1,0 +1,71 @@
+//! Integrator stages (PHYSICS.md §5) on the device, as the CPU's: each integrated field is
+//! `saved + step * rate`, and positions `x^n + step (v^n + v) / 2`, wrapped into the period on
+//! periodic axes. Fluid particles only.
+//!
+//! Positions are kept in `P` = f64 (only additions and comparisons: exact on every backend
+//! that has f64, unlike f64 `exp`/`pow` on Vulkan), so displacements of 1e-9 m are not lost
+//! 1 m from the origin; the pair kernels read an f32 copy. A compensated f32 pair (hi, lo) does
+//! not survive the shader compilers: Mesa's NIR simplifies the error term `(hi - (s - bb)) +
+//! (d - bb)` to zero, and wgpu's SPIR-V does not mark it precise.
+
+use cubecl::prelude::*;
+
+/// `out = saved + step * rate`, `comps` components per particle.
+#[cube(launch)]
+pub fn advance<F: Float + CubeElement>(
+    out: &mut Array<F>,
+    saved: &Array<F>,
+    rate: &Array<F>,
+    kind: &Array<u32>,
+    step: F,
+    #[comptime] comps: u32,
+) {
+    let i = ABSOLUTE_POS;
+    if i < kind.len() && kind[i] == 0u32 {
+        for k in 0..comps {
+            let j = i * comps as usize + k as usize;
+            out[j] = saved[j] + step * rate[j];
+        }
+    }
+}
+
+/// The positions' axes: lower bound, period and whether it wraps, `dim` entries each.
+#[derive(CubeLaunch, CubeType)]
+pub struct Axes<P: Float> {
+    pub min: Array<P>,
+    pub period: Array<P>,
+    pub periodic: Array<u32>,
+}
+
+/// `x = x^n + step (v^n + v) / 2`, then wrapped into the period; `x32` receives the f32 copy.
+#[cube(launch)]
+#[allow(clippy::too_many_arguments)]
+pub fn advance_positions<P: Float + CubeElement, F: Float + CubeElement>(
+    x: &mut Array<P>,
+    x32: &mut Array<F>,
+    xn: &Array<P>,
+    vn: &Array<F>,
+    v: &Array<F>,
+    kind: &Array<u32>,
+    axes: &Axes<P>,
+    step: P,
+    #[comptime] dim: u32,
+) {
+    let i = ABSOLUTE_POS;
+    if i < kind.len() && kind[i] == 0u32 {
+        for k in 0..dim {
+            let j = i * dim as usize + k as usize;
+            let ku = k as usize;
+            let mut p = xn[j] + step * P::cast_from((vn[j] + v[j]) * F::new(0.5));
+            if axes.periodic[ku] == 1u32 {
+                if p >= axes.min[ku] + axes.period[ku] {
+                    p -= axes.period[ku];
+                } else if p < axes.min[ku] {
+                    p += axes.period[ku];
+                }
+            }
+            x[j] = p;
+            x32[j] = F::cast_from(p);
+        }
+    }
+}
