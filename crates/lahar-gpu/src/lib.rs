@@ -3,3 +3,4 @@
 
 pub mod device;
 pub mod kernels;
+pub mod materials;

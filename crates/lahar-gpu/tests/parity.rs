@@ -19,8 +19,8 @@ fn f32s(v: &[f64]) -> Vec<f32> {
 }
 
 /// Densities 3 % either side of rho0, varying from particle to particle.
-fn perturbed<const D: usize>(name: &str) -> Model<D> {
-    let mut model = case::build::<D>(&shipped(name)).unwrap().model;
+fn perturbed<const D: usize>(case: &Case) -> Model<D> {
+    let mut model = case::build::<D>(case).unwrap().model;
     let c = model.particles.core;
     for (i, rho) in model
         .particles
@@ -36,7 +36,7 @@ fn perturbed<const D: usize>(name: &str) -> Model<D> {
 
 #[test]
 fn eos_kernel_matches_the_cpu_pass() {
-    let mut model = perturbed::<2>("dam_break_2d");
+    let mut model = perturbed::<2>(&shipped("dam_break_2d"));
     let client = WgpuRuntime::client(&WgpuDevice::Cpu);
     let c = model.particles.core;
     let n = model.particles.len();
@@ -132,8 +132,8 @@ fn arg(h: &(cubecl::server::Handle, usize)) -> ArrayArg<WgpuRuntime> {
 
 /// A moving, compressed state of a shipped case with the CPU's derived fields (pressure,
 /// wall extrapolation, viscosity) computed, and the CPU's accelerations and density rates.
-fn cpu_state<const D: usize>(name: &str) -> (Model<D>, Vec<f64>, Vec<f64>, Cpu) {
-    let mut model = perturbed::<D>(name);
+fn cpu_state<const D: usize>(case: &Case) -> (Model<D>, Vec<f64>, Vec<f64>, Cpu) {
+    let mut model = perturbed::<D>(case);
     let mut cpu = Cpu::default();
     cpu.update_neighbours(&mut model);
     let c = model.particles.core;
@@ -185,7 +185,7 @@ fn grid_of<const D: usize>(
 }
 
 fn force_parity<const D: usize>(name: &str) {
-    let (model, acc_cpu, drho_cpu, cpu) = cpu_state::<D>(name);
+    let (model, acc_cpu, drho_cpu, cpu) = cpu_state::<D>(&shipped(name));
     let cell_start = &cpu.neighbours.cell_start;
     let client = WgpuRuntime::client(&WgpuDevice::Cpu);
     let c = model.particles.core;
@@ -295,7 +295,7 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
 }
 
 fn wall_parity<const D: usize>(name: &str) {
-    let (model, _, _, cpu) = cpu_state::<D>(name);
+    let (model, _, _, cpu) = cpu_state::<D>(&shipped(name));
     let cell_start = &cpu.neighbours.cell_start;
     let client = WgpuRuntime::client(&WgpuDevice::Cpu);
     let c = model.particles.core;
@@ -462,4 +462,129 @@ fn device_positions_keep_nanometre_steps_and_wrap_into_the_period() {
         x[2]
     );
     assert_eq!(single[2], x[2] as f32);
+}
+
+fn viscosity_parity<const D: usize>(case: &Case) {
+    use lahar_gpu::kernels::viscosity::{RheologyLaunch, StateLaunch, viscosity};
+    let name = case.path.display().to_string();
+    let (model, _, _, cpu) = cpu_state::<D>(case);
+    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let n = model.particles.len();
+    let t = lahar_gpu::materials::RheologyTables::of(&model.fluids);
+    let up = |v: &[f32]| (client.create_from_slice(f32::as_bytes(v)), v.len());
+    let up_u = |v: &[u32]| (client.create_from_slice(u32::as_bytes(v)), v.len());
+    let r = [
+        up_u(&t.law),
+        up(&t.c0),
+        up(&t.c1),
+        up(&t.c2),
+        up_u(&t.table_start),
+        up_u(&t.table_len),
+        up(&t.table_t),
+        up(&t.table_p),
+        up_u(&t.regularisation),
+        up(&t.time),
+        up(&t.min_shear_rate),
+        up(&t.max_viscosity),
+        up_u(&t.needs_shear_rate),
+    ];
+    let x = upload(&client, &f.real[c.x.0].data);
+    let v = upload(&client, &f.real[c.v.0].data);
+    let vm = upload(&client, &f.real[c.v_mirror.0].data);
+    let rho = upload(&client, f.scalar(c.rho));
+    let m = upload(&client, f.scalar(c.m));
+    let temp = upload(&client, f.scalar(c.t));
+    let kind = upload_u32(&client, f.ints(c.kind));
+    let fluid = upload_u32(&client, f.ints(c.fluid));
+    let mu = (client.empty(n * 4), n);
+    let gd = (client.empty(n * 4), n);
+    viscosity::launch::<f32, WgpuRuntime>(
+        &client,
+        CubeCount::Static(n.div_ceil(64) as u32, 1, 1),
+        CubeDim::new_1d(64),
+        StateLaunch::new(
+            arg(&x),
+            arg(&v),
+            arg(&vm),
+            arg(&rho),
+            arg(&m),
+            arg(&temp),
+            arg(&kind),
+            arg(&fluid),
+        ),
+        grid_of(&client, &model, &cpu.neighbours.cell_start),
+        RheologyLaunch::new(
+            arg(&r[0]),
+            arg(&r[1]),
+            arg(&r[2]),
+            arg(&r[3]),
+            arg(&r[4]),
+            arg(&r[5]),
+            arg(&r[6]),
+            arg(&r[7]),
+            arg(&r[8]),
+            arg(&r[9]),
+            arg(&r[10]),
+            arg(&r[11]),
+            arg(&r[12]),
+        ),
+        model.h() as f32,
+        model.kernel.f_norm as f32,
+        std::f32::consts::LN_10,
+        f32::MAX,
+        arg(&mu),
+        arg(&gd),
+        D as u32,
+    );
+    let mu_gpu = f32::from_bytes(&client.read_one(mu.0).unwrap()).to_vec();
+    let gd_gpu = f32::from_bytes(&client.read_one(gd.0).unwrap()).to_vec();
+    let gd_cpu = f.scalar(model.particles.shear_rate.expect("non-Newtonian case"));
+    let mu_cpu = f.scalar(c.mu);
+    let kinds = f.ints(c.kind);
+    let scale = gd_cpu.iter().fold(0.0f64, |s, g| s.max(*g));
+    let (mut worst_gd, mut worst_mu) = (0.0f64, 0.0f64);
+    for i in (0..n).filter(|&i| kinds[i] == Kind::FLUID) {
+        worst_gd = worst_gd.max((gd_gpu[i] as f64 - gd_cpu[i]).abs());
+        worst_mu = worst_mu.max((mu_gpu[i] as f64 / mu_cpu[i] - 1.0).abs());
+    }
+    eprintln!(
+        "{name}: max |d gd| = {worst_gd:.3e} of {scale:.3e}, max |d mu / mu| = {worst_mu:.3e}"
+    );
+    // Shear rates are sums like the force pass's (f32 positions and velocities); the
+    // viscosity then follows to the same relative order wherever it is not capped.
+    assert!(
+        worst_gd < 1e-4 * scale,
+        "{name}: shear rate differs by {worst_gd:e}"
+    );
+    assert!(
+        worst_mu < 1e-3,
+        "{name}: viscosity differs by {worst_mu:e} (relative)"
+    );
+}
+
+#[test]
+fn viscosity_kernel_matches_the_cpu_pass_in_2d_and_3d() {
+    viscosity_parity::<2>(&shipped("poiseuille_bingham_2d"));
+    viscosity_parity::<2>(&shipped("poiseuille_herschel_bulkley_2d"));
+    viscosity_parity::<3>(&shipped("poiseuille_bingham_narrow"));
+    // Temperature laws: K from a table, tau0 exponential, n from a VFT law.
+    let hb = shipped("poiseuille_herschel_bulkley_2d");
+    let source = hb
+        .source
+        .replace(
+            "consistency = 0.1",
+            "consistency = { law = \"table\", temperature = [280.0, 290.0, 300.0], value = [0.3, 0.15, 0.05] }",
+        )
+        .replace(
+            "yield_stress = 0.005",
+            "yield_stress = { law = \"exponential\", value = 0.005, b = 0.03, reference_temperature = 280.0 }",
+        )
+        .replace(
+            "index = 0.5",
+            "index = { law = \"vft\", a = -0.5, b = 10.0, c = 250.0 }",
+        )
+        .replace("rho0 = 1.0\n", "rho0 = 1.0\ntemperature = 293.15\n");
+    viscosity_parity::<2>(&Case::parse(&hb.path, source).unwrap());
 }

@@ -8,6 +8,11 @@
 use crate::math::Real;
 use cubecl::prelude::*;
 
+/// Below this determinant the matrix that corrects the velocity gradient is not inverted: a
+/// complete neighbourhood gives about 1, a half-space about 0.5^D, a few free-surface
+/// neighbours less.
+pub const MIN_CORRECTION_DETERMINANT: f32 = 0.05;
+
 /// One neighbour's weight in the velocity gradient
 /// `(grad v)_a = - sum_b V_b (v_a - v_b) (x) r_ab F_ab`: component `(i, j)` gains
 /// `weight * v_ab[i] * r_ab[j]`. The same weight times `r_ab[i] r_ab[j]` builds the

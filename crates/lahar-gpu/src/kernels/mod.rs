@@ -4,4 +4,5 @@ pub mod cells;
 pub mod eos;
 pub mod force;
 pub mod integrate;
+pub mod viscosity;
 pub mod wall;

@@ -13,12 +13,8 @@ use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
 use crate::vector::{dot, sub};
 use lahar_physics::kernel::wendland_f;
-use lahar_physics::rheology::{gradient_weight, shear_rate};
+use lahar_physics::rheology::{MIN_CORRECTION_DETERMINANT, gradient_weight, shear_rate};
 use rayon::prelude::*;
-
-/// Below this determinant the correction matrix is not inverted (a complete neighbourhood
-/// gives about 1; a half-space about 0.5^D).
-const MIN_CORRECTION_DETERMINANT: f64 = 0.05;
 
 type Matrix<const D: usize> = [[f64; D]; D];
 
@@ -97,7 +93,7 @@ pub fn velocity_gradient<const D: usize>(
         }
     }
     let det = determinant(&moment);
-    if det < MIN_CORRECTION_DETERMINANT {
+    if det < MIN_CORRECTION_DETERMINANT as f64 {
         return grad;
     }
     let inv = inverse(&moment, det);

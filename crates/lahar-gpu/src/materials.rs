@@ -1,0 +1,71 @@
+//! The materials table as the device reads it: flat arrays per fluid and per rheological
+//! parameter (see `kernels::viscosity` for the layout).
+
+use lahar_sim::materials::{Fluid, Parameter, Regularisation};
+
+/// Host copies of the arrays of `kernels::viscosity::Rheology`, in f32.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RheologyTables {
+    pub law: Vec<u32>,
+    pub c0: Vec<f32>,
+    pub c1: Vec<f32>,
+    pub c2: Vec<f32>,
+    pub table_start: Vec<u32>,
+    pub table_len: Vec<u32>,
+    pub table_t: Vec<f32>,
+    pub table_p: Vec<f32>,
+    pub regularisation: Vec<u32>,
+    pub time: Vec<f32>,
+    pub min_shear_rate: Vec<f32>,
+    pub max_viscosity: Vec<f32>,
+    pub needs_shear_rate: Vec<u32>,
+}
+
+impl RheologyTables {
+    pub fn of(fluids: &[Fluid]) -> Self {
+        let mut t = RheologyTables::default();
+        for f in fluids {
+            let r = &f.rheology;
+            for p in [&r.consistency, &r.index, &r.yield_stress] {
+                let (law, c) = match p {
+                    Parameter::Constant(v) => (0, [*v, 0.0, 0.0]),
+                    Parameter::Exponential {
+                        value,
+                        b,
+                        reference,
+                    } => (1, [*value, *b, *reference]),
+                    Parameter::Vft { a, b, c } => (2, [*a, *b, *c]),
+                    Parameter::Table { .. } => (3, [0.0; 3]),
+                };
+                t.law.push(law);
+                t.c0.push(c[0] as f32);
+                t.c1.push(c[1] as f32);
+                t.c2.push(c[2] as f32);
+                t.table_start.push(t.table_t.len() as u32);
+                if let Parameter::Table { temperature, value } = p {
+                    t.table_len.push(temperature.len() as u32);
+                    t.table_t.extend(temperature.iter().map(|&x| x as f32));
+                    t.table_p.extend(value.iter().map(|&x| x as f32));
+                } else {
+                    t.table_len.push(0);
+                }
+            }
+            let (code, time) = match r.regularisation {
+                Regularisation::Papanastasiou { time } => (0, time),
+                Regularisation::BiViscosity => (1, 0.0),
+            };
+            t.regularisation.push(code);
+            t.time.push(time as f32);
+            t.min_shear_rate.push(r.min_shear_rate as f32);
+            // An uncapped viscosity: the largest f32, which `min` leaves alone.
+            t.max_viscosity.push((r.max_viscosity as f32).min(f32::MAX));
+            t.needs_shear_rate.push(u32::from(r.needs_shear_rate()));
+        }
+        // Kernels index the table arrays only for table laws; keep them non-empty to bind.
+        if t.table_t.is_empty() {
+            t.table_t.push(0.0);
+            t.table_p.push(0.0);
+        }
+        t
+    }
+}
