@@ -4,7 +4,7 @@
 use crate::CliResult;
 use crate::resolve;
 use crate::with_dim;
-use lahar_sim::backend::{Backend, Cpu};
+use lahar_sim::backend::Backend;
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
 use lahar_sim::run::Run;
@@ -32,6 +32,8 @@ pub struct Args {
     /// Thread counts, e.g. 1,2.
     #[arg(long, value_delimiter = ',')]
     threads: Vec<usize>,
+    #[command(flatten)]
+    device: crate::DeviceArgs,
 }
 
 /// The paper's Table 2 (Bingham Poiseuille on one NVIDIA TITAN X Maxwell, GPUSPH):
@@ -88,11 +90,12 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build()?;
         let r = pool.install(|| -> Result<_, Box<dyn std::error::Error + Send + Sync>> {
             let setup = case::build::<D>(case).map_err(|e| e.to_string())?;
-            let mut run = Run::quiet(setup, Cpu::default());
+            let (backend, on) = args.device.open::<D>(true)?;
+            let mut run = Run::quiet(setup, backend);
             for _ in 0..args.warmup {
                 run.sim.step().map_err(|e| e.to_string())?;
             }
-            run.sim.backend.timings = Default::default();
+            run.sim.backend.reset_timings();
             let start = Instant::now();
             for _ in 0..args.steps {
                 run.sim.step().map_err(|e| e.to_string())?;
@@ -100,22 +103,23 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
             let wall = start.elapsed().as_secs_f64();
             let total = run.sim.model.particles.len();
             let fluid = run.sim.model.particles.count_kind(Kind::FLUID);
-            let pairs = Backend::<D>::pair_count(&run.sim.backend);
+            let pairs = run.sim.backend.pair_count();
             Ok((
                 total,
                 fluid,
                 wall,
-                run.sim.backend.timings,
+                run.sim.backend.timings(),
                 pairs,
+                on,
                 run.sim.last.map(|l| l.dt).unwrap_or(0.0),
             ))
         });
-        let (total, fluid, wall, timings, pairs, dt) = r.map_err(|e| e.to_string())?;
+        let (total, fluid, wall, timings, pairs, on, dt) = r.map_err(|e| e.to_string())?;
         let per_step = wall / args.steps as f64;
         let pss = total as f64 * args.steps as f64 / wall;
         let fss = fluid as f64 * args.steps as f64 / wall;
         println!(
-            "{} dp={} threads={n}: {total} particles ({fluid} fluid), {} steps, {:.2} ms/step, {:.3e} particle-steps/s ({:.3e} fluid), dt {:.3e} s, time ratio {}, {:.1} neighbours/particle",
+            "{} dp={} on {on}, threads={n}: {total} particles ({fluid} fluid), {} steps, {:.2} ms/step, {:.3e} particle-steps/s ({:.3e} fluid), dt {:.3e} s, time ratio {}{}",
             case.name(),
             case.file.particles.dp,
             args.steps,
@@ -124,7 +128,10 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
             fss,
             dt,
             crate::progress::ratio_text(dt / per_step),
-            pairs as f64 / total as f64
+            pairs.map_or(String::new(), |p| format!(
+                ", {:.1} neighbours/particle",
+                p as f64 / total as f64
+            ))
         );
         println!("  time per step: {}", timings.breakdown(args.steps));
         results.push((n, total, fluid, per_step, pss, fss, dt));

@@ -6,6 +6,7 @@ mod resolve;
 mod validate;
 
 use clap::{Parser, Subcommand};
+use lahar_gpu::select::Choice;
 use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
@@ -42,6 +43,8 @@ enum Command {
         /// Write a checkpoint every T simulated seconds (one is always written at the end).
         #[arg(long, value_name = "T")]
         checkpoint_every: Option<f64>,
+        #[command(flatten)]
+        device: DeviceArgs,
     },
     /// Continue a run from the checkpoint in its output directory.
     Resume {
@@ -50,6 +53,8 @@ enum Command {
         threads: Option<usize>,
         #[arg(long)]
         until: Option<f64>,
+        #[command(flatten)]
+        device: DeviceArgs,
     },
     /// Check a case: particle counts, memory, every default applied, initial dt.
     Check { case: String },
@@ -70,12 +75,14 @@ fn main() -> ExitCode {
             threads,
             until,
             checkpoint_every,
-        } => set_threads(threads).and_then(|_| run(&case, out, until, checkpoint_every)),
+            device,
+        } => set_threads(threads).and_then(|_| run(&case, out, until, checkpoint_every, &device)),
         Command::Resume {
             dir,
             threads,
             until,
-        } => set_threads(threads).and_then(|_| resume(&dir, until)),
+            device,
+        } => set_threads(threads).and_then(|_| resume(&dir, until, &device)),
         Command::Check { case } => check(&case),
         Command::Bench(args) => bench::run(&args),
         Command::Validate(args) => validate::run(&args),
@@ -108,6 +115,29 @@ fn info() {
 }
 
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Where the time loop runs.
+#[derive(clap::Args, Clone, Debug)]
+pub struct DeviceArgs {
+    /// cpu, cuda, wgpu, or auto: a real GPU when there is one (CUDA, then a hardware wgpu
+    /// adapter), else the CPU.
+    #[arg(long, default_value = "auto")]
+    backend: Choice,
+    /// The wgpu adapter, by part of its name as `lahar info` lists it; a software adapter
+    /// (llvmpipe) is used only when named here.
+    #[arg(long)]
+    adapter: Option<String>,
+}
+
+impl DeviceArgs {
+    /// The backend, and the device it runs on.
+    pub fn open<const D: usize>(
+        &self,
+        profile: bool,
+    ) -> Result<(Box<dyn Backend<D>>, String), String> {
+        lahar_gpu::select::backend::<D>(self.backend, self.adapter.as_deref(), profile)
+    }
+}
 
 fn set_threads(threads: Option<usize>) -> CliResult {
     if let Some(n) = threads {
@@ -142,15 +172,19 @@ fn run(
     out: Option<PathBuf>,
     until: Option<f64>,
     checkpoint_every: Option<f64>,
+    device: &DeviceArgs,
 ) -> CliResult {
     let case = resolve::case(name)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(case.name()));
-    with_dim!(case, run_dim(&case, &dir, until, checkpoint_every, false))
+    with_dim!(
+        case,
+        run_dim(&case, &dir, until, checkpoint_every, false, device)
+    )
 }
 
-fn resume(dir: &std::path::Path, until: Option<f64>) -> CliResult {
+fn resume(dir: &std::path::Path, until: Option<f64>, device: &DeviceArgs) -> CliResult {
     let case = Case::load(&dir.join("case.toml"))?;
-    with_dim!(case, run_dim(&case, dir, until, None, true))
+    with_dim!(case, run_dim(&case, dir, until, None, true, device))
 }
 
 fn run_dim<const D: usize>(
@@ -159,23 +193,25 @@ fn run_dim<const D: usize>(
     until: Option<f64>,
     checkpoint_every: Option<f64>,
     resume: bool,
+    device: &DeviceArgs,
 ) -> CliResult {
     let setup = case::build::<D>(case)?;
+    let (backend, on) = device.open::<D>(false)?;
     for w in &setup.warnings {
         eprintln!("warning: {w}");
     }
     let particles = setup.model.particles.len();
     let fluid = setup.model.particles.count_kind(Kind::FLUID);
     let mut run = if resume {
-        Run::resume(case, setup, Cpu::default(), dir)?
+        Run::resume(case, setup, backend, dir)?
     } else {
-        Run::create(case, setup, Cpu::default(), dir, checkpoint_every)?
+        Run::create(case, setup, backend, dir, checkpoint_every)?
     };
     let end = until
         .unwrap_or(run.settings.end_time)
         .min(run.settings.end_time);
     eprintln!(
-        "lahar: {} ({D}-D), {particles} particles ({fluid} fluid), {} backend, {} threads, from t = {:.4} s to {end} s, output in {}",
+        "lahar: {} ({D}-D), {particles} particles ({fluid} fluid), {} backend on {on}, {} CPU threads, from t = {:.4} s to {end} s, output in {}",
         case.name(),
         Backend::<D>::name(&run.sim.backend),
         rayon::current_num_threads(),

@@ -1,6 +1,8 @@
-//! GPU backend of Lahar (in progress): device discovery, and kernels that launch the
-//! lahar-physics formulas unchanged.
+//! GPU backend of Lahar: device discovery, the backend that keeps particles on the device,
+//! and the kernels, which launch the lahar-physics formulas unchanged.
 
+pub mod backend;
 pub mod device;
 pub mod kernels;
 pub mod materials;
+pub mod select;

@@ -307,16 +307,14 @@ fn wall_parity<const D: usize>(name: &str) {
     let x = upload(&client, &f.real[c.x.0].data);
     let v = upload(&client, &f.real[c.v.0].data);
     let a = upload(&client, &f.real[c.a.0].data);
-    let rho = upload(&client, f.scalar(c.rho));
-    let p = upload(&client, f.scalar(c.p));
+    let p_out = upload(&client, f.scalar(c.p));
+    let rho_out = upload(&client, f.scalar(c.rho));
     let kind = upload_u32(&client, f.ints(c.kind));
     let fluid = upload_u32(&client, f.ints(c.fluid));
     let rho0 = upload(&client, &per_fluid(|m| m.rho0));
     let b = upload(&client, &per_fluid(|m| m.stiffness()));
     let gamma = upload(&client, &per_fluid(|m| m.gamma));
     let external = upload(&client, &model.physics.external_acceleration());
-    let p_out = (client.empty(n * 4), n);
-    let rho_out = (client.empty(n * 4), n);
     let vm_out = (client.empty(n * D * 4), n * D);
     use lahar_gpu::kernels::wall::{FluidLaunch, wall};
     wall::launch::<f32, WgpuRuntime>(
@@ -327,8 +325,6 @@ fn wall_parity<const D: usize>(name: &str) {
             arg(&x),
             arg(&v),
             arg(&a),
-            arg(&rho),
-            arg(&p),
             arg(&kind),
             arg(&fluid),
             arg(&rho0),

@@ -6,7 +6,7 @@ use crate::neighbours::{self, NeighbourList};
 use crate::particles::Kind;
 use crate::passes::{self, force::Terms, timestep::DtLimits};
 use crate::probes::{Sample, shepard};
-use crate::vector::{Vector, dot};
+use crate::vector::{Vector, dot, is_finite};
 use lahar_physics::eos::cole_pressure;
 use lahar_physics::kernel::wendland_w;
 use rayon::prelude::*;
@@ -24,7 +24,8 @@ pub trait Backend<const D: usize> {
     fn evaluate(&mut self, model: &mut Model<D>);
     fn dt_limits(&self, model: &Model<D>) -> DtLimits;
     /// Recomputes the derived fields of the current state that output shows (fluid pressure,
-    /// wall pressure and density, effective viscosity, shear rate) without computing rates.
+    /// wall pressure and density, effective viscosity, shear rate) without computing rates,
+    /// and brings the host fields up to date.
     fn refresh_derived(&mut self, model: &mut Model<D>);
     fn save_state(&mut self, model: &mut Model<D>);
     fn restore_state(&mut self, model: &mut Model<D>);
@@ -34,8 +35,140 @@ pub trait Backend<const D: usize> {
     fn particle_terms(&self, model: &Model<D>, index: usize) -> Terms<D>;
     /// Fluid quantities interpolated at points (probes and gauges) from the current state.
     fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>>;
-    /// Number of neighbour pairs in the current lists (benchmarks).
-    fn pair_count(&self) -> usize;
+    /// Number of neighbour pairs in the current lists (benchmarks), where the backend keeps
+    /// lists.
+    fn pair_count(&self) -> Option<usize>;
+    /// The first fluid particle (lowest id) whose state is non-finite or whose density is out
+    /// of range, and what is wrong with it; the host fields hold the backend's state when
+    /// there is one.
+    fn find_unstable(&mut self, model: &mut Model<D>) -> Option<(usize, String)>;
+    /// Brings the host fields up to date with the backend's state (output, checkpoints).
+    fn sync_host(&mut self, model: &mut Model<D>);
+    /// Wall time per pass so far.
+    fn timings(&self) -> PassTimings;
+    fn reset_timings(&mut self);
+}
+
+/// Sorts the host particles by (cell, id), drops fluid particles that left the domain
+/// (returns how many) and records the positions the lists are built from.
+pub fn sort_and_drop<const D: usize>(model: &mut Model<D>) -> usize {
+    let c = model.particles.core;
+    let f = &mut model.particles.fields;
+    let (x, id, kind) = (f.vector::<D>(c.x), f.ints(c.id), f.ints(c.kind));
+    let order = neighbours::sort_order(&model.space, x, id);
+    let kept: Vec<u32> = order
+        .into_iter()
+        .filter(|&i| kind[i as usize] != Kind::FLUID || model.space.contains(&x[i as usize]))
+        .collect();
+    let removed = f.len() - kept.len();
+    f.gather(&kept);
+    let x = f.take(c.x);
+    f.restore(c.x_built, x.clone());
+    f.restore(c.x, x);
+    removed
+}
+
+/// The first fluid particle (lowest id) of the host state that is non-finite or whose
+/// density is out of range, and what is wrong with it.
+pub fn unstable_particle<const D: usize>(m: &Model<D>) -> Option<(usize, String)> {
+    let c = m.particles.core;
+    let f = &m.particles.fields;
+    let (x, v, rho) = (f.vector::<D>(c.x), f.vector::<D>(c.v), f.scalar(c.rho));
+    let (kind, fluid, id) = (f.ints(c.kind), f.ints(c.fluid), f.ints(c.id));
+    let max_dev = m.physics.max_density_deviation;
+    let mut worst: Option<(u32, usize, String)> = None;
+    for i in 0..f.len() {
+        if kind[i] != Kind::FLUID {
+            continue;
+        }
+        let rho0 = m.fluids[fluid[i] as usize].rho0;
+        let what = if !is_finite(&x[i]) {
+            Some(format!("position is {:?}", x[i]))
+        } else if !is_finite(&v[i]) {
+            Some(format!("velocity is {:?}", v[i]))
+        } else if !rho[i].is_finite() || (rho[i] / rho0 - 1.0).abs() > max_dev {
+            Some(format!(
+                "density {} outside rho0 (1 ± {max_dev}) = {rho0} (1 ± {max_dev})",
+                rho[i]
+            ))
+        } else {
+            None
+        };
+        if let Some(w) = what
+            && worst.as_ref().is_none_or(|(wid, _, _)| id[i] < *wid)
+        {
+            worst = Some((id[i], i, w));
+        }
+    }
+    worst.map(|(_, i, w)| (i, w))
+}
+
+/// Neighbour lists of the host particles, built from the positions they were sorted at.
+pub fn host_lists<const D: usize>(model: &Model<D>) -> NeighbourList {
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let kind = f.ints(c.kind);
+    neighbours::build(
+        &model.space,
+        f.vector::<D>(c.x_built),
+        model.search_radius(),
+        |a| kind[a] == Kind::FLUID,
+    )
+}
+
+/// A boxed backend is a backend: the binary picks one at run time.
+impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+    fn update_neighbours(&mut self, model: &mut Model<D>) -> usize {
+        (**self).update_neighbours(model)
+    }
+    fn restore_neighbours(&mut self, model: &mut Model<D>) {
+        (**self).restore_neighbours(model)
+    }
+    fn evaluate(&mut self, model: &mut Model<D>) {
+        (**self).evaluate(model)
+    }
+    fn dt_limits(&self, model: &Model<D>) -> DtLimits {
+        (**self).dt_limits(model)
+    }
+    fn refresh_derived(&mut self, model: &mut Model<D>) {
+        (**self).refresh_derived(model)
+    }
+    fn save_state(&mut self, model: &mut Model<D>) {
+        (**self).save_state(model)
+    }
+    fn restore_state(&mut self, model: &mut Model<D>) {
+        (**self).restore_state(model)
+    }
+    fn predictor(&mut self, model: &mut Model<D>, dt: f64) {
+        (**self).predictor(model, dt)
+    }
+    fn corrector(&mut self, model: &mut Model<D>, dt: f64) {
+        (**self).corrector(model, dt)
+    }
+    fn particle_terms(&self, model: &Model<D>, index: usize) -> Terms<D> {
+        (**self).particle_terms(model, index)
+    }
+    fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {
+        (**self).sample(model, points)
+    }
+    fn pair_count(&self) -> Option<usize> {
+        (**self).pair_count()
+    }
+    fn find_unstable(&mut self, model: &mut Model<D>) -> Option<(usize, String)> {
+        (**self).find_unstable(model)
+    }
+    fn sync_host(&mut self, model: &mut Model<D>) {
+        (**self).sync_host(model)
+    }
+    fn timings(&self) -> PassTimings {
+        (**self).timings()
+    }
+    fn reset_timings(&mut self) {
+        (**self).reset_timings()
+    }
 }
 
 /// Wall time spent in each pass, accumulated.
@@ -101,29 +234,6 @@ pub struct Cpu {
     pub timings: PassTimings,
 }
 
-impl Cpu {
-    fn sort_and_list<const D: usize>(&mut self, model: &mut Model<D>) -> usize {
-        let radius = model.search_radius();
-        let c = model.particles.core;
-        let f = &mut model.particles.fields;
-        let (x, id, kind) = (f.vector::<D>(c.x), f.ints(c.id), f.ints(c.kind));
-        let order = neighbours::sort_order(&model.space, x, id);
-        let kept: Vec<u32> = order
-            .into_iter()
-            .filter(|&i| kind[i as usize] != Kind::FLUID || model.space.contains(&x[i as usize]))
-            .collect();
-        let removed = f.len() - kept.len();
-        f.gather(&kept);
-        let x = f.take(c.x);
-        f.restore(c.x_built, x.clone());
-        f.restore(c.x, x);
-        let kind = f.ints(c.kind);
-        self.neighbours = neighbours::build(&model.space, f.vector::<D>(c.x), radius, |a| {
-            kind[a] == Kind::FLUID
-        });
-        removed
-    }
-}
 
 impl<const D: usize> Backend<D> for Cpu {
     fn name(&self) -> &'static str {
@@ -136,7 +246,9 @@ impl<const D: usize> Backend<D> for Cpu {
             if self.neighbours.start.len() == model.particles.len() + 1 && !needs_rebuild(model) {
                 0
             } else {
-                self.sort_and_list(model)
+                let removed = sort_and_drop(model);
+                self.neighbours = host_lists(model);
+                removed
             }
         });
         self.timings.prepare = slot;
@@ -144,15 +256,7 @@ impl<const D: usize> Backend<D> for Cpu {
     }
 
     fn restore_neighbours(&mut self, model: &mut Model<D>) {
-        let c = model.particles.core;
-        let f = &model.particles.fields;
-        let kind = f.ints(c.kind);
-        self.neighbours = neighbours::build(
-            &model.space,
-            f.vector::<D>(c.x_built),
-            model.search_radius(),
-            |a| kind[a] == Kind::FLUID,
-        );
+        self.neighbours = host_lists(model);
     }
 
     fn evaluate(&mut self, model: &mut Model<D>) {
@@ -197,8 +301,22 @@ impl<const D: usize> Backend<D> for Cpu {
         passes::force::particle_terms(model, &self.neighbours, index)
     }
 
-    fn pair_count(&self) -> usize {
-        self.neighbours.pair_count()
+    fn pair_count(&self) -> Option<usize> {
+        Some(self.neighbours.pair_count())
+    }
+
+    fn find_unstable(&mut self, model: &mut Model<D>) -> Option<(usize, String)> {
+        unstable_particle(model)
+    }
+
+    fn sync_host(&mut self, _model: &mut Model<D>) {}
+
+    fn timings(&self) -> PassTimings {
+        self.timings
+    }
+
+    fn reset_timings(&mut self) {
+        self.timings = PassTimings::default();
     }
 
     fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {

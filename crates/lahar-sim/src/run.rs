@@ -321,7 +321,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         }
     }
 
-    fn diagnostics_row(&self, o: &mut Outputs) {
+    fn diagnostics_row(&mut self, o: &mut Outputs) {
+        self.sim.backend.sync_host(&mut self.sim.model);
         let s = diagnostics::summary(&self.sim.model);
         let t = self.sim.time;
         let row = match &self.sim.last {
@@ -377,7 +378,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         Ok(())
     }
 
-    fn write_checkpoint(&self, o: &Outputs) -> Result<(), RunError> {
+    fn write_checkpoint(&mut self, o: &Outputs) -> Result<(), RunError> {
+        self.sim.backend.sync_host(&mut self.sim.model);
         let schedules: Vec<f64> = [Some(o.vtu), Some(o.probe), Some(o.diag), o.checkpoint]
             .into_iter()
             .flatten()

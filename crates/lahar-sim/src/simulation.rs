@@ -3,9 +3,8 @@
 
 use crate::backend::Backend;
 use crate::model::Model;
-use crate::particles::Kind;
 use crate::passes::timestep::DtLimits;
-use crate::vector::{Vector, is_finite};
+use crate::vector::Vector;
 use std::fmt;
 
 /// What one step did.
@@ -126,7 +125,7 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         self.removed += at_predictor;
         self.backend.evaluate(m);
         self.backend.corrector(m, dt);
-        if let Some((index, quantity)) = self.find_unstable() {
+        if let Some((index, quantity)) = self.backend.find_unstable(&mut self.model) {
             return Err(self.diagnose(index, quantity, dt));
         }
         self.time += dt;
@@ -138,42 +137,6 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         };
         self.last = Some(info);
         Ok(info)
-    }
-
-    /// The first fluid particle (lowest id) whose state is non-finite or whose density is out
-    /// of range, and what is wrong with it.
-    fn find_unstable(&self) -> Option<(usize, String)> {
-        let m = &self.model;
-        let c = m.particles.core;
-        let f = &m.particles.fields;
-        let (x, v, rho) = (f.vector::<D>(c.x), f.vector::<D>(c.v), f.scalar(c.rho));
-        let (kind, fluid, id) = (f.ints(c.kind), f.ints(c.fluid), f.ints(c.id));
-        let max_dev = m.physics.max_density_deviation;
-        let mut worst: Option<(u32, usize, String)> = None;
-        for i in 0..f.len() {
-            if kind[i] != Kind::FLUID {
-                continue;
-            }
-            let rho0 = m.fluids[fluid[i] as usize].rho0;
-            let what = if !is_finite(&x[i]) {
-                Some(format!("position is {:?}", x[i]))
-            } else if !is_finite(&v[i]) {
-                Some(format!("velocity is {:?}", v[i]))
-            } else if !rho[i].is_finite() || (rho[i] / rho0 - 1.0).abs() > max_dev {
-                Some(format!(
-                    "density {} outside rho0 (1 ± {max_dev}) = {rho0} (1 ± {max_dev})",
-                    rho[i]
-                ))
-            } else {
-                None
-            };
-            if let Some(w) = what
-                && worst.as_ref().is_none_or(|(wid, _, _)| id[i] < *wid)
-            {
-                worst = Some((id[i], i, w));
-            }
-        }
-        worst.map(|(_, i, w)| (i, w))
     }
 
     /// Re-evaluates the failing particle's terms at the predictor state that produced its

@@ -29,6 +29,15 @@ pub fn advance<F: Float + CubeElement>(
     }
 }
 
+/// `out = input`, element by element (saving and restoring state n).
+#[cube(launch)]
+pub fn copy<T: Numeric>(input: &Array<T>, out: &mut Array<T>) {
+    let i = ABSOLUTE_POS;
+    if i < out.len() {
+        out[i] = input[i];
+    }
+}
+
 /// The positions' axes: lower bound, period and whether it wraps, `dim` entries each.
 #[derive(CubeLaunch, CubeType)]
 pub struct Axes<P: Float> {

@@ -15,8 +15,6 @@ pub struct Fluid<F: Float> {
     pub x: Array<F>,
     pub v: Array<F>,
     pub a: Array<F>,
-    pub rho: Array<F>,
-    pub p: Array<F>,
     pub kind: Array<u32>,
     pub fluid: Array<u32>,
     pub rho0: Array<F>,
@@ -24,8 +22,9 @@ pub struct Fluid<F: Float> {
     pub gamma: Array<F>,
 }
 
-/// Writes `p`, `rho` and `v_mirror` of the wall particles; `external` is gravity plus the
-/// body force (length `dim`), `clamp` (1) keeps wall pressures non-negative.
+/// Writes `p`, `rho` and `v_mirror` of the wall particles from the fluid particles' `p` and
+/// `rho` in the same arrays; `external` is gravity plus the body force (length `dim`),
+/// `clamp` (1) keeps wall pressures non-negative.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn wall<F: Real>(
@@ -35,13 +34,13 @@ pub fn wall<F: Real>(
     h: F,
     w_norm: F,
     clamp: u32,
-    p_out: &mut Array<F>,
-    rho_out: &mut Array<F>,
+    p: &mut Array<F>,
+    rho: &mut Array<F>,
     v_mirror: &mut Array<F>,
     #[comptime] dim: u32,
 ) {
     let w = ABSOLUTE_POS;
-    if w < s.rho.len() && s.kind[w] == 1u32 {
+    if w < s.kind.len() && s.kind[w] == 1u32 {
         let xw0 = component::<F>(&s.x, w, 0u32, dim);
         let xw1 = component::<F>(&s.x, w, 1u32, dim);
         let xw2 = component::<F>(&s.x, w, 2u32, dim);
@@ -74,7 +73,7 @@ pub fn wall<F: Real>(
                         let q = F::sqrt_of(r0 * r0 + r1 * r1 + r2 * r2) / h;
                         let wk = wendland_w::<F>(q, w_norm);
                         num +=
-                            adami_numerator::<F>(s.p[b], s.rho[b], g0 * r0 + g1 * r1 + g2 * r2, wk);
+                            adami_numerator::<F>(p[b], rho[b], g0 * r0 + g1 * r1 + g2 * r2, wk);
                         weight += wk;
                         sv0 += component::<F>(&s.v, b, 0u32, dim) * wk;
                         sv1 += component::<F>(&s.v, b, 1u32, dim) * wk;
@@ -83,10 +82,10 @@ pub fn wall<F: Real>(
                 }
             }
         }
-        let p = adami_pressure::<F>(num, weight, clamp == 1u32);
-        p_out[w] = p;
+        let pw = adami_pressure::<F>(num, weight, clamp == 1u32);
+        p[w] = pw;
         let m = s.fluid[w] as usize;
-        rho_out[w] = cole_density::<F>(p, s.rho0[m], s.stiffness[m], s.gamma[m]);
+        rho[w] = cole_density::<F>(pw, s.rho0[m], s.stiffness[m], s.gamma[m]);
         let base = w * dim as usize;
         v_mirror[base] = mirrored_velocity::<F>(component::<F>(&s.v, w, 0u32, dim), sv0, weight);
         v_mirror[base + 1] =

@@ -1,0 +1,976 @@
+//! The GPU backend: the particle fields live on the device and every pass of the time loop
+//! runs there as a kernel (sort, EOS, wall, viscosity, force, dt limits, integrator, checks,
+//! probes). Per step only the dt minima and two flags come back; fields come back at output
+//! and checkpoint times (`sync_host`).
+//!
+//! Fields mirror the host registry one to one: f32 on the device, except positions (the
+//! current ones, those of state n and those the cells were built from), which are f64 as on
+//! the CPU (see `kernels::integrate`), with an f32 copy for the pair kernels.
+
+use crate::kernels::{cells, eos, force, integrate, probes, reduce, sort, step, viscosity, wall};
+use crate::materials::RheologyTables;
+use cubecl::prelude::*;
+use cubecl::server::Handle;
+use lahar_sim::backend::{self, Backend, PassTimings};
+use lahar_sim::fields::RealId;
+use lahar_sim::model::Model;
+use lahar_sim::passes::force::Terms;
+use lahar_sim::passes::integrate::integrated;
+use lahar_sim::passes::timestep::{DtLimits, Limit};
+use lahar_sim::probes::Sample;
+use lahar_sim::vector::Vector;
+use std::time::Instant;
+
+/// Threads per workgroup: at 256, 16 M particles stay within the 65 535 workgroups one
+/// dimension of a dispatch allows.
+const BLOCK: u32 = 256;
+/// Cells per thread of the scan's first and last stages.
+const SCAN_CHUNK: u32 = 64;
+/// Entries per thread of a reduction stage.
+const REDUCE_SPAN: usize = 64;
+
+/// A device array: its handle and its number of elements.
+#[derive(Clone)]
+struct Buf {
+    handle: Handle,
+    len: usize,
+}
+
+impl Buf {
+    fn arg<R: Runtime>(&self) -> ArrayArg<R> {
+        // SAFETY: `len` is the number of elements the buffer was created with, in the element
+        // type of the kernel argument it is passed to (every caller pairs them so).
+        unsafe { ArrayArg::from_raw_parts(self.handle.clone(), self.len) }
+    }
+}
+
+/// One host field on the device.
+#[derive(Clone)]
+struct DeviceField {
+    buf: Buf,
+    comps: usize,
+    /// f64 on the device (positions), else f32 (reals) or u32 (ints).
+    wide: bool,
+}
+
+/// Case constants on the device, uploaded once.
+struct Consts {
+    origin: Buf,
+    cell: Buf,
+    dims: Buf,
+    periodic: Buf,
+    period: Buf,
+    lo: Buf,
+    hi: Buf,
+    lo64: Buf,
+    hi64: Buf,
+    period64: Buf,
+    rho0: Buf,
+    stiffness: Buf,
+    gamma: Buf,
+    c0: Buf,
+    delta_h_c0: Buf,
+    gravity: Buf,
+    external: Buf,
+    dt_coefficients: Buf,
+    rheology: [Buf; 13],
+    cells: usize,
+}
+
+pub struct Gpu<R: Runtime> {
+    client: ComputeClient<R>,
+    name: &'static str,
+    consts: Option<Consts>,
+    real: Vec<DeviceField>,
+    int: Vec<Buf>,
+    /// f32 copy of the positions, for the pair kernels.
+    x32: Buf,
+    /// Each particle's cell at the last build, and the cell ranges of that build.
+    cell: Buf,
+    cell_start: Buf,
+    /// Scratch for the shear rate when no fluid needs it (the viscosity kernel writes one).
+    shear_scratch: Buf,
+    n: usize,
+    /// Synchronise after each pass so that `timings` attributes time to passes (benchmarks).
+    pub profile: bool,
+    /// Sorts done on the device, and on the host (the first, and after a particle jumped
+    /// more than one cell).
+    pub device_sorts: usize,
+    pub host_sorts: usize,
+    timings: PassTimings,
+}
+
+fn f32s(v: &[f64]) -> Vec<f32> {
+    v.iter().map(|&x| x as f32).collect()
+}
+
+impl<R: Runtime> Gpu<R> {
+    pub fn new(client: ComputeClient<R>, name: &'static str) -> Self {
+        let empty = Buf {
+            handle: client.create_from_slice(u32::as_bytes(&[0])),
+            len: 1,
+        };
+        Gpu {
+            client,
+            name,
+            consts: None,
+            real: Vec::new(),
+            int: Vec::new(),
+            x32: empty.clone(),
+            cell: empty.clone(),
+            cell_start: empty.clone(),
+            shear_scratch: empty,
+            n: 0,
+            profile: false,
+            device_sorts: 0,
+            host_sorts: 0,
+            timings: PassTimings::default(),
+        }
+    }
+
+    fn f32_buf(&self, v: &[f32]) -> Buf {
+        Buf {
+            handle: self.client.create_from_slice(f32::as_bytes(v)),
+            len: v.len(),
+        }
+    }
+
+    fn u32_buf(&self, v: &[u32]) -> Buf {
+        Buf {
+            handle: self.client.create_from_slice(u32::as_bytes(v)),
+            len: v.len(),
+        }
+    }
+
+    fn f64_buf(&self, v: &[f64]) -> Buf {
+        Buf {
+            handle: self.client.create_from_slice(f64::as_bytes(v)),
+            len: v.len(),
+        }
+    }
+
+    fn empty(&self, len: usize, bytes: usize) -> Buf {
+        Buf {
+            handle: self.client.empty(len.max(1) * bytes),
+            len,
+        }
+    }
+
+    fn read_u32(&self, bufs: &[&Buf]) -> Vec<Vec<u32>> {
+        let bytes = cubecl::future::block_on(
+            self.client
+                .read_async(bufs.iter().map(|b| b.handle.clone()).collect()),
+        )
+        .expect("reading device memory");
+        bytes
+            .iter()
+            .zip(bufs)
+            .map(|(b, buf)| u32::from_bytes(b)[..buf.len].to_vec())
+            .collect()
+    }
+
+    fn read_f32(&self, buf: &Buf) -> Vec<f32> {
+        let b = self
+            .client
+            .read_one(buf.handle.clone())
+            .expect("reading device memory");
+        f32::from_bytes(&b)[..buf.len].to_vec()
+    }
+
+    fn read_f64(&self, buf: &Buf) -> Vec<f64> {
+        let b = self
+            .client
+            .read_one(buf.handle.clone())
+            .expect("reading device memory");
+        f64::from_bytes(&b)[..buf.len].to_vec()
+    }
+
+    fn blocks(n: usize) -> CubeCount {
+        CubeCount::Static((n as u32).div_ceil(BLOCK).max(1), 1, 1)
+    }
+
+    fn dim() -> CubeDim {
+        CubeDim::new_1d(BLOCK)
+    }
+
+    fn consts(&self) -> &Consts {
+        self.consts.as_ref().expect("uploaded before use")
+    }
+
+    fn field(&self, id: RealId) -> &Buf {
+        &self.real[id.0].buf
+    }
+
+    fn grid(&self, cell_start: &Buf) -> cells::GridLaunch<f32, R> {
+        let c = self.consts();
+        cells::GridLaunch::new(
+            c.origin.arg(),
+            c.cell.arg(),
+            c.dims.arg(),
+            c.periodic.arg(),
+            c.period.arg(),
+            cell_start.arg(),
+        )
+    }
+
+    fn wide(model_id: RealId, core: &lahar_sim::particles::Core) -> bool {
+        [core.x, core.x_n, core.x_built].contains(&model_id)
+    }
+
+    fn upload_consts<const D: usize>(&mut self, model: &Model<D>) {
+        let grid = model.space.grid();
+        let sp = &model.space;
+        let axes = |g: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..D).map(g).collect() };
+        let per_fluid =
+            |g: &dyn Fn(&lahar_sim::materials::Fluid) -> f64| -> Vec<f32> {
+                model.fluids.iter().map(|f| g(f) as f32).collect()
+            };
+        let h = model.h();
+        let dd = model.physics.density_diffusion;
+        let co = model.physics.dt;
+        let t = RheologyTables::of(&model.fluids);
+        let rheology = [
+            self.u32_buf(&t.law),
+            self.f32_buf(&t.c0),
+            self.f32_buf(&t.c1),
+            self.f32_buf(&t.c2),
+            self.u32_buf(&t.table_start),
+            self.u32_buf(&t.table_len),
+            self.f32_buf(&t.table_t),
+            self.f32_buf(&t.table_p),
+            self.u32_buf(&t.regularisation),
+            self.f32_buf(&t.time),
+            self.f32_buf(&t.min_shear_rate),
+            self.f32_buf(&t.max_viscosity),
+            self.u32_buf(&t.needs_shear_rate),
+        ];
+        self.consts = Some(Consts {
+            origin: self.f32_buf(&f32s(&axes(&|k| grid.origin[k]))),
+            cell: self.f32_buf(&f32s(&axes(&|k| grid.cell[k]))),
+            dims: self.u32_buf(&grid.dims.map(|d| d as u32)),
+            periodic: self.u32_buf(&sp.periodic.map(u32::from)),
+            period: self.f32_buf(&f32s(&axes(&|k| sp.max[k] - sp.min[k]))),
+            lo: self.f32_buf(&f32s(&sp.min)),
+            hi: self.f32_buf(&f32s(&sp.max)),
+            lo64: self.f64_buf(&sp.min),
+            hi64: self.f64_buf(&sp.max),
+            period64: self.f64_buf(&axes(&|k| sp.max[k] - sp.min[k])),
+            rho0: self.f32_buf(&per_fluid(&|f| f.rho0)),
+            stiffness: self.f32_buf(&per_fluid(&|f| f.stiffness())),
+            gamma: self.f32_buf(&per_fluid(&|f| f.gamma)),
+            c0: self.f32_buf(&per_fluid(&|f| f.c0)),
+            delta_h_c0: self.f32_buf(&per_fluid(&|f| dd.map_or(0.0, |d| d.delta * h * f.c0))),
+            gravity: self.f32_buf(&f32s(&model.physics.gravity)),
+            external: self.f32_buf(&f32s(&model.physics.external_acceleration())),
+            dt_coefficients: self.f32_buf(&f32s(&[co.force, co.sound, co.viscous])),
+            rheology,
+            cells: sp.cell_count(),
+        });
+    }
+
+    /// Uploads every host field, in the host's order, with the cells and cell ranges of the
+    /// positions the host sorted them at.
+    fn upload<const D: usize>(&mut self, model: &Model<D>) {
+        if self.consts.is_none() {
+            self.upload_consts(model);
+        }
+        let core = model.particles.core;
+        let f = &model.particles.fields;
+        self.n = f.len();
+        self.real = f
+            .real
+            .iter()
+            .enumerate()
+            .map(|(i, rf)| {
+                let wide = Self::wide(RealId(i), &core);
+                let buf = if wide {
+                    self.f64_buf(&rf.data)
+                } else {
+                    self.f32_buf(&f32s(&rf.data))
+                };
+                DeviceField {
+                    buf,
+                    comps: rf.comps,
+                    wide,
+                }
+            })
+            .collect();
+        self.int = f.int.iter().map(|i| self.u32_buf(&i.data)).collect();
+        self.x32 = self.f32_buf(&f32s(&f.real[core.x.0].data));
+        let space = &model.space;
+        let cells: Vec<u32> = f
+            .vector::<D>(core.x_built)
+            .iter()
+            .map(|x| space.cell_index(&space.cell_coords(x)) as u32)
+            .collect();
+        let mut start = vec![0u32; space.cell_count() + 1];
+        for &c in &cells {
+            start[c as usize + 1] += 1;
+        }
+        for k in 1..start.len() {
+            start[k] += start[k - 1];
+        }
+        self.cell = self.u32_buf(&cells);
+        self.cell_start = self.u32_buf(&start);
+        self.shear_scratch = self.empty(self.n, 4);
+    }
+
+    /// The host fields from the device (resized to the device's particle count).
+    fn download<const D: usize>(&self, model: &mut Model<D>) {
+        let f = &mut model.particles.fields;
+        f.resize(self.n);
+        for (host, dev) in f.real.iter_mut().zip(&self.real) {
+            host.data = if dev.wide {
+                self.read_f64(&dev.buf)
+            } else {
+                self.read_f32(&dev.buf).iter().map(|&x| x as f64).collect()
+            };
+        }
+        for (host, dev) in f.int.iter_mut().zip(&self.int) {
+            host.data = self.read_u32(&[dev]).remove(0);
+        }
+    }
+
+    /// The minimum of `values` (ties to the smaller key) and its key, through stages that
+    /// each cut the count by [`REDUCE_SPAN`].
+    fn min_with_key<V: Numeric + CubeElement>(
+        &self,
+        values: Buf,
+        keys: Buf,
+        none: V,
+        bytes: usize,
+    ) -> (Buf, Buf) {
+        let (mut values, mut keys) = (values, keys);
+        loop {
+            let count = values.len;
+            let threads = count.div_ceil(REDUCE_SPAN).max(1);
+            let out_v = self.empty(threads, bytes);
+            let out_k = self.empty(threads, 4);
+            reduce::min_stage::launch::<V, R>(
+                &self.client,
+                Self::blocks(threads),
+                Self::dim(),
+                values.arg(),
+                keys.arg(),
+                count as u32,
+                threads as u32,
+                none,
+                out_v.arg(),
+                out_k.arg(),
+            );
+            values = out_v;
+            keys = out_k;
+            if threads == 1 {
+                return (values, keys);
+            }
+        }
+    }
+
+    /// Whether every entry of a 0/1 flag array is 1.
+    fn all_ok(&self, flags: Buf) -> bool {
+        let keys = flags.clone();
+        let (v, _) = self.min_with_key::<u32>(flags, keys, 1, 4);
+        self.read_u32(&[&v])[0][0] == 1
+    }
+
+    fn timed(&mut self, pick: fn(&mut PassTimings) -> &mut f64, start: Instant) {
+        if self.profile {
+            cubecl::future::block_on(self.client.sync()).expect("device synchronisation");
+            *pick(&mut self.timings) += start.elapsed().as_secs_f64();
+        }
+    }
+
+    fn lists_valid<const D: usize>(&self, model: &Model<D>) -> bool {
+        let c = model.particles.core;
+        let k = self.consts();
+        let ok = self.empty(self.n, 4);
+        step::lists_valid::launch::<f64, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            self.field(c.x).arg(),
+            self.field(c.x_built).arg(),
+            self.int[c.kind.0].arg(),
+            k.lo64.arg(),
+            k.hi64.arg(),
+            k.periodic.arg(),
+            model.rebuild_displacement().powi(2),
+            ok.arg(),
+            D as u32,
+        );
+        self.all_ok(ok)
+    }
+
+    /// Sorts on the device (see `kernels::sort`); `None` when a particle jumped further than
+    /// one cell and the host must sort.
+    fn device_sort<const D: usize>(&mut self, model: &Model<D>) -> Option<usize> {
+        let c = model.particles.core;
+        let ncells = self.consts().cells;
+        let new_cell = self.empty(self.n, 4);
+        let moved_ok = self.empty(self.n, 4);
+        let old_grid = self.cell_start.clone();
+        {
+            let k = self.consts();
+            sort::assign_cells::launch::<f32, R>(
+                &self.client,
+                Self::blocks(self.n),
+                Self::dim(),
+                self.x32.arg(),
+                self.int[c.kind.0].arg(),
+                self.cell.arg(),
+                self.grid(&old_grid),
+                k.lo.arg(),
+                k.hi.arg(),
+                new_cell.arg(),
+                moved_ok.arg(),
+                D as u32,
+            );
+        }
+        if !self.all_ok(moved_ok) {
+            return None;
+        }
+        let counts = self.empty(ncells, 4);
+        sort::count_cells::launch::<f32, R>(
+            &self.client,
+            Self::blocks(ncells),
+            Self::dim(),
+            new_cell.arg(),
+            self.grid(&old_grid),
+            counts.arg(),
+            D as u32,
+        );
+        let chunks = ncells.div_ceil(SCAN_CHUNK as usize);
+        let sums = self.empty(chunks, 4);
+        sort::chunk_sums::launch::<R>(
+            &self.client,
+            Self::blocks(chunks),
+            Self::dim(),
+            counts.arg(),
+            SCAN_CHUNK,
+            sums.arg(),
+        );
+        sort::scan_chunk_sums::launch::<R>(
+            &self.client,
+            CubeCount::Static(1, 1, 1),
+            CubeDim::new_1d(1),
+            sums.arg(),
+        );
+        let new_start = self.empty(ncells + 1, 4);
+        sort::chunk_starts::launch::<R>(
+            &self.client,
+            Self::blocks(chunks),
+            Self::dim(),
+            counts.arg(),
+            sums.arg(),
+            SCAN_CHUNK,
+            new_start.arg(),
+        );
+        let kept = self.read_u32(&[&new_start])[0][ncells] as usize;
+        let source = self.empty(kept, 4);
+        sort::destinations::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            new_cell.arg(),
+            self.int[c.id.0].arg(),
+            self.grid(&old_grid),
+            new_start.arg(),
+            source.arg(),
+            D as u32,
+        );
+        let gathered = |input: &Buf, comps: usize, bytes: usize| -> Buf {
+            let out = self.empty(kept * comps, bytes);
+            match bytes {
+                8 => sort::gather::launch::<f64, R>(
+                    &self.client,
+                    Self::blocks(kept),
+                    Self::dim(),
+                    input.arg(),
+                    source.arg(),
+                    out.arg(),
+                    comps as u32,
+                ),
+                _ => sort::gather::launch::<u32, R>(
+                    &self.client,
+                    Self::blocks(kept),
+                    Self::dim(),
+                    input.arg(),
+                    source.arg(),
+                    out.arg(),
+                    comps as u32,
+                ),
+            }
+            out
+        };
+        // f32 and u32 arrays move alike: a gather copies 4-byte words.
+        let real: Vec<DeviceField> = self
+            .real
+            .iter()
+            .map(|f| DeviceField {
+                buf: gathered(&f.buf, f.comps, if f.wide { 8 } else { 4 }),
+                comps: f.comps,
+                wide: f.wide,
+            })
+            .collect();
+        let int: Vec<Buf> = self.int.iter().map(|b| gathered(b, 1, 4)).collect();
+        let x32 = gathered(&self.x32, D, 4);
+        let cell = gathered(&new_cell, 1, 4);
+        let removed = self.n - kept;
+        self.real = real;
+        self.int = int;
+        self.x32 = x32;
+        self.cell = cell;
+        self.cell_start = new_start;
+        self.n = kept;
+        self.shear_scratch = self.empty(kept, 4);
+        self.copy(c.x, c.x_built);
+        self.device_sorts += 1;
+        Some(removed)
+    }
+
+    /// `to = from` on the device, every particle (same shape and element size).
+    fn copy(&self, from: RealId, to: RealId) {
+        let (src, dst) = (&self.real[from.0], &self.real[to.0]);
+        let len = src.buf.len;
+        if src.wide {
+            integrate::copy::launch::<f64, R>(
+                &self.client,
+                Self::blocks(len),
+                Self::dim(),
+                src.buf.arg(),
+                dst.buf.arg(),
+            );
+        } else {
+            integrate::copy::launch::<u32, R>(
+                &self.client,
+                Self::blocks(len),
+                Self::dim(),
+                src.buf.arg(),
+                dst.buf.arg(),
+            );
+        }
+    }
+
+    fn eos(&self, model_core: &lahar_sim::particles::Core) {
+        let c = model_core;
+        let k = self.consts();
+        eos::eos::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            self.field(c.rho).arg(),
+            self.int[c.fluid.0].arg(),
+            self.int[c.kind.0].arg(),
+            k.rho0.arg(),
+            k.stiffness.arg(),
+            k.gamma.arg(),
+            k.c0.arg(),
+            self.field(c.p).arg(),
+            self.field(c.c).arg(),
+        );
+    }
+
+    fn wall<const D: usize>(&self, model: &Model<D>) {
+        let c = model.particles.core;
+        let k = self.consts();
+        wall::wall::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            wall::FluidLaunch::new(
+                self.x32.arg(),
+                self.field(c.v).arg(),
+                self.field(c.a).arg(),
+                self.int[c.kind.0].arg(),
+                self.int[c.fluid.0].arg(),
+                k.rho0.arg(),
+                k.stiffness.arg(),
+                k.gamma.arg(),
+            ),
+            self.grid(&self.cell_start),
+            k.external.arg(),
+            model.h() as f32,
+            model.kernel.w_norm as f32,
+            u32::from(model.physics.clamp_wall_pressure),
+            self.field(c.p).arg(),
+            self.field(c.rho).arg(),
+            self.field(c.v_mirror).arg(),
+            D as u32,
+        );
+    }
+
+    fn viscosity<const D: usize>(&self, model: &Model<D>) {
+        let c = model.particles.core;
+        let k = self.consts();
+        let r = &k.rheology;
+        let gd = model
+            .particles
+            .shear_rate
+            .map_or(&self.shear_scratch, |id| self.field(id));
+        viscosity::viscosity::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            viscosity::StateLaunch::new(
+                self.x32.arg(),
+                self.field(c.v).arg(),
+                self.field(c.v_mirror).arg(),
+                self.field(c.rho).arg(),
+                self.field(c.m).arg(),
+                self.field(c.t).arg(),
+                self.int[c.kind.0].arg(),
+                self.int[c.fluid.0].arg(),
+            ),
+            self.grid(&self.cell_start),
+            viscosity::RheologyLaunch::new(
+                r[0].arg(),
+                r[1].arg(),
+                r[2].arg(),
+                r[3].arg(),
+                r[4].arg(),
+                r[5].arg(),
+                r[6].arg(),
+                r[7].arg(),
+                r[8].arg(),
+                r[9].arg(),
+                r[10].arg(),
+                r[11].arg(),
+                r[12].arg(),
+            ),
+            model.h() as f32,
+            model.kernel.f_norm as f32,
+            std::f32::consts::LN_10,
+            f32::MAX,
+            self.field(c.mu).arg(),
+            gd.arg(),
+            D as u32,
+        );
+    }
+
+    fn force<const D: usize>(&self, model: &Model<D>) {
+        let c = model.particles.core;
+        let k = self.consts();
+        let dd = model.physics.density_diffusion;
+        force::force::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            force::StateLaunch::new(
+                self.x32.arg(),
+                self.field(c.v).arg(),
+                self.field(c.v_mirror).arg(),
+                self.field(c.rho).arg(),
+                self.field(c.p).arg(),
+                self.field(c.m).arg(),
+                self.field(c.mu).arg(),
+                self.field(c.c).arg(),
+                self.int[c.kind.0].arg(),
+                self.int[c.fluid.0].arg(),
+            ),
+            self.grid(&self.cell_start),
+            force::TermsLaunch::new(
+                k.delta_h_c0.arg(),
+                k.rho0.arg(),
+                k.c0.arg(),
+                k.gravity.arg(),
+                k.external.arg(),
+            ),
+            model.h() as f32,
+            model.kernel.f_norm as f32,
+            model.physics.artificial_viscosity.unwrap_or(0.0) as f32,
+            u32::from(dd.is_some()),
+            u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
+            self.field(c.a).arg(),
+            self.field(c.drho).arg(),
+            D as u32,
+        );
+    }
+
+    /// `field = saved + step * rate` for each integrated pair, fluid particles only.
+    fn advance_pairs<const D: usize>(&self, model: &Model<D>, step: f64) {
+        let c = model.particles.core;
+        for pair in integrated(&c) {
+            integrate::advance::launch::<f32, R>(
+                &self.client,
+                Self::blocks(self.n),
+                Self::dim(),
+                self.field(pair.field).arg(),
+                self.field(pair.saved).arg(),
+                self.field(pair.rate).arg(),
+                self.int[c.kind.0].arg(),
+                step as f32,
+                self.real[pair.field.0].comps as u32,
+            );
+        }
+    }
+
+    fn advance_positions<const D: usize>(&self, model: &Model<D>, step: f64) {
+        let c = model.particles.core;
+        let k = self.consts();
+        integrate::advance_positions::launch::<f64, f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            self.field(c.x).arg(),
+            self.x32.arg(),
+            self.field(c.x_n).arg(),
+            self.field(c.v_n).arg(),
+            self.field(c.v).arg(),
+            self.int[c.kind.0].arg(),
+            integrate::AxesLaunch::new(k.lo64.arg(), k.period64.arg(), k.periodic.arg()),
+            step,
+            D as u32,
+        );
+    }
+
+    fn copy_state<const D: usize>(&self, model: &Model<D>, to_saved: bool) {
+        let c = model.particles.core;
+        for pair in integrated(&c) {
+            if to_saved {
+                self.copy(pair.field, pair.saved);
+            } else {
+                self.copy(pair.saved, pair.field);
+            }
+        }
+        if to_saved {
+            self.copy(c.x, c.x_n);
+        } else {
+            // x = x^n (+ 0 v), which also refreshes the f32 copy.
+            self.advance_positions(model, 0.0);
+        }
+    }
+}
+
+impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn update_neighbours(&mut self, model: &mut Model<D>) -> usize {
+        let start = Instant::now();
+        let on_device = if self.consts.is_none() {
+            None
+        } else if self.lists_valid(model) {
+            Some(0)
+        } else {
+            self.device_sort(model)
+        };
+        let removed = on_device.unwrap_or_else(|| {
+            if self.consts.is_some() {
+                self.download(model);
+            }
+            let removed = backend::sort_and_drop(model);
+            self.upload(model);
+            self.host_sorts += 1;
+            removed
+        });
+        self.timed(|t| &mut t.prepare, start);
+        removed
+    }
+
+    fn restore_neighbours(&mut self, model: &mut Model<D>) {
+        self.upload(model);
+    }
+
+    fn evaluate(&mut self, model: &mut Model<D>) {
+        let c = model.particles.core;
+        let start = Instant::now();
+        self.eos(&c);
+        self.timed(|t| &mut t.eos, start);
+        let start = Instant::now();
+        self.wall(model);
+        self.timed(|t| &mut t.wall, start);
+        let start = Instant::now();
+        self.viscosity(model);
+        self.timed(|t| &mut t.viscosity, start);
+        let start = Instant::now();
+        self.force(model);
+        self.timed(|t| &mut t.force, start);
+    }
+
+    fn dt_limits(&self, model: &Model<D>) -> DtLimits {
+        let c = model.particles.core;
+        let k = self.consts();
+        let out: [Buf; 3] = std::array::from_fn(|_| self.empty(self.n, 4));
+        step::limits::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            self.field(c.v).arg(),
+            self.field(c.a).arg(),
+            self.field(c.rho).arg(),
+            self.field(c.mu).arg(),
+            self.field(c.c).arg(),
+            self.int[c.kind.0].arg(),
+            k.dt_coefficients.arg(),
+            model.h() as f32,
+            f32::MAX,
+            out[0].arg(),
+            out[1].arg(),
+            out[2].arg(),
+            D as u32,
+        );
+        let ids = &self.int[c.id.0];
+        let reduced: Vec<Buf> = out
+            .into_iter()
+            .flat_map(|v| {
+                let (v, key) = self.min_with_key::<f32>(v, ids.clone(), f32::MAX, 4);
+                [v, key]
+            })
+            .collect();
+        // One read for the six words: the three minima (f32 bits) and their ids.
+        let words = self.read_u32(&reduced.iter().collect::<Vec<_>>());
+        let limit = |j: usize| {
+            let dt = f32::from_bits(words[2 * j][0]);
+            Limit {
+                dt: if dt == f32::MAX {
+                    f64::INFINITY
+                } else {
+                    dt as f64
+                },
+                id: words[2 * j + 1][0],
+            }
+        };
+        DtLimits {
+            force: limit(0),
+            sound: limit(1),
+            viscous: limit(2),
+        }
+    }
+
+    fn refresh_derived(&mut self, model: &mut Model<D>) {
+        let c = model.particles.core;
+        self.eos(&c);
+        self.wall(model);
+        self.viscosity(model);
+        self.download(model);
+    }
+
+    fn save_state(&mut self, model: &mut Model<D>) {
+        self.copy_state(model, true);
+    }
+
+    fn restore_state(&mut self, model: &mut Model<D>) {
+        self.copy_state(model, false);
+    }
+
+    fn predictor(&mut self, model: &mut Model<D>, dt: f64) {
+        let start = Instant::now();
+        self.advance_positions(model, 0.5 * dt);
+        self.advance_pairs(model, 0.5 * dt);
+        self.timed(|t| &mut t.integrate, start);
+    }
+
+    fn corrector(&mut self, model: &mut Model<D>, dt: f64) {
+        let start = Instant::now();
+        self.advance_pairs(model, dt);
+        self.advance_positions(model, dt);
+        self.timed(|t| &mut t.integrate, start);
+    }
+
+    /// The terms on the host, in f64, from the device's state (`find_unstable` brought the
+    /// host fields up to date; the diagnosis re-evaluates on the device first).
+    fn particle_terms(&self, model: &Model<D>, index: usize) -> Terms<D> {
+        let mut host = model.clone();
+        self.download(&mut host);
+        let lists = backend::host_lists(&host);
+        lahar_sim::passes::force::particle_terms(&host, &lists, index)
+    }
+
+    fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {
+        if points.is_empty() {
+            return Vec::new();
+        }
+        let c = model.particles.core;
+        let k = self.consts();
+        let flat: Vec<f32> = points.iter().flatten().map(|&x| x as f32).collect();
+        let pts = self.f32_buf(&flat);
+        let sums = self.empty(points.len() * (2 + D), 4);
+        probes::sample::launch::<f32, R>(
+            &self.client,
+            Self::blocks(points.len()),
+            Self::dim(),
+            probes::FluidLaunch::new(
+                self.x32.arg(),
+                self.field(c.v).arg(),
+                self.field(c.rho).arg(),
+                self.field(c.m).arg(),
+                self.int[c.kind.0].arg(),
+                self.int[c.fluid.0].arg(),
+                k.rho0.arg(),
+                k.stiffness.arg(),
+                k.gamma.arg(),
+            ),
+            self.grid(&self.cell_start),
+            pts.arg(),
+            model.h() as f32,
+            model.kernel.w_norm as f32,
+            sums.arg(),
+            D as u32,
+        );
+        self.read_f32(&sums)
+            .chunks_exact(2 + D)
+            .map(|s| {
+                let w = s[0] as f64;
+                if w > 0.0 {
+                    Sample {
+                        fraction: w,
+                        pressure: s[1] as f64 / w,
+                        velocity: std::array::from_fn(|k| s[2 + k] as f64 / w),
+                    }
+                } else {
+                    Sample {
+                        fraction: 0.0,
+                        pressure: 0.0,
+                        velocity: [0.0; D],
+                    }
+                }
+            })
+            .collect()
+    }
+
+    fn pair_count(&self) -> Option<usize> {
+        None
+    }
+
+    fn find_unstable(&mut self, model: &mut Model<D>) -> Option<(usize, String)> {
+        let c = model.particles.core;
+        let ok = self.empty(self.n, 4);
+        step::stable::launch::<f64, f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            self.field(c.x).arg(),
+            self.field(c.v).arg(),
+            self.field(c.rho).arg(),
+            self.int[c.kind.0].arg(),
+            self.int[c.fluid.0].arg(),
+            self.consts().rho0.arg(),
+            model.physics.max_density_deviation as f32,
+            f64::MAX,
+            f32::MAX,
+            ok.arg(),
+            D as u32,
+        );
+        if self.all_ok(ok) {
+            return None;
+        }
+        self.download(model);
+        backend::unstable_particle(model)
+    }
+
+    fn sync_host(&mut self, model: &mut Model<D>) {
+        if self.consts.is_some() {
+            self.download(model);
+        }
+    }
+
+    fn timings(&self) -> PassTimings {
+        self.timings
+    }
+
+    fn reset_timings(&mut self) {
+        self.timings = PassTimings::default();
+    }
+}
+

@@ -1,0 +1,218 @@
+//! Sorting particles by (cell, id) on the device, gather-only and deterministic.
+//!
+//! Between two builds no particle moves more than the lists' skin, far less than one cell
+//! (cells are at least the search radius wide), so every particle's new cell is one of the
+//! 3^D cells adjacent to its old one. Each new cell then counts its particles by walking the
+//! adjacent old cells, and each particle finds its rank inside its new cell as the number of
+//! particles of that cell with a smaller id, again from the adjacent old cells. Counts, a scan
+//! and ranks give every particle its destination without atomics, so the order inside a cell
+//! is by id, as on the CPU. A particle that did jump further (only an unstable run does) is
+//! flagged, and the host sorts instead.
+
+use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component};
+use cubecl::prelude::*;
+
+/// The coordinates of cell `index` (axis 0 fastest).
+#[cube]
+fn coords<F: Float>(index: u32, grid: &Grid<F>, #[comptime] dim: u32) -> (u32, u32, u32) {
+    let c0 = index % grid.dims[0];
+    let c1 = (index / grid.dims[0]) % grid.dims[1];
+    let mut c2 = 0u32;
+    if dim == 3 {
+        c2 = index / (grid.dims[0] * grid.dims[1]);
+    }
+    (c0, c1, c2)
+}
+
+/// Whether `cell` is one of the 3^D cells adjacent to `around` (itself included).
+#[cube]
+fn is_adjacent<F: Float>(cell: u32, around: u32, grid: &Grid<F>, #[comptime] dim: u32) -> bool {
+    let (c0, c1, c2) = coords::<F>(around, grid, dim);
+    let mut found = false;
+    for code in 0..adjacent_count(dim) {
+        if adjacent_cell::<F>(code, c0, c1, c2, grid, dim) == cell {
+            found = true;
+        }
+    }
+    found
+}
+
+/// Each particle's new cell, or the cell count for a fluid particle outside the domain
+/// `[lo, hi]` on the non-periodic axes (it is dropped). `moved_ok[i]` is 0 where a particle
+/// left the 3^D cells around `old_cell[i]` (the host must sort), 1 elsewhere.
+#[cube(launch)]
+#[allow(clippy::too_many_arguments)]
+pub fn assign_cells<F: Float>(
+    x: &Array<F>,
+    kind: &Array<u32>,
+    old_cell: &Array<u32>,
+    grid: &Grid<F>,
+    lo: &Array<F>,
+    hi: &Array<F>,
+    new_cell: &mut Array<u32>,
+    moved_ok: &mut Array<u32>,
+    #[comptime] dim: u32,
+) {
+    let i = ABSOLUTE_POS;
+    if i < kind.len() {
+        let mut inside = true;
+        for k in 0..dim {
+            let xk = component::<F>(x, i, k, dim);
+            if grid.periodic[k as usize] == 0u32 && (xk < lo[k as usize] || xk > hi[k as usize])
+            {
+                inside = false;
+            }
+        }
+        let none = cell_count::<F>(grid, dim);
+        let mut ok = 1u32;
+        if kind[i] == 0u32 && !inside {
+            new_cell[i] = none;
+        } else {
+            let c0 = cell_of::<F>(component::<F>(x, i, 0u32, dim), grid, 0usize);
+            let c1 = cell_of::<F>(component::<F>(x, i, 1u32, dim), grid, 1usize);
+            let mut cell = c0 + grid.dims[0] * c1;
+            if dim == 3 {
+                let c2 = cell_of::<F>(component::<F>(x, i, 2u32, dim), grid, 2usize);
+                cell += grid.dims[0] * grid.dims[1] * c2;
+            }
+            new_cell[i] = cell;
+            if !is_adjacent::<F>(cell, old_cell[i], grid, dim) {
+                ok = 0u32;
+            }
+        }
+        moved_ok[i] = ok;
+    }
+}
+
+/// The number of particles whose new cell is `c`, for every cell `c` (grid holds the old
+/// cell ranges).
+#[cube(launch)]
+pub fn count_cells<F: Float>(
+    new_cell: &Array<u32>,
+    grid: &Grid<F>,
+    counts: &mut Array<u32>,
+    #[comptime] dim: u32,
+) {
+    let c = ABSOLUTE_POS as u32;
+    let total = cell_count::<F>(grid, dim);
+    if c < total {
+        let (c0, c1, c2) = coords::<F>(c, grid, dim);
+        let mut n = 0u32;
+        for code in 0..adjacent_count(dim) {
+            let old = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
+            if old != total {
+                let old = old as usize;
+                for j in grid.cell_start[old]..grid.cell_start[old + 1] {
+                    if new_cell[j as usize] == c {
+                        n += 1u32;
+                    }
+                }
+            }
+        }
+        counts[c as usize] = n;
+    }
+}
+
+/// Sums of `chunk` consecutive entries of `counts`, one per thread.
+#[cube(launch)]
+pub fn chunk_sums(counts: &Array<u32>, chunk: u32, sums: &mut Array<u32>) {
+    let t = ABSOLUTE_POS;
+    if t < sums.len() {
+        let start = t as u32 * chunk;
+        let mut end = start + chunk;
+        if end > counts.len() as u32 {
+            end = counts.len() as u32;
+        }
+        let mut s = 0u32;
+        for k in start..end {
+            s += counts[k as usize];
+        }
+        sums[t] = s;
+    }
+}
+
+/// Exclusive prefix sums of the chunk sums, in place, on one thread: there are few chunks.
+#[cube(launch)]
+pub fn scan_chunk_sums(sums: &mut Array<u32>) {
+    if ABSOLUTE_POS == 0 {
+        let mut running = 0u32;
+        for k in 0..sums.len() {
+            let s = sums[k];
+            sums[k] = running;
+            running += s;
+        }
+    }
+}
+
+/// `starts[c]`: exclusive prefix sum of `counts`, from each chunk's offset; the last entry
+/// (one past the cells) receives the total.
+#[cube(launch)]
+pub fn chunk_starts(counts: &Array<u32>, offsets: &Array<u32>, chunk: u32, starts: &mut Array<u32>) {
+    let t = ABSOLUTE_POS;
+    if t < offsets.len() {
+        let start = t as u32 * chunk;
+        let mut end = start + chunk;
+        if end > counts.len() as u32 {
+            end = counts.len() as u32;
+        }
+        let mut running = offsets[t];
+        for k in start..end {
+            starts[k as usize] = running;
+            running += counts[k as usize];
+        }
+        if end == counts.len() as u32 {
+            starts[counts.len()] = running;
+        }
+    }
+}
+
+/// `source[k]`: the old index of the particle that goes to sorted position `k`, from its new
+/// cell's start and its rank by id inside that cell (grid holds the old cell ranges).
+#[cube(launch)]
+pub fn destinations<F: Float>(
+    new_cell: &Array<u32>,
+    id: &Array<u32>,
+    grid: &Grid<F>,
+    new_start: &Array<u32>,
+    source: &mut Array<u32>,
+    #[comptime] dim: u32,
+) {
+    let i = ABSOLUTE_POS;
+    let total = cell_count::<F>(grid, dim);
+    if i < new_cell.len() && new_cell[i] != total {
+        let c = new_cell[i];
+        let (c0, c1, c2) = coords::<F>(c, grid, dim);
+        let mut rank = 0u32;
+        for code in 0..adjacent_count(dim) {
+            let old = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
+            if old != total {
+                let old = old as usize;
+                for j in grid.cell_start[old]..grid.cell_start[old + 1] {
+                    let j = j as usize;
+                    if new_cell[j] == c && id[j] < id[i] {
+                        rank += 1u32;
+                    }
+                }
+            }
+        }
+        let dest = new_start[c as usize] + rank;
+        source[dest as usize] = i as u32;
+    }
+}
+
+/// `out[k] = input[source[k]]`, `comps` values per particle.
+#[cube(launch)]
+pub fn gather<T: Numeric>(
+    input: &Array<T>,
+    source: &Array<u32>,
+    out: &mut Array<T>,
+    #[comptime] comps: u32,
+) {
+    let k = ABSOLUTE_POS;
+    if k < source.len() {
+        let from = source[k] as usize;
+        for c in 0..comps {
+            out[k * comps as usize + c as usize] = input[from * comps as usize + c as usize];
+        }
+    }
+}

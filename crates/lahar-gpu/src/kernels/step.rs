@@ -1,0 +1,133 @@
+//! Per-particle quantities the time loop reduces: the three dt limits of PHYSICS.md §5, the
+//! instability check, and whether the lists must be rebuilt.
+
+use super::cells::component;
+use cubecl::prelude::*;
+use lahar_physics::Real;
+use lahar_physics::timestep::{force_limit, sound_limit, viscous_limit};
+
+/// Squared length of particle `i`'s vector.
+#[cube]
+fn norm2<F: Float>(a: &Array<F>, i: usize, #[comptime] dim: u32) -> F {
+    let mut s = F::new(0.0);
+    for k in 0..dim {
+        let c = component::<F>(a, i, k, dim);
+        s += c * c;
+    }
+    s
+}
+
+/// The force, sound and viscous limits of each fluid particle (`big` elsewhere); `co` holds
+/// the three coefficients.
+#[cube(launch)]
+#[allow(clippy::too_many_arguments)]
+pub fn limits<F: Real>(
+    v: &Array<F>,
+    a: &Array<F>,
+    rho: &Array<F>,
+    mu: &Array<F>,
+    cs: &Array<F>,
+    kind: &Array<u32>,
+    co: &Array<F>,
+    h: F,
+    big: F,
+    force: &mut Array<F>,
+    sound: &mut Array<F>,
+    viscous: &mut Array<F>,
+    #[comptime] dim: u32,
+) {
+    let i = ABSOLUTE_POS;
+    if i < kind.len() {
+        let mut f = big;
+        let mut s = big;
+        let mut vi = big;
+        if kind[i] == 0u32 {
+            f = force_limit::<F>(co[0], h, norm2::<F>(a, i, dim), big);
+            s = sound_limit::<F>(co[1], h, cs[i], norm2::<F>(v, i, dim));
+            vi = viscous_limit::<F>(co[2], h, rho[i], mu[i], big);
+        }
+        force[i] = f;
+        sound[i] = s;
+        viscous[i] = vi;
+    }
+}
+
+/// 0 for a fluid particle whose position or velocity is not finite or whose density is
+/// outside `rho0 (1 ± max_dev)`, 1 elsewhere. NaN fails every ordered comparison, so a
+/// component is finite exactly when `|c| <= big` holds.
+#[cube(launch)]
+#[allow(clippy::too_many_arguments)]
+pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
+    x: &Array<P>,
+    v: &Array<F>,
+    rho: &Array<F>,
+    kind: &Array<u32>,
+    fluid: &Array<u32>,
+    rho0: &Array<F>,
+    max_dev: F,
+    big_p: P,
+    big: F,
+    ok: &mut Array<u32>,
+    #[comptime] dim: u32,
+) {
+    let i = ABSOLUTE_POS;
+    if i < kind.len() {
+        let mut good = 1u32;
+        if kind[i] == 0u32 {
+            for k in 0..dim {
+                let j = i * dim as usize + k as usize;
+                if !(P::abs(x[j]) <= big_p) || !(F::abs(v[j]) <= big) {
+                    good = 0u32;
+                }
+            }
+            let dev = F::abs(rho[i] / rho0[fluid[i] as usize] - F::new(1.0));
+            if !(dev <= max_dev) {
+                good = 0u32;
+            }
+        }
+        ok[i] = good;
+    }
+}
+
+/// 0 where a particle has moved more than `limit` since the lists were built (nearest image
+/// on periodic axes) or a fluid particle has left `[lo, hi]` on a non-periodic axis, else 1.
+#[cube(launch)]
+#[allow(clippy::too_many_arguments)]
+pub fn lists_valid<P: Float + CubeElement>(
+    x: &Array<P>,
+    built: &Array<P>,
+    kind: &Array<u32>,
+    lo: &Array<P>,
+    hi: &Array<P>,
+    periodic: &Array<u32>,
+    limit2: P,
+    ok: &mut Array<u32>,
+    #[comptime] dim: u32,
+) {
+    let i = ABSOLUTE_POS;
+    if i < kind.len() {
+        let mut d2 = P::new(0.0);
+        let mut inside = true;
+        for k in 0..dim {
+            let ku = k as usize;
+            let j = i * dim as usize + ku;
+            let mut d = x[j] - built[j];
+            if periodic[ku] == 1u32 {
+                let period = hi[ku] - lo[ku];
+                if d > period * P::new(0.5) {
+                    d -= period;
+                } else if d < P::new(0.0) - period * P::new(0.5) {
+                    d += period;
+                }
+            } else if x[j] < lo[ku] || x[j] > hi[ku] {
+                inside = false;
+            }
+            d2 += d * d;
+        }
+        let mut good = 1u32;
+        if d2 > limit2 || (kind[i] == 0u32 && !inside) {
+            good = 0u32;
+        }
+        ok[i] = good;
+    }
+}
