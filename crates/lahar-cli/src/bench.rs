@@ -90,17 +90,26 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build()?;
         let r = pool.install(|| -> Result<_, Box<dyn std::error::Error + Send + Sync>> {
             let setup = case::build::<D>(case).map_err(|e| e.to_string())?;
-            let (backend, on) = args.device.open::<D>(true)?;
+            let (backend, on) = args.device.open::<D>(false)?;
             let mut run = Run::quiet(setup, backend);
-            for _ in 0..args.warmup {
-                run.sim.step().map_err(|e| e.to_string())?;
-            }
+            let steps = |run: &mut Run<D, Box<dyn Backend<D>>>, n: u64| -> Result<f64, String> {
+                let start = Instant::now();
+                for _ in 0..n {
+                    run.sim.step().map_err(|e| e.to_string())?;
+                }
+                run.sim.backend.wait();
+                Ok(start.elapsed().as_secs_f64())
+            };
+            steps(&mut run, args.warmup)?;
             run.sim.backend.reset_timings();
-            let start = Instant::now();
-            for _ in 0..args.steps {
-                run.sim.step().map_err(|e| e.to_string())?;
+            let wall = steps(&mut run, args.steps)?;
+            // A GPU backend attributes time to passes only when it waits for each: the
+            // breakdown then comes from as many steps again, untimed.
+            if run.sim.backend.name() != "cpu" {
+                run.sim.backend.reset_timings();
+                run.sim.backend.set_profiling(true);
+                steps(&mut run, args.steps)?;
             }
-            let wall = start.elapsed().as_secs_f64();
             let total = run.sim.model.particles.len();
             let fluid = run.sim.model.particles.count_kind(Kind::FLUID);
             let pairs = run.sim.backend.pair_count();

@@ -64,6 +64,12 @@ enum Command {
     Validate(validate::Args),
     /// List the compute devices this machine offers: CPU threads, CUDA GPUs, wgpu adapters.
     Info,
+    /// Step the parity cases (small dam breaks 2-D and 3-D, Bingham Poiseuille) on the CPU and
+    /// on a GPU backend and compare the fields.
+    Parity {
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
 }
 
 fn main() -> ExitCode {
@@ -90,6 +96,7 @@ fn main() -> ExitCode {
             info();
             Ok(())
         }
+        Command::Parity { device } => parity(&device),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -114,6 +121,41 @@ fn info() {
     adapters.iter().for_each(|d| println!("{d}"));
 }
 
+fn parity(device: &DeviceArgs) -> CliResult {
+    use lahar_gpu::parity::{CASES, compare};
+    let mut failed = Vec::new();
+    for (name, dp, steps) in CASES {
+        let mut case = resolve::case(name)?;
+        case.file.particles.dp = dp;
+        let d = match case.dimension() {
+            2 => compare::<2>(&case, device.open::<2>(false)?.0, steps),
+            _ => compare::<3>(&case, device.open::<3>(false)?.0, steps),
+        };
+        match d {
+            Ok(d) => {
+                println!("{d}");
+                failed.extend(d.failures().into_iter().map(|f| format!("{name}: {f}")));
+            }
+            Err(e) => failed.push(format!("{name}: {e}")),
+        }
+    }
+    let on = device.open::<3>(false)?.1;
+    for f in &failed {
+        println!("FAILED {f}");
+    }
+    println!(
+        "result: parity on={} cases={} passed={}",
+        on.replace(' ', "_"),
+        CASES.len(),
+        failed.is_empty()
+    );
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err("parity bars exceeded".into())
+    }
+}
+
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;
 
 /// Where the time loop runs.
@@ -136,6 +178,15 @@ impl DeviceArgs {
         profile: bool,
     ) -> Result<(Box<dyn Backend<D>>, String), String> {
         lahar_gpu::select::backend::<D>(self.backend, self.adapter.as_deref(), profile)
+    }
+}
+
+impl lahar_sim::backend::Backends for DeviceArgs {
+    fn make2(&self) -> Result<Box<dyn Backend<2>>, String> {
+        self.open::<2>(false).map(|b| b.0)
+    }
+    fn make3(&self) -> Result<Box<dyn Backend<3>>, String> {
+        self.open::<3>(false).map(|b| b.0)
     }
 }
 

@@ -4,7 +4,7 @@
 use crate::CliResult;
 use crate::progress::Progress;
 use crate::resolve;
-use lahar_sim::validation::{self, Report, hydrostatic, poiseuille, spheric};
+use lahar_sim::validation::{self, Control, Report, hydrostatic, poiseuille, spheric};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -32,6 +32,8 @@ pub struct Args {
     out: Option<PathBuf>,
     #[arg(long)]
     threads: Option<usize>,
+    #[command(flatten)]
+    device: crate::DeviceArgs,
 }
 
 fn default_reference() -> PathBuf {
@@ -75,6 +77,12 @@ pub fn run(args: &Args) -> CliResult {
         PathBuf::from("runs").join(format!("validate_{name}{suffix}"))
     });
     let stop = crate::stop_flag();
+    let on = args.device.open::<3>(false)?.1;
+    eprintln!("{name}: runs on {on}");
+    let ctl = Control {
+        stop: &stop,
+        backends: &args.device,
+    };
     let mut bar: Option<Progress> = None;
     let mut last = f64::NEG_INFINITY;
     let mut progress = |t: f64, end: f64| {
@@ -87,8 +95,8 @@ pub fn run(args: &Args) -> CliResult {
         b.tick(t);
     };
     let report: Report = match name.as_str() {
-        "hydrostatic_2d" => hydrostatic::validate::<2>(&case, &dir, &stop, &mut progress)?,
-        "hydrostatic_3d" => hydrostatic::validate::<3>(&case, &dir, &stop, &mut progress)?,
+        "hydrostatic_2d" => hydrostatic::validate::<2>(&case, &dir, &ctl, &mut progress)?,
+        "hydrostatic_3d" => hydrostatic::validate::<3>(&case, &dir, &ctl, &mut progress)?,
         _ if poiseuille => {
             let resolutions = match (args.resolutions.is_empty(), name.as_str()) {
                 (false, _) => args.resolutions.clone(),
@@ -96,13 +104,13 @@ pub fn run(args: &Args) -> CliResult {
                 (true, _) => vec![16, 32],
             };
             match case.dimension() {
-                2 => poiseuille::validate::<2>(&case, &resolutions, &dir, &stop, &mut progress)?,
-                _ => poiseuille::validate::<3>(&case, &resolutions, &dir, &stop, &mut progress)?,
+                2 => poiseuille::validate::<2>(&case, &resolutions, &dir, &ctl, &mut progress)?,
+                _ => poiseuille::validate::<3>(&case, &resolutions, &dir, &ctl, &mut progress)?,
             }
         }
         "spheric_test2" => {
             let reference = args.reference.clone().unwrap_or_else(default_reference);
-            spheric::validate(&case, &reference, &dir, &stop, &mut progress)?
+            spheric::validate(&case, &reference, &dir, &ctl, &mut progress)?
         }
         other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, poiseuille_*)").into()),
     };

@@ -373,9 +373,14 @@ impl<R: Runtime> Gpu<R> {
         self.read_u32(&[&v])[0][0] == 1
     }
 
+    /// Waits for the device's queue to drain.
+    fn finish(&self) {
+        cubecl::future::block_on(self.client.sync()).expect("device synchronisation");
+    }
+
     fn timed(&mut self, pick: fn(&mut PassTimings) -> &mut f64, start: Instant) {
         if self.profile {
-            cubecl::future::block_on(self.client.sync()).expect("device synchronisation");
+            self.finish();
             *pick(&mut self.timings) += start.elapsed().as_secs_f64();
         }
     }
@@ -971,6 +976,18 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
 
     fn reset_timings(&mut self) {
         self.timings = PassTimings::default();
+    }
+
+    fn set_profiling(&mut self, on: bool) {
+        self.profile = on;
+    }
+
+    fn sorts(&self) -> (usize, usize) {
+        (self.device_sorts, self.host_sorts)
+    }
+
+    fn wait(&self) {
+        self.finish();
     }
 }
 

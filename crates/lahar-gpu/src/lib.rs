@@ -5,4 +5,5 @@ pub mod backend;
 pub mod device;
 pub mod kernels;
 pub mod materials;
+pub mod parity;
 pub mod select;

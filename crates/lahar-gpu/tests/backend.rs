@@ -1,15 +1,14 @@
-//! The GPU backend against the CPU backend, end to end, on Mesa's lavapipe: the same case
-//! stepped by both (the device in f32 with f64 positions, the CPU in f64), fields compared
-//! particle by particle (matched by id) after N steps.
+//! The GPU backend against the CPU backend, end to end, on Mesa's lavapipe: the shipped
+//! cases of `parity::CASES` stepped by both, and the device sort against the host's.
 
 use cubecl::Runtime;
 use cubecl::wgpu::{WgpuDevice, WgpuRuntime};
 use lahar_gpu::backend::Gpu;
-use lahar_sim::backend::{Backend, Cpu};
+use lahar_gpu::parity;
+use lahar_sim::backend::Backend;
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
-use lahar_sim::simulation::Simulation;
 use std::path::Path;
 
 fn shipped(name: &str, dp: f64) -> Case {
@@ -23,116 +22,34 @@ fn lavapipe() -> Gpu<WgpuRuntime> {
     Gpu::new(WgpuRuntime::client(&WgpuDevice::Cpu), "wgpu")
 }
 
-/// Fluid positions, velocities and densities by particle id.
-fn by_id<const D: usize>(model: &Model<D>) -> Vec<(u32, [f64; D], [f64; D], f64)> {
-    let c = model.particles.core;
-    let f = &model.particles.fields;
-    let mut out: Vec<_> = (0..f.len())
-        .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
-        .map(|i| {
-            (
-                f.ints(c.id)[i],
-                f.vector::<D>(c.x)[i],
-                f.vector::<D>(c.v)[i],
-                f.scalar(c.rho)[i],
-            )
-        })
-        .collect();
-    out.sort_by_key(|p| p.0);
-    out
-}
-
-/// Largest differences after `steps` steps: position (m), velocity and density (relative to
-/// the largest speed and to rho0), and the relative difference of the elapsed time.
-struct Differences {
-    x: f64,
-    v: f64,
-    rho: f64,
-    time: f64,
-    dp: f64,
-    device_sorts: usize,
-}
-
-fn run_both<const D: usize>(case: &Case, steps: usize) -> Differences {
-    let setup = || case::build::<D>(case).unwrap().model;
-    let mut cpu = Simulation::new(setup(), Cpu::default());
-    let mut gpu = Simulation::new(setup(), lavapipe());
-    for _ in 0..steps {
-        cpu.step().unwrap();
-        gpu.step().unwrap();
+fn parity_of(name: &str) {
+    let (_, dp, steps) = *parity::CASES.iter().find(|c| c.0 == name).unwrap();
+    let case = shipped(name, dp);
+    let d = match case.dimension() {
+        2 => parity::compare::<2>(&case, Box::new(lavapipe()), steps),
+        _ => parity::compare::<3>(&case, Box::new(lavapipe()), steps),
     }
-    gpu.backend.sync_host(&mut gpu.model);
-    assert_eq!(cpu.removed, gpu.removed, "particles removed");
-    let (a, b) = (by_id(&cpu.model), by_id(&gpu.model));
-    assert_eq!(a.len(), b.len(), "fluid particle count");
-    let speed = a
-        .iter()
-        .map(|p| p.2.iter().map(|v| v * v).sum::<f64>().sqrt())
-        .fold(0.0, f64::max);
-    let rho0 = cpu.model.fluids[0].rho0;
-    let mut d = Differences {
-        x: 0.0,
-        v: 0.0,
-        rho: 0.0,
-        time: (gpu.time / cpu.time - 1.0).abs(),
-        dp: cpu.model.dp,
-        device_sorts: gpu.backend.device_sorts,
-    };
-    for (p, q) in a.iter().zip(&b) {
-        assert_eq!(p.0, q.0, "same particles");
-        let dx = cpu.model.space.delta(&p.1, &q.1);
-        d.x = d.x.max(dx.iter().map(|v| v * v).sum::<f64>().sqrt());
-        let dv: f64 = (0..D).map(|k| (p.2[k] - q.2[k]).powi(2)).sum::<f64>().sqrt();
-        d.v = d.v.max(dv / speed);
-        d.rho = d.rho.max((p.3 - q.3).abs() / rho0);
+    .unwrap();
+    eprintln!("{d}");
+    assert!(d.failures().is_empty(), "{d}: {:?}", d.failures());
+    if name.starts_with("dam_break") {
+        assert!(d.sorts.0 > 0, "the run re-sorted on the device");
     }
-    eprintln!(
-        "{} ({D}-D, {} particles, {steps} steps, t = {:.4e} s): max |dx| = {:.2e} dp, max |dv| = {:.2e} of max speed {speed:.3e}, max |drho| = {:.2e} rho0, time {:.1e}, {} device sorts",
-        case.name(),
-        cpu.model.particles.len(),
-        cpu.time,
-        d.x / d.dp,
-        d.v,
-        d.rho,
-        d.time,
-        d.device_sorts
-    );
-    d
-}
-
-// Tolerances: the device rounds every field to f32 (relative 6e-8) and sums pair terms in
-// f32, and the acoustic noise of a weakly compressible flow amplifies such differences step
-// by step. Measured on lavapipe: dam break 2-D after 300 steps (13 sorts on the device)
-// |dx| 9.1e-6 dp, |dv| 3.9e-6 of the peak speed, |drho| 2.3e-7 rho0, elapsed time 1.2e-7;
-// 3-D after 60 steps 1.7e-6 dp, 8.9e-6, 1.7e-7, 9.8e-8; Bingham Poiseuille after 200 steps
-// 1.2e-11 dp, 2.3e-7, 9.2e-13, 4.0e-8. The bars sit about ten times above the largest of
-// these: far below what a wrong term, a lost neighbour or a mis-sorted cell gives (1e-2 and
-// more).
-
-fn assert_close(d: &Differences) {
-    assert!(d.x < 1e-4 * d.dp, "position differs by {:e} m", d.x);
-    assert!(d.v < 2e-4, "velocity differs by {:e} of the peak", d.v);
-    assert!(d.rho < 2e-6, "density differs by {:e} rho0", d.rho);
-    assert!(d.time < 2e-6, "elapsed time differs by {:e}", d.time);
 }
 
 #[test]
 fn dam_break_2d_matches_the_cpu_after_300_steps() {
-    let d = run_both::<2>(&shipped("dam_break_2d", 0.02), 300);
-    assert_close(&d);
-    assert!(d.device_sorts > 0, "the run re-sorted on the device");
+    parity_of("dam_break_2d");
 }
 
 #[test]
 fn dam_break_3d_matches_the_cpu_after_60_steps() {
-    let d = run_both::<3>(&shipped("dam_break_3d", 0.05), 60);
-    assert_close(&d);
-    assert!(d.device_sorts > 0, "the run re-sorted on the device");
+    parity_of("dam_break_3d");
 }
 
 #[test]
 fn bingham_poiseuille_matches_the_cpu_after_200_steps() {
-    assert_close(&run_both::<2>(&shipped("poiseuille_bingham_2d", 1.0 / 16.0), 200));
+    parity_of("poiseuille_bingham_2d");
 }
 
 /// Displaces the fluid particles of a freshly sorted model by up to `reach` of a cell along

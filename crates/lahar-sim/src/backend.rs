@@ -47,6 +47,42 @@ pub trait Backend<const D: usize> {
     /// Wall time per pass so far.
     fn timings(&self) -> PassTimings;
     fn reset_timings(&mut self);
+    /// Whether pass timings are taken. The CPU always takes them (they cost nothing); a GPU
+    /// backend then waits for each pass to finish, which slows it down.
+    fn set_profiling(&mut self, _on: bool) {}
+    /// Sorts so far: (on the device, on the host).
+    fn sorts(&self) -> (usize, usize);
+    /// Returns when the work submitted so far is done (timing an asynchronous device).
+    fn wait(&self) {}
+}
+
+/// Makes the backend a command names, in either dimension (a validation builds several runs).
+pub trait Backends {
+    fn make2(&self) -> Result<Box<dyn Backend<2>>, String>;
+    fn make3(&self) -> Result<Box<dyn Backend<3>>, String>;
+}
+
+/// A backend of dimension `D` from `backends`.
+pub fn make<const D: usize>(backends: &dyn Backends) -> Result<Box<dyn Backend<D>>, String> {
+    let made: Box<dyn std::any::Any> = match D {
+        2 => Box::new(backends.make2()?),
+        _ => Box::new(backends.make3()?),
+    };
+    made.downcast::<Box<dyn Backend<D>>>()
+        .map(|b| *b)
+        .map_err(|_| format!("no {D}-D backend"))
+}
+
+/// The CPU backend in both dimensions.
+pub struct CpuBackends;
+
+impl Backends for CpuBackends {
+    fn make2(&self) -> Result<Box<dyn Backend<2>>, String> {
+        Ok(Box::new(Cpu::default()))
+    }
+    fn make3(&self) -> Result<Box<dyn Backend<3>>, String> {
+        Ok(Box::new(Cpu::default()))
+    }
 }
 
 /// Sorts the host particles by (cell, id), drops fluid particles that left the domain
@@ -169,6 +205,15 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     fn reset_timings(&mut self) {
         (**self).reset_timings()
     }
+    fn set_profiling(&mut self, on: bool) {
+        (**self).set_profiling(on)
+    }
+    fn sorts(&self) -> (usize, usize) {
+        (**self).sorts()
+    }
+    fn wait(&self) {
+        (**self).wait()
+    }
 }
 
 /// Wall time spent in each pass, accumulated.
@@ -232,6 +277,7 @@ fn timed<R>(slot: &mut f64, f: impl FnOnce() -> R) -> R {
 pub struct Cpu {
     pub neighbours: NeighbourList,
     pub timings: PassTimings,
+    pub sorts: usize,
 }
 
 
@@ -248,6 +294,7 @@ impl<const D: usize> Backend<D> for Cpu {
             } else {
                 let removed = sort_and_drop(model);
                 self.neighbours = host_lists(model);
+                self.sorts += 1;
                 removed
             }
         });
@@ -317,6 +364,10 @@ impl<const D: usize> Backend<D> for Cpu {
 
     fn reset_timings(&mut self) {
         self.timings = PassTimings::default();
+    }
+
+    fn sorts(&self) -> (usize, usize) {
+        (0, self.sorts)
     }
 
     fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {

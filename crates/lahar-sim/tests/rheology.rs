@@ -9,6 +9,7 @@ use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::materials::Parameter;
 use lahar_sim::particles::Kind;
 use lahar_sim::passes::viscosity::{shear_rate_of, velocity_gradient};
+use lahar_sim::validation::Control;
 use lahar_sim::validation::poiseuille::{self, Analytic};
 use std::sync::atomic::AtomicBool;
 
@@ -183,7 +184,7 @@ fn a_coarse_bingham_poiseuille_flow_has_the_analytic_plug_and_peak() {
     // L2 = 2.5 % and a peak 2 % high at this resolution.
     let case = shipped("poiseuille_bingham_2d");
     let dir = temp_dir("bingham");
-    let p = poiseuille::profile_at::<2>(&case, &dir, &AtomicBool::new(false), |_, _| {}).unwrap();
+    let p = poiseuille::profile_at::<2>(&case, &dir, &Control::cpu(&AtomicBool::new(false)), |_, _| {}).unwrap();
     let a: Analytic = p.analytic;
     assert!((a.plug() - 0.2).abs() < 1e-12 && (a.peak() - 0.0225).abs() < 1e-12);
     let fastest = p.points.iter().map(|q| q.1).fold(0.0, f64::max);

@@ -1,12 +1,11 @@
 //! Still water in a tank (`hydrostatic_2d`, `hydrostatic_3d`): after settling, the pressure
 //! against `rho g (H - z)`, the particles that left or crossed a wall, and the volume drift.
 
-use super::{Report, ValidationResult, run_to_end};
+use super::{Control, Report, ValidationResult, run_to_end};
 use crate::case::Case;
 use crate::output::plot::{self, Panel, Series, Style};
 use crate::particles::Kind;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
 /// The bar: layer-mean pressure within this fraction of `rho g H` for `z < H - 2h`.
 pub const TOLERANCE: f64 = 0.02;
@@ -14,7 +13,7 @@ pub const TOLERANCE: f64 = 0.02;
 pub fn validate<const D: usize>(
     case: &Case,
     dir: &Path,
-    stop: &AtomicBool,
+    ctl: &Control,
     on_step: impl FnMut(f64, f64),
 ) -> ValidationResult {
     let initial = crate::case::build::<D>(case)?;
@@ -31,7 +30,7 @@ pub fn validate<const D: usize>(
         .fold(f64::MIN, f64::max)
         + 0.5 * m0.dp;
     let volume0 = crate::diagnostics::summary(m0).volume;
-    let run = run_to_end::<D>(case, dir, None, stop, on_step)?;
+    let run = run_to_end::<D>(case, dir, None, ctl, on_step)?;
     let m = &run.sim.model;
     let (fluid, g) = (&m.fluids[0], m.physics.gravity[up].abs());
     let scale = fluid.rho0 * g * height;

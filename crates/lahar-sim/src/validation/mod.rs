@@ -5,7 +5,7 @@ pub mod hydrostatic;
 pub mod poiseuille;
 pub mod spheric;
 
-use crate::backend::Cpu;
+use crate::backend::{self, Backend, Backends, CpuBackends};
 use crate::case::{self, Case};
 use crate::run::{Ended, Run, RunError};
 use std::fmt::Write as _;
@@ -49,16 +49,35 @@ impl Report {
 
 pub type ValidationResult = Result<Report, Box<dyn std::error::Error>>;
 
+/// What a validation runs on and what stops it: the backend to build its runs with, and the
+/// flag Ctrl-C sets.
+#[derive(Clone, Copy)]
+pub struct Control<'a> {
+    pub stop: &'a AtomicBool,
+    pub backends: &'a dyn Backends,
+}
+
+impl<'a> Control<'a> {
+    /// On the CPU.
+    pub fn cpu(stop: &'a AtomicBool) -> Self {
+        Control {
+            stop,
+            backends: &CpuBackends,
+        }
+    }
+}
+
 /// Runs a case to its end in `dir`, resuming from a checkpoint there when one exists (so a
 /// long validation survives interruption), with checkpoints every `checkpoint_every`.
 pub fn run_to_end<const D: usize>(
     case: &Case,
     dir: &Path,
     checkpoint_every: Option<f64>,
-    stop: &AtomicBool,
+    ctl: &Control,
     mut on_step: impl FnMut(f64, f64),
-) -> Result<Run<D, Cpu>, Box<dyn std::error::Error>> {
+) -> Result<Run<D, Box<dyn Backend<D>>>, Box<dyn std::error::Error>> {
     let setup = case::build::<D>(case)?;
+    let backend = backend::make::<D>(ctl.backends)?;
     let mut run = if dir.join("checkpoint.bin").is_file() && dir.join("case.toml").is_file() {
         let saved = std::fs::read_to_string(dir.join("case.toml"))?;
         if saved != case.source {
@@ -68,13 +87,13 @@ pub fn run_to_end<const D: usize>(
             )
             .into());
         }
-        Run::resume(case, setup, Cpu::default(), dir)?
+        Run::resume(case, setup, backend, dir)?
     } else {
-        Run::create(case, setup, Cpu::default(), dir, checkpoint_every)?
+        Run::create(case, setup, backend, dir, checkpoint_every)?
     };
     let end = run.settings.end_time;
     match run
-        .advance(end, stop, |r, _| on_step(r.sim.time, end))
+        .advance(end, ctl.stop, |r, _| on_step(r.sim.time, end))
         .map_err(|e: RunError| e.to_string())?
     {
         Ended::Reached => Ok(run),

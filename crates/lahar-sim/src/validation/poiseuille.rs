@@ -11,13 +11,12 @@
 //! the kinetic energy changed by less than [`STEADY_TOLERANCE`] (relative) over the last
 //! [`STEADY_FRACTION`] of it (the last second of the paper's 7 s).
 
-use super::{Report, ValidationResult, run_to_end, with_period, with_replaced};
+use super::{Control, Report, ValidationResult, run_to_end, with_period, with_replaced};
 use crate::case::{self, Case};
 use crate::materials::Rheology;
 use crate::output::plot::{self, Panel, Series, Style};
 use crate::particles::Kind;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
 /// Largest relative change of the kinetic energy over the last [`STEADY_FRACTION`] of a
 /// steady run (about 0.25 % in velocity).
@@ -112,7 +111,7 @@ fn steadiness(diagnostics: &str, window: f64) -> Option<f64> {
 pub fn profile_at<const D: usize>(
     case: &Case,
     dir: &Path,
-    stop: &AtomicBool,
+    ctl: &Control,
     on_step: impl FnMut(f64, f64),
 ) -> Result<Profile, Box<dyn std::error::Error>> {
     let setup = case::build::<D>(case)?;
@@ -129,7 +128,7 @@ pub fn profile_at<const D: usize>(
         0.5 * gap,
     );
     let checkpoint_every = (setup.run.end_time / 20.0).max(setup.run.vtu_interval);
-    let run = run_to_end::<D>(case, dir, Some(checkpoint_every), stop, on_step)?;
+    let run = run_to_end::<D>(case, dir, Some(checkpoint_every), ctl, on_step)?;
     let steadiness = steadiness(
         &std::fs::read_to_string(dir.join("diagnostics.csv"))?,
         STEADY_FRACTION * run.sim.time,
@@ -193,14 +192,14 @@ pub fn validate<const D: usize>(
     case: &Case,
     resolutions: &[u32],
     dir: &Path,
-    stop: &AtomicBool,
+    ctl: &Control,
     mut on_step: impl FnMut(f64, f64),
 ) -> ValidationResult {
     let mut profiles = Vec::new();
     for &across in resolutions {
         let gap = case.file.domain.max[D - 1] - case.file.domain.min[D - 1];
         let c = narrowest::<D>(&with_replaced(case, "dp", gap / across as f64)?)?;
-        let p = profile_at::<D>(&c, &dir.join(format!("n{across}")), stop, &mut on_step)?;
+        let p = profile_at::<D>(&c, &dir.join(format!("n{across}")), ctl, &mut on_step)?;
         let e = p.errors;
         eprintln!(
             "{}: {across} particles across: L1 {:.4e} L2 {:.4e} Linf {:.4e}, kinetic energy change over the last {:.3} s {:.2e}",

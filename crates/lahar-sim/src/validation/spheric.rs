@@ -4,11 +4,10 @@
 //! difference is normalised by the experiment's range; the first impact on P1 is compared
 //! in time and value.
 
-use super::{Report, ValidationResult, run_to_end};
+use super::{Control, Report, ValidationResult, run_to_end};
 use crate::case::Case;
 use crate::output::plot::{self, Panel, Series, Style};
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
 pub const REFERENCE_FILE: &str = "spheric_test2_marin_exp.csv";
 
@@ -91,12 +90,12 @@ pub fn validate(
     case: &Case,
     reference: &Path,
     dir: &Path,
-    stop: &AtomicBool,
+    ctl: &Control,
     on_step: impl FnMut(f64, f64),
 ) -> ValidationResult {
     let exp_path = reference.join(REFERENCE_FILE);
     let exp = Table::read(&exp_path)?;
-    let run = run_to_end::<3>(case, dir, Some(0.1), stop, on_step)?;
+    let run = run_to_end::<3>(case, dir, Some(0.1), ctl, on_step)?;
     let end = run.settings.end_time.min(6.0);
     let probes = Table::read(&dir.join("probes.csv"))?;
     let gauges = Table::read(&dir.join("gauges.csv"))?;

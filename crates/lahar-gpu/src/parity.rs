@@ -1,0 +1,157 @@
+//! CPU/GPU parity: one case stepped by the CPU backend (f64) and by another backend, the
+//! fluid particles' positions, velocities and densities compared by id after N steps. The
+//! tests run it on lavapipe; `lahar parity` runs it on any device (scripts/device-check.sh).
+
+use lahar_sim::backend::{Backend, Cpu};
+use lahar_sim::case::{self, Case};
+use lahar_sim::model::Model;
+use lahar_sim::particles::Kind;
+use lahar_sim::simulation::Simulation;
+use std::fmt;
+
+/// The shipped cases and sizes parity is checked on: (case, dp, steps).
+pub const CASES: [(&str, f64, usize); 3] = [
+    ("dam_break_2d", 0.02, 300),
+    ("dam_break_3d", 0.05, 60),
+    ("poiseuille_bingham_2d", 1.0 / 16.0, 200),
+];
+
+/// The bars. The device rounds every field to f32 (relative 6e-8) and sums pair terms in
+/// f32, and the acoustic noise of a weakly compressible flow amplifies such differences step
+/// by step. Measured on lavapipe for [`CASES`]: dam break 2-D after 300 steps (13 sorts on
+/// the device) |dx| 9.1e-6 dp, |dv| 3.9e-6 of the peak speed, |drho| 2.3e-7 rho0, elapsed
+/// time 1.2e-7; 3-D after 60 steps 1.7e-6 dp, 8.9e-6, 1.7e-7, 9.8e-8; Bingham Poiseuille
+/// after 200 steps 1.2e-11 dp, 2.3e-7, 9.2e-13, 4.0e-8. The bars sit about ten times above
+/// the largest of these, and far below what a wrong term, a lost neighbour or a mis-sorted
+/// cell gives (1e-2 and more).
+pub const POSITION_BAR: f64 = 1e-4;
+pub const VELOCITY_BAR: f64 = 2e-4;
+pub const DENSITY_BAR: f64 = 2e-6;
+pub const TIME_BAR: f64 = 2e-6;
+
+/// Largest differences after `steps` steps: position (in dp), velocity (of the largest CPU
+/// speed), density (of rho0), elapsed time (relative).
+#[derive(Clone, Debug)]
+pub struct Differences {
+    pub case: String,
+    pub dim: usize,
+    pub particles: usize,
+    pub steps: usize,
+    pub time: f64,
+    pub x: f64,
+    pub v: f64,
+    pub rho: f64,
+    pub elapsed: f64,
+    /// Sorts the other backend did on the device and on the host.
+    pub sorts: (usize, usize),
+}
+
+impl Differences {
+    /// Which bars are exceeded (empty when none).
+    pub fn failures(&self) -> Vec<String> {
+        [
+            ("position", self.x, POSITION_BAR),
+            ("velocity", self.v, VELOCITY_BAR),
+            ("density", self.rho, DENSITY_BAR),
+            ("elapsed time", self.elapsed, TIME_BAR),
+        ]
+        .iter()
+        .filter(|(_, d, bar)| !(d < bar))
+        .map(|(what, d, bar)| format!("{what} differs by {d:.3e} (bar {bar:.0e})"))
+        .collect()
+    }
+}
+
+impl fmt::Display for Differences {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} ({}-D, {} particles, {} steps to t = {:.4e} s): max |dx| {:.2e} dp, |dv| {:.2e} of the peak speed, |drho| {:.2e} rho0, elapsed time {:.1e}; sorts on the device {}, on the host {}",
+            self.case,
+            self.dim,
+            self.particles,
+            self.steps,
+            self.time,
+            self.x,
+            self.v,
+            self.rho,
+            self.elapsed,
+            self.sorts.0,
+            self.sorts.1
+        )
+    }
+}
+
+/// Fluid positions, velocities and densities by particle id.
+fn by_id<const D: usize>(model: &Model<D>) -> Vec<(u32, [f64; D], [f64; D], f64)> {
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let mut out: Vec<_> = (0..f.len())
+        .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
+        .map(|i| {
+            (
+                f.ints(c.id)[i],
+                f.vector::<D>(c.x)[i],
+                f.vector::<D>(c.v)[i],
+                f.scalar(c.rho)[i],
+            )
+        })
+        .collect();
+    out.sort_by_key(|p| p.0);
+    out
+}
+
+/// Steps `case` on the CPU and on `other`, `steps` times, and compares.
+pub fn compare<const D: usize>(
+    case: &Case,
+    other: Box<dyn Backend<D>>,
+    steps: usize,
+) -> Result<Differences, String> {
+    let setup = || case::build::<D>(case).map(|s| s.model).map_err(|e| e.to_string());
+    let mut cpu = Simulation::new(setup()?, Cpu::default());
+    let mut dev = Simulation::new(setup()?, other);
+    for _ in 0..steps {
+        cpu.step().map_err(|e| format!("cpu: {e}"))?;
+        dev.step()
+            .map_err(|e| format!("{}: {e}", dev.backend.name()))?;
+    }
+    dev.backend.sync_host(&mut dev.model);
+    if cpu.removed != dev.removed {
+        return Err(format!(
+            "particles removed: {} on the CPU, {} on {}",
+            cpu.removed,
+            dev.removed,
+            dev.backend.name()
+        ));
+    }
+    let (a, b) = (by_id(&cpu.model), by_id(&dev.model));
+    if a.len() != b.len() || a.iter().zip(&b).any(|(p, q)| p.0 != q.0) {
+        return Err("the fluid particles differ".into());
+    }
+    let speed = a
+        .iter()
+        .map(|p| p.2.iter().map(|v| v * v).sum::<f64>().sqrt())
+        .fold(0.0, f64::max);
+    let rho0 = cpu.model.fluids[0].rho0;
+    let dp = cpu.model.dp;
+    let mut d = Differences {
+        case: case.name(),
+        dim: D,
+        particles: cpu.model.particles.len(),
+        steps,
+        time: cpu.time,
+        x: 0.0,
+        v: 0.0,
+        rho: 0.0,
+        elapsed: (dev.time / cpu.time - 1.0).abs(),
+        sorts: dev.backend.sorts(),
+    };
+    for (p, q) in a.iter().zip(&b) {
+        let dx = cpu.model.space.delta(&p.1, &q.1);
+        d.x = d.x.max(dx.iter().map(|v| v * v).sum::<f64>().sqrt() / dp);
+        let dv: f64 = (0..D).map(|k| (p.2[k] - q.2[k]).powi(2)).sum::<f64>().sqrt();
+        d.v = d.v.max(dv / speed);
+        d.rho = d.rho.max((p.3 - q.3).abs() / rho0);
+    }
+    Ok(d)
+}
