@@ -113,17 +113,19 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
             let total = run.sim.model.particles.len();
             let fluid = run.sim.model.particles.count_kind(Kind::FLUID);
             let pairs = run.sim.backend.pair_count();
+            let sorts = run.sim.backend.sorts();
             Ok((
                 total,
                 fluid,
                 wall,
                 run.sim.backend.timings(),
                 pairs,
+                sorts,
                 on,
                 run.sim.last.map(|l| l.dt).unwrap_or(0.0),
             ))
         });
-        let (total, fluid, wall, timings, pairs, on, dt) = r.map_err(|e| e.to_string())?;
+        let (total, fluid, wall, timings, pairs, sorts, on, dt) = r.map_err(|e| e.to_string())?;
         let per_step = wall / args.steps as f64;
         let pss = total as f64 * args.steps as f64 / wall;
         let fss = fluid as f64 * args.steps as f64 / wall;
@@ -142,7 +144,12 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
                 p as f64 / total as f64
             ))
         );
-        println!("  time per step: {}", timings.breakdown(args.steps));
+        println!(
+            "  time per step: {}; sorts so far: {} on the device, {} on the host",
+            timings.breakdown(args.steps),
+            sorts.0,
+            sorts.1
+        );
         results.push((n, total, fluid, per_step, pss, fss, dt));
     }
     let mut line = format!(

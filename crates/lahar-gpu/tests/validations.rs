@@ -1,0 +1,73 @@
+//! Validations on the GPU backend (lavapipe) at small sizes: the hydrostatic tank and the
+//! Newtonian Poiseuille flow meet the bars the CPU meets, with the same figures to f32.
+
+use cubecl::Runtime;
+use cubecl::wgpu::{WgpuDevice, WgpuRuntime};
+use lahar_gpu::backend::Gpu;
+use lahar_sim::backend::{Backend, Backends};
+use lahar_sim::case::Case;
+use lahar_sim::validation::{Control, hydrostatic, poiseuille, with_replaced};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+struct Lavapipe;
+
+impl Backends for Lavapipe {
+    fn make2(&self) -> Result<Box<dyn Backend<2>>, String> {
+        Ok(Box::new(Gpu::new(WgpuRuntime::client(&WgpuDevice::Cpu), "wgpu")))
+    }
+    fn make3(&self) -> Result<Box<dyn Backend<3>>, String> {
+        Ok(Box::new(Gpu::new(WgpuRuntime::client(&WgpuDevice::Cpu), "wgpu")))
+    }
+}
+
+fn shipped(name: &str) -> Case {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
+    Case::load(&root.join(format!("{name}.toml"))).unwrap()
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lahar-gpu-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn hydrostatic_2d_passes_on_the_gpu_backend() {
+    // dp 0.04 (12 layers of water): the CPU measures p_err_max 0.0134, volume drift -3.35e-5.
+    let case = with_replaced(&shipped("hydrostatic_2d"), "dp", 0.04).unwrap();
+    let stop = AtomicBool::new(false);
+    let ctl = Control {
+        stop: &stop,
+        backends: &Lavapipe,
+    };
+    let report = hydrostatic::validate::<2>(&case, &fresh_dir("hydrostatic"), &ctl, |_, _| {})
+        .unwrap();
+    let value = |k: &str| -> f64 {
+        let v = &report.values.iter().find(|(key, _)| key == k).unwrap().1;
+        v.parse().unwrap()
+    };
+    eprintln!("{}", report.result_line());
+    assert!(report.passed, "{}", report.result_line());
+    assert!(value("p_err_max") < hydrostatic::TOLERANCE);
+    assert_eq!(value("lost"), 0.0);
+}
+
+#[test]
+fn poiseuille_2d_matches_the_analytic_profile_on_the_gpu_backend() {
+    // 20 particles across: the CPU measures L2 0.66 % of the peak velocity.
+    let case = shipped("poiseuille_2d");
+    let stop = AtomicBool::new(false);
+    let ctl = Control {
+        stop: &stop,
+        backends: &Lavapipe,
+    };
+    let p = poiseuille::profile_at::<2>(&case, &fresh_dir("poiseuille"), &ctl, |_, _| {}).unwrap();
+    eprintln!(
+        "poiseuille_2d on lavapipe: L2 {:.4e}, Linf {:.4e}, steadiness {:.2e}",
+        p.errors.l2, p.errors.linf, p.steadiness
+    );
+    assert!(p.errors.l2 < 0.01, "L2 error {:.4}", p.errors.l2);
+    assert!(p.errors.linf < 0.02, "Linf error {:.4}", p.errors.linf);
+    assert!(p.steadiness < poiseuille::STEADY_TOLERANCE);
+}

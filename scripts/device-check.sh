@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The GPU check for an NVIDIA machine, with a binary built on a CPU-only one.
+#
+#   here:   scripts/device-check.sh --prepare     # release build, stripped into device/lahar
+#   there:  scripts/device-check.sh [BINARY]      # default device/lahar
+#
+# Prints what the machine offers (GPU, NVRTC, Vulkan drivers), `lahar info`, the CPU/GPU
+# parity check on CUDA (and on wgpu when a hardware Vulkan driver is present), then the
+# benchmarks: dam_break_3d at 1 M and 4 M particles and the paper's Table 2
+# (poiseuille_bingham at 16, 32, 64 particles/m), each with its per-kernel breakdown.
+# Every step has a time limit; the whole script stays under 5 minutes.
+set -u
+cd "$(dirname "$0")/.."
+
+if [ "${1:-}" = "--prepare" ]; then
+    cargo build --release -p lahar-cli || exit 1
+    mkdir -p device
+    strip -o device/lahar target/release/lahar || exit 1
+    ls -l device/lahar
+    exit 0
+fi
+
+BIN=${1:-device/lahar}
+if [ ! -x "$BIN" ]; then
+    echo "no binary at $BIN: run scripts/device-check.sh --prepare on the build machine" >&2
+    exit 1
+fi
+start=$(date +%s)
+step() {
+    echo
+    echo "== $1 ($(($(date +%s) - start)) s in)"
+}
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
+
+step "GPU"
+nvidia-smi --query-gpu=name,driver_version,memory.total,compute_cap --format=csv 2>&1 || echo "nvidia-smi: not available"
+step "NVRTC (CUDA compiles kernels at run time with it)"
+ldconfig -p | grep -i nvrtc || echo "no libnvrtc in the linker cache"
+step "Vulkan drivers"
+ls /usr/share/vulkan/icd.d /etc/vulkan/icd.d 2>&1
+step "lahar info"
+"$BIN" info | tee /tmp/lahar-info.txt
+
+step "parity on CUDA"
+timeout 90 "$BIN" parity --backend cuda
+if grep "^wgpu/" /tmp/lahar-info.txt | grep -vq software; then
+    step "parity on wgpu (hardware Vulkan driver)"
+    timeout 60 "$BIN" parity --backend wgpu
+else
+    echo "(no hardware wgpu adapter: wgpu parity skipped)"
+fi
+
+step "bench dam_break_3d, 1 M particles, CUDA"
+timeout 60 "$BIN" bench dam_break_3d --particles 1000000 --steps 20 --backend cuda
+step "bench dam_break_3d, 4 M particles, CUDA"
+timeout 75 "$BIN" bench dam_break_3d --particles 4000000 --steps 10 --backend cuda
+step "Table 2: bench poiseuille_bingham --ppm 16,32,64, CUDA"
+timeout 60 "$BIN" bench poiseuille_bingham --ppm 16,32,64 --steps 50 --backend cuda
+step "done"
