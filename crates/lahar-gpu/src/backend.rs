@@ -12,6 +12,7 @@ use crate::materials::RheologyTables;
 use cubecl::prelude::*;
 use cubecl::server::Handle;
 use lahar_sim::backend::{self, Backend, PassTimings};
+use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::passes::force::Terms;
@@ -221,10 +222,9 @@ impl<R: Runtime> Gpu<R> {
         let grid = model.space.grid();
         let sp = &model.space;
         let axes = |g: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..D).map(g).collect() };
-        let per_fluid =
-            |g: &dyn Fn(&lahar_sim::materials::Fluid) -> f64| -> Vec<f32> {
-                model.fluids.iter().map(|f| g(f) as f32).collect()
-            };
+        let per_fluid = |g: &dyn Fn(&lahar_sim::materials::Fluid) -> f64| -> Vec<f32> {
+            model.fluids.iter().map(|f| g(f) as f32).collect()
+        };
         let h = model.h();
         let dd = model.physics.density_diffusion;
         let co = model.physics.dt;
@@ -989,5 +989,44 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
     fn wait(&self) {
         self.finish();
     }
-}
 
+    /// Summed on the device in f64, in stages of fixed shape.
+    fn summary(&self, model: &Model<D>) -> Summary {
+        let c = model.particles.core;
+        let mut threads = self.n.div_ceil(REDUCE_SPAN).max(1);
+        let mut partial = self.empty(6 * threads, 8);
+        reduce::summary_stage::launch::<f32, f64, R>(
+            &self.client,
+            Self::blocks(threads),
+            Self::dim(),
+            self.field(c.v).arg(),
+            self.field(c.m).arg(),
+            self.field(c.rho).arg(),
+            self.int[c.kind.0].arg(),
+            threads as u32,
+            partial.arg(),
+            D as u32,
+        );
+        while threads > 1 {
+            threads = threads.div_ceil(REDUCE_SPAN);
+            let out = self.empty(6 * threads, 8);
+            reduce::sum_stage::launch::<f64, R>(
+                &self.client,
+                Self::blocks(threads),
+                Self::dim(),
+                partial.arg(),
+                threads as u32,
+                out.arg(),
+                6,
+            );
+            partial = out;
+        }
+        let s = self.read_f64(&partial);
+        Summary {
+            kinetic_energy: s[0],
+            fluid_particles: s[1] as usize,
+            volume: s[2],
+            momentum: [s[3], s[4], s[5]],
+        }
+    }
+}

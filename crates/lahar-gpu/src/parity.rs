@@ -28,6 +28,10 @@ pub const POSITION_BAR: f64 = 1e-4;
 pub const VELOCITY_BAR: f64 = 2e-4;
 pub const DENSITY_BAR: f64 = 2e-6;
 pub const TIME_BAR: f64 = 2e-6;
+/// The global diagnostics summed on the device (f64 sums of f32 fields): kinetic energy and
+/// volume relative to the CPU's. Measured for [`CASES`]: at most 4.3e-7 and 3.1e-8.
+pub const ENERGY_BAR: f64 = 5e-6;
+pub const VOLUME_BAR: f64 = 5e-7;
 
 /// Largest differences after `steps` steps: position (in dp), velocity (of the largest CPU
 /// speed), density (of rho0), elapsed time (relative).
@@ -42,6 +46,9 @@ pub struct Differences {
     pub v: f64,
     pub rho: f64,
     pub elapsed: f64,
+    /// Relative differences of the kinetic energy and the fluid volume (diagnostics).
+    pub energy: f64,
+    pub volume: f64,
     /// Sorts the other backend did on the device and on the host.
     pub sorts: (usize, usize),
 }
@@ -54,9 +61,11 @@ impl Differences {
             ("velocity", self.v, VELOCITY_BAR),
             ("density", self.rho, DENSITY_BAR),
             ("elapsed time", self.elapsed, TIME_BAR),
+            ("kinetic energy", self.energy, ENERGY_BAR),
+            ("volume", self.volume, VOLUME_BAR),
         ]
         .iter()
-        .filter(|(_, d, bar)| !(d < bar))
+        .filter(|(_, d, bar)| d.is_nan() || d >= bar)
         .map(|(what, d, bar)| format!("{what} differs by {d:.3e} (bar {bar:.0e})"))
         .collect()
     }
@@ -66,7 +75,7 @@ impl fmt::Display for Differences {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} ({}-D, {} particles, {} steps to t = {:.4e} s): max |dx| {:.2e} dp, |dv| {:.2e} of the peak speed, |drho| {:.2e} rho0, elapsed time {:.1e}; sorts on the device {}, on the host {}",
+            "{} ({}-D, {} particles, {} steps to t = {:.4e} s): max |dx| {:.2e} dp, |dv| {:.2e} of the peak speed, |drho| {:.2e} rho0, elapsed time {:.1e}, kinetic energy {:.1e}, volume {:.1e}; sorts on the device {}, on the host {}",
             self.case,
             self.dim,
             self.particles,
@@ -76,6 +85,8 @@ impl fmt::Display for Differences {
             self.v,
             self.rho,
             self.elapsed,
+            self.energy,
+            self.volume,
             self.sorts.0,
             self.sorts.1
         )
@@ -107,13 +118,29 @@ pub fn compare<const D: usize>(
     other: Box<dyn Backend<D>>,
     steps: usize,
 ) -> Result<Differences, String> {
-    let setup = || case::build::<D>(case).map(|s| s.model).map_err(|e| e.to_string());
+    let setup = || {
+        case::build::<D>(case)
+            .map(|s| s.model)
+            .map_err(|e| e.to_string())
+    };
     let mut cpu = Simulation::new(setup()?, Cpu::default());
     let mut dev = Simulation::new(setup()?, other);
     for _ in 0..steps {
         cpu.step().map_err(|e| format!("cpu: {e}"))?;
         dev.step()
             .map_err(|e| format!("{}: {e}", dev.backend.name()))?;
+    }
+    let (s_cpu, s_dev) = (
+        cpu.backend.summary(&cpu.model),
+        dev.backend.summary(&dev.model),
+    );
+    if s_cpu.fluid_particles != s_dev.fluid_particles {
+        return Err(format!(
+            "fluid count in the diagnostics: {} on the CPU, {} on {}",
+            s_cpu.fluid_particles,
+            s_dev.fluid_particles,
+            dev.backend.name()
+        ));
     }
     dev.backend.sync_host(&mut dev.model);
     if cpu.removed != dev.removed {
@@ -144,12 +171,17 @@ pub fn compare<const D: usize>(
         v: 0.0,
         rho: 0.0,
         elapsed: (dev.time / cpu.time - 1.0).abs(),
+        energy: (s_dev.kinetic_energy / s_cpu.kinetic_energy - 1.0).abs(),
+        volume: (s_dev.volume / s_cpu.volume - 1.0).abs(),
         sorts: dev.backend.sorts(),
     };
     for (p, q) in a.iter().zip(&b) {
         let dx = cpu.model.space.delta(&p.1, &q.1);
         d.x = d.x.max(dx.iter().map(|v| v * v).sum::<f64>().sqrt() / dp);
-        let dv: f64 = (0..D).map(|k| (p.2[k] - q.2[k]).powi(2)).sum::<f64>().sqrt();
+        let dv: f64 = (0..D)
+            .map(|k| (p.2[k] - q.2[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
         d.v = d.v.max(dv / speed);
         d.rho = d.rho.max((p.3 - q.3).abs() / rho0);
     }

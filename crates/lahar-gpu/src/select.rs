@@ -81,8 +81,6 @@ fn wgpu_device(d: &Device) -> WgpuDevice {
     }
 }
 
-
-
 /// The backend `choice` names, and the device it runs on. `profile` makes a GPU backend
 /// wait for each pass, so that its pass timings mean something (benchmarks).
 pub fn backend<const D: usize>(

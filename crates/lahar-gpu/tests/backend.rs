@@ -99,7 +99,12 @@ fn sort_parity<const D: usize>(case: &Case, reach: f64) -> Gpu<WgpuRuntime> {
         "lists built at the new positions"
     );
     for (a, b) in f.vector::<D>(c.x).iter().zip(g.vector::<D>(c.x)) {
-        assert_eq!(a, b, "{}: positions travel with their particles", case.name());
+        assert_eq!(
+            a,
+            b,
+            "{}: positions travel with their particles",
+            case.name()
+        );
     }
     eprintln!(
         "{}: {} particles sorted, {removed} dropped",
@@ -121,4 +126,51 @@ fn device_sort_orders_by_cell_and_id_as_the_host_and_drops_leavers() {
     // Two cells away: the device notices and the host sorts.
     let gpu = sort_parity::<2>(&shipped("dam_break_2d", 0.02), 2.0);
     assert_eq!((gpu.device_sorts, gpu.host_sorts), (0, 2));
+}
+
+#[test]
+fn an_unstable_run_stops_with_a_diagnostic_on_the_device() {
+    // A time step 30 times the sound limit blows the dam break up within a few steps; the
+    // device's check (NaN fails every ordered comparison) stops it as the CPU's does.
+    let base = shipped("dam_break_2d", 0.04);
+    let source = base
+        .source
+        .replace("dp = 0.01", "dp = 0.04")
+        .replace("end = 2.0", "end = 2.0\nsound_coefficient = 9.0");
+    let case = Case::parse(&base.path, source).unwrap();
+    let outcome = |backend: Box<dyn Backend<2>>| {
+        let mut sim =
+            lahar_sim::simulation::Simulation::new(case::build::<2>(&case).unwrap().model, backend);
+        for _ in 0..2000 {
+            if let Err(lahar_sim::simulation::Failure::Unstable(i)) = sim.step() {
+                sim.backend.sync_host(&mut sim.model);
+                let c = sim.model.particles.core;
+                let finite = sim
+                    .model
+                    .particles
+                    .fields
+                    .scalar(c.x)
+                    .iter()
+                    .all(|v| v.is_finite());
+                return Some((i, finite));
+            }
+        }
+        None
+    };
+    let (cpu, _) = outcome(Box::<lahar_sim::backend::Cpu>::default()).expect("CPU stops");
+    let (gpu, finite) = outcome(Box::new(lavapipe())).expect("the device run stops");
+    eprintln!(
+        "CPU: step {} particle {} {}; device: step {} particle {} {} (largest term {} {:.3e})",
+        cpu.step, cpu.id, cpu.quantity, gpu.step, gpu.id, gpu.quantity, gpu.term.0, gpu.term.1
+    );
+    assert!(finite, "state n restored on the device");
+    assert!(gpu.terms.len() == 6 && gpu.term.1 > 0.0);
+    // The blow-up is chaotic: f32 rounding moves it by some steps (measured: 340 against 315,
+    // the same particle).
+    assert!(
+        gpu.step.abs_diff(cpu.step) * 5 <= cpu.step,
+        "steps {} and {}",
+        gpu.step,
+        cpu.step
+    );
 }

@@ -14,10 +14,16 @@ struct Lavapipe;
 
 impl Backends for Lavapipe {
     fn make2(&self) -> Result<Box<dyn Backend<2>>, String> {
-        Ok(Box::new(Gpu::new(WgpuRuntime::client(&WgpuDevice::Cpu), "wgpu")))
+        Ok(Box::new(Gpu::new(
+            WgpuRuntime::client(&WgpuDevice::Cpu),
+            "wgpu",
+        )))
     }
     fn make3(&self) -> Result<Box<dyn Backend<3>>, String> {
-        Ok(Box::new(Gpu::new(WgpuRuntime::client(&WgpuDevice::Cpu), "wgpu")))
+        Ok(Box::new(Gpu::new(
+            WgpuRuntime::client(&WgpuDevice::Cpu),
+            "wgpu",
+        )))
     }
 }
 
@@ -41,8 +47,8 @@ fn hydrostatic_2d_passes_on_the_gpu_backend() {
         stop: &stop,
         backends: &Lavapipe,
     };
-    let report = hydrostatic::validate::<2>(&case, &fresh_dir("hydrostatic"), &ctl, |_, _| {})
-        .unwrap();
+    let report =
+        hydrostatic::validate::<2>(&case, &fresh_dir("hydrostatic"), &ctl, |_, _| {}).unwrap();
     let value = |k: &str| -> f64 {
         let v = &report.values.iter().find(|(key, _)| key == k).unwrap().1;
         v.parse().unwrap()

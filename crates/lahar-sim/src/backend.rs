@@ -1,6 +1,7 @@
 //! Backends run the named passes; the simulation drives them through this one interface.
 //! The CPU backend runs each pass as a rayon loop over the model's host fields.
 
+use crate::diagnostics::{self, Summary};
 use crate::model::Model;
 use crate::neighbours::{self, NeighbourList};
 use crate::particles::Kind;
@@ -54,6 +55,10 @@ pub trait Backend<const D: usize> {
     fn sorts(&self) -> (usize, usize);
     /// Returns when the work submitted so far is done (timing an asynchronous device).
     fn wait(&self) {}
+    /// The global diagnostics of the current state.
+    fn summary(&self, model: &Model<D>) -> Summary {
+        diagnostics::summary(model)
+    }
 }
 
 /// Makes the backend a command names, in either dimension (a validation builds several runs).
@@ -214,6 +219,9 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     fn wait(&self) {
         (**self).wait()
     }
+    fn summary(&self, model: &Model<D>) -> Summary {
+        (**self).summary(model)
+    }
 }
 
 /// Wall time spent in each pass, accumulated.
@@ -279,7 +287,6 @@ pub struct Cpu {
     pub timings: PassTimings,
     pub sorts: usize,
 }
-
 
 impl<const D: usize> Backend<D> for Cpu {
     fn name(&self) -> &'static str {

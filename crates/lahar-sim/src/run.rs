@@ -4,7 +4,6 @@
 
 use crate::backend::Backend;
 use crate::case::{Case, RunSettings, Setup};
-use crate::diagnostics;
 use crate::output::checkpoint::{self, Clock};
 use crate::output::csv::CsvSeries;
 use crate::output::vtu;
@@ -321,9 +320,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         }
     }
 
-    fn diagnostics_row(&mut self, o: &mut Outputs) {
-        self.sim.backend.sync_host(&mut self.sim.model);
-        let s = diagnostics::summary(&self.sim.model);
+    fn diagnostics_row(&self, o: &mut Outputs) {
+        let s = self.sim.backend.summary(&self.sim.model);
         let t = self.sim.time;
         let row = match &self.sim.last {
             Some(info) => {

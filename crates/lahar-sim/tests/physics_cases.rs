@@ -88,7 +88,13 @@ fn poiseuille_flow_matches_the_analytic_profile() {
     // analytic profile (the validation measures 0.66 %, falling to 0.31 % at 40 across).
     let case = shipped("poiseuille_2d");
     let dir = temp_dir("poiseuille");
-    let p = poiseuille::profile_at::<2>(&case, &dir, &Control::cpu(&AtomicBool::new(false)), |_, _| {}).unwrap();
+    let p = poiseuille::profile_at::<2>(
+        &case,
+        &dir,
+        &Control::cpu(&AtomicBool::new(false)),
+        |_, _| {},
+    )
+    .unwrap();
     let (errors, peak) = (p.errors, p.analytic.peak());
     assert!(errors.l2 < 0.01, "L2 error {:.4}", errors.l2);
     assert!(errors.linf < 0.02, "Linf error {:.4}", errors.linf);

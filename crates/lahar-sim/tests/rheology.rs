@@ -184,7 +184,13 @@ fn a_coarse_bingham_poiseuille_flow_has_the_analytic_plug_and_peak() {
     // L2 = 2.5 % and a peak 2 % high at this resolution.
     let case = shipped("poiseuille_bingham_2d");
     let dir = temp_dir("bingham");
-    let p = poiseuille::profile_at::<2>(&case, &dir, &Control::cpu(&AtomicBool::new(false)), |_, _| {}).unwrap();
+    let p = poiseuille::profile_at::<2>(
+        &case,
+        &dir,
+        &Control::cpu(&AtomicBool::new(false)),
+        |_, _| {},
+    )
+    .unwrap();
     let a: Analytic = p.analytic;
     assert!((a.plug() - 0.2).abs() < 1e-12 && (a.peak() - 0.0225).abs() < 1e-12);
     let fastest = p.points.iter().map(|q| q.1).fold(0.0, f64::max);

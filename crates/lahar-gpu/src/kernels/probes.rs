@@ -64,12 +64,8 @@ pub fn sample<F: Real>(
                         if q < F::new(2.0) {
                             let f = s.fluid[b] as usize;
                             let vw = s.m[b] / s.rho[b] * wendland_w::<F>(q, w_norm);
-                            let p = cole_pressure::<F>(
-                                s.rho[b],
-                                s.rho0[f],
-                                s.stiffness[f],
-                                s.gamma[f],
-                            );
+                            let p =
+                                cole_pressure::<F>(s.rho[b], s.rho0[f], s.stiffness[f], s.gamma[f]);
                             weight += vw;
                             pw += p * vw;
                             v0 += component::<F>(&s.v, b, 0u32, dim) * vw;

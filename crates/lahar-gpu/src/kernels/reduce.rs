@@ -37,3 +37,85 @@ pub fn min_stage<V: Numeric + CubeElement>(
         out_keys[t as usize] = best_key;
     }
 }
+
+/// First stage of the global diagnostics (PHYSICS.md §7 output): thread `t` of `threads` sums,
+/// in f64, over fluid particles `t, t + threads, ...` the kinetic energy `m v^2 / 2`, the
+/// count, the volume `m / rho` and the momentum `m v` (three slots), into `out[6 t ..]`.
+#[cube(launch)]
+#[allow(clippy::too_many_arguments)]
+pub fn summary_stage<F: Float, P: Float>(
+    v: &Array<F>,
+    m: &Array<F>,
+    rho: &Array<F>,
+    kind: &Array<u32>,
+    threads: u32,
+    out: &mut Array<P>,
+    #[comptime] dim: u32,
+) {
+    let t = ABSOLUTE_POS as u32;
+    if t < threads {
+        let mut ke = P::new(0.0);
+        let mut count = P::new(0.0);
+        let mut volume = P::new(0.0);
+        let mut p0 = P::new(0.0);
+        let mut p1 = P::new(0.0);
+        let mut p2 = P::new(0.0);
+        let mut i = t;
+        loop {
+            if i >= kind.len() as u32 {
+                break;
+            }
+            let iu = i as usize;
+            if kind[iu] == 0u32 {
+                let mi = P::cast_from(m[iu]);
+                let base = iu * dim as usize;
+                let v0 = P::cast_from(v[base]);
+                let v1 = P::cast_from(v[base + 1]);
+                let mut v2 = P::new(0.0);
+                if dim == 3 {
+                    v2 = P::cast_from(v[base + 2]);
+                }
+                ke += P::new(0.5) * mi * (v0 * v0 + v1 * v1 + v2 * v2);
+                count += P::new(1.0);
+                volume += mi / P::cast_from(rho[iu]);
+                p0 += mi * v0;
+                p1 += mi * v1;
+                p2 += mi * v2;
+            }
+            i += threads;
+        }
+        let o = t as usize * 6;
+        out[o] = ke;
+        out[o + 1] = count;
+        out[o + 2] = volume;
+        out[o + 3] = p0;
+        out[o + 4] = p1;
+        out[o + 5] = p2;
+    }
+}
+
+/// Later stages: thread `t` of `threads` sums rows `t, t + threads, ...` of `comps` columns.
+#[cube(launch)]
+pub fn sum_stage<P: Float>(
+    input: &Array<P>,
+    threads: u32,
+    out: &mut Array<P>,
+    #[comptime] comps: u32,
+) {
+    let t = ABSOLUTE_POS as u32;
+    if t < threads {
+        let rows = input.len() as u32 / comps;
+        for c in 0..comps {
+            let mut s = P::new(0.0);
+            let mut r = t;
+            loop {
+                if r >= rows {
+                    break;
+                }
+                s += input[(r * comps + c) as usize];
+                r += threads;
+            }
+            out[(t * comps + c) as usize] = s;
+        }
+    }
+}

@@ -58,8 +58,7 @@ pub fn assign_cells<F: Float>(
         let mut inside = true;
         for k in 0..dim {
             let xk = component::<F>(x, i, k, dim);
-            if grid.periodic[k as usize] == 0u32 && (xk < lo[k as usize] || xk > hi[k as usize])
-            {
+            if grid.periodic[k as usize] == 0u32 && (xk < lo[k as usize] || xk > hi[k as usize]) {
                 inside = false;
             }
         }
@@ -147,7 +146,12 @@ pub fn scan_chunk_sums(sums: &mut Array<u32>) {
 /// `starts[c]`: exclusive prefix sum of `counts`, from each chunk's offset; the last entry
 /// (one past the cells) receives the total.
 #[cube(launch)]
-pub fn chunk_starts(counts: &Array<u32>, offsets: &Array<u32>, chunk: u32, starts: &mut Array<u32>) {
+pub fn chunk_starts(
+    counts: &Array<u32>,
+    offsets: &Array<u32>,
+    chunk: u32,
+    starts: &mut Array<u32>,
+) {
     let t = ABSOLUTE_POS;
     if t < offsets.len() {
         let start = t as u32 * chunk;

@@ -76,12 +76,13 @@ pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
         if kind[i] == 0u32 {
             for k in 0..dim {
                 let j = i * dim as usize + k as usize;
-                if !(P::abs(x[j]) <= big_p) || !(F::abs(v[j]) <= big) {
+                let finite = P::abs(x[j]) <= big_p && F::abs(v[j]) <= big;
+                if !finite {
                     good = 0u32;
                 }
             }
-            let dev = F::abs(rho[i] / rho0[fluid[i] as usize] - F::new(1.0));
-            if !(dev <= max_dev) {
+            let in_range = F::abs(rho[i] / rho0[fluid[i] as usize] - F::new(1.0)) <= max_dev;
+            if !in_range {
                 good = 0u32;
             }
         }

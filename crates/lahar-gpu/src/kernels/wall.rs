@@ -72,8 +72,7 @@ pub fn wall<F: Real>(
                         let r2 = delta::<F>(xw2, &s.x, b, 2u32, grid, dim);
                         let q = F::sqrt_of(r0 * r0 + r1 * r1 + r2 * r2) / h;
                         let wk = wendland_w::<F>(q, w_norm);
-                        num +=
-                            adami_numerator::<F>(p[b], rho[b], g0 * r0 + g1 * r1 + g2 * r2, wk);
+                        num += adami_numerator::<F>(p[b], rho[b], g0 * r0 + g1 * r1 + g2 * r2, wk);
                         weight += wk;
                         sv0 += component::<F>(&s.v, b, 0u32, dim) * wk;
                         sv1 += component::<F>(&s.v, b, 1u32, dim) * wk;
