@@ -34,12 +34,18 @@ impl fmt::Display for Device {
     }
 }
 
-/// CUDA devices, or why there are none.
+/// CUDA devices, or why there are none (no driver, or no NVRTC to compile kernels with).
 pub fn cuda_devices() -> Result<Vec<Device>, String> {
     // SAFETY: only tries to open the driver library and resolve its symbols; no driver call
     // is made unless it is present.
     if !unsafe { cudarc::driver::sys::is_culib_present() } {
         return Err("no CUDA driver library (libcuda) found".into());
+    }
+    // SAFETY: as above, for the run-time compiler library.
+    if !unsafe { cudarc::nvrtc::sys::is_culib_present() } {
+        return Err(
+            "no NVRTC library (libnvrtc) found: CUDA kernels are compiled at run time with it (install the CUDA runtime's nvrtc, or use --backend wgpu)".into(),
+        );
     }
     use cudarc::driver::result;
     result::init().map_err(|e| format!("the CUDA driver did not start: {e}"))?;

@@ -174,3 +174,24 @@ fn an_unstable_run_stops_with_a_diagnostic_on_the_device() {
         cpu.step
     );
 }
+
+#[test]
+fn auto_never_picks_a_software_adapter() {
+    use lahar_gpu::device;
+    use lahar_gpu::select::{Choice, backend};
+    let hardware = device::wgpu_devices().iter().any(|d| !d.software)
+        || device::cuda_devices().is_ok_and(|l| !l.is_empty());
+    let (auto, on) = backend::<2>(Choice::Auto, None, false).unwrap();
+    eprintln!("auto: {} on {on}", auto.name());
+    if !hardware {
+        // This machine offers lavapipe only: auto is the CPU, and wgpu must be told to use it.
+        assert_eq!(auto.name(), "cpu");
+        let refused = backend::<2>(Choice::Wgpu, None, false).err().unwrap();
+        assert!(refused.contains("--adapter"), "{refused}");
+        let cuda = backend::<2>(Choice::Cuda, None, false).err().unwrap();
+        assert!(cuda.contains("CUDA"), "{cuda}");
+    }
+    let (named, on) = backend::<2>(Choice::Wgpu, Some("llvmpipe"), false).unwrap();
+    assert_eq!(named.name(), "wgpu");
+    assert!(on.contains("llvmpipe"), "{on}");
+}
