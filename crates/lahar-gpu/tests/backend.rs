@@ -195,3 +195,69 @@ fn auto_never_picks_a_software_adapter() {
     assert_eq!(named.name(), "wgpu");
     assert!(on.contains("llvmpipe"), "{on}");
 }
+
+#[test]
+fn a_resumed_device_run_is_bit_identical_to_the_uninterrupted_one() {
+    use lahar_sim::run::{Ended, Run};
+    use std::sync::atomic::AtomicBool;
+    let case = shipped("dam_break_2d", 0.03);
+    let stop = AtomicBool::new(false);
+    let dir = |name: &str| {
+        let d = std::env::temp_dir().join(format!("lahar-gpu-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        d
+    };
+    let start = |d: &Path| {
+        Run::create(&case, case::build::<2>(&case).unwrap(), lavapipe(), d, None).unwrap()
+    };
+    let (t1, t2) = (0.03, 0.06);
+    let whole_dir = dir("whole");
+    let mut whole = start(&whole_dir);
+    assert_eq!(whole.advance(t2, &stop, |_, _| {}).unwrap(), Ended::Reached);
+    let split_dir = dir("split");
+    let mut first = start(&split_dir);
+    first.advance(t1, &stop, |_, _| {}).unwrap();
+    drop(first);
+    let mut second = Run::resume(
+        &case,
+        case::build::<2>(&case).unwrap(),
+        lavapipe(),
+        &split_dir,
+    )
+    .unwrap();
+    second.advance(t2, &stop, |_, _| {}).unwrap();
+    assert_eq!(whole.sim.step, second.sim.step);
+    assert_eq!(whole.sim.time.to_bits(), second.sim.time.to_bits());
+    let (a, b) = (
+        &whole.sim.model.particles.fields,
+        &second.sim.model.particles.fields,
+    );
+    for (fa, fb) in a
+        .real
+        .iter()
+        .zip(&b.real)
+        .filter(|(f, _)| f.role.checkpointed())
+    {
+        assert!(
+            fa.data
+                .iter()
+                .zip(&fb.data)
+                .all(|(x, y)| x.to_bits() == y.to_bits()),
+            "field {} differs after the restart",
+            fa.name
+        );
+    }
+    for (fa, fb) in a.int.iter().zip(&b.int) {
+        assert_eq!(fa.data, fb.data, "field {}", fa.name);
+    }
+    let sorts = (whole.sim.backend.device_sorts, whole.sim.backend.host_sorts);
+    eprintln!(
+        "whole run: {} steps, sorts on the device {}",
+        whole.sim.step, sorts.0
+    );
+    assert!(sorts.0 > 0, "the run re-sorted on the device");
+    assert_eq!(
+        std::fs::read_to_string(whole_dir.join("diagnostics.csv")).unwrap(),
+        std::fs::read_to_string(split_dir.join("diagnostics.csv")).unwrap()
+    );
+}

@@ -65,6 +65,24 @@ pub fn cell_of<F: Float>(x: F, grid: &Grid<F>, k: usize) -> u32 {
     ci
 }
 
+/// The cell coordinates of the point `(x0, x1, x2)` (the third is 0 in 2-D).
+#[cube]
+pub fn home_cell<F: Float>(
+    x0: F,
+    x1: F,
+    x2: F,
+    grid: &Grid<F>,
+    #[comptime] dim: u32,
+) -> (u32, u32, u32) {
+    let c0 = cell_of::<F>(x0, grid, 0usize);
+    let c1 = cell_of::<F>(x1, grid, 1usize);
+    let mut c2 = 0u32;
+    if dim == 3 {
+        c2 = cell_of::<F>(x2, grid, 2usize);
+    }
+    (c0, c1, c2)
+}
+
 /// Number of adjacent cells, the particle's own included.
 #[cube]
 pub fn adjacent_count(#[comptime] dim: u32) -> u32 {

@@ -3,7 +3,7 @@
 //! the CPU lists use (adjacent cells in the order of `Space::for_each_adjacent_cell`, then by
 //! position in the (cell, id) sort), so CPU and GPU sum the same terms in the same order.
 //!
-use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component, delta};
+use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, component, delta, home_cell};
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::kernel::wendland_f;
@@ -59,12 +59,7 @@ pub fn force<F: Real>(
         let va0 = component::<F>(&s.v, a, 0u32, dim);
         let va1 = component::<F>(&s.v, a, 1u32, dim);
         let va2 = component::<F>(&s.v, a, 2u32, dim);
-        let c0 = cell_of::<F>(xa0, grid, 0usize);
-        let c1 = cell_of::<F>(xa1, grid, 1usize);
-        let mut c2 = 0u32;
-        if dim == 3 {
-            c2 = cell_of::<F>(xa2, grid, 2usize);
-        }
+        let (c0, c1, c2) = home_cell::<F>(xa0, xa1, xa2, grid, dim);
         let support2 = F::new(4.0) * h * h;
         let mut cont = F::new(0.0);
         let mut diff = F::new(0.0);

@@ -2,7 +2,7 @@
 //! point (PHYSICS.md §7), `sum V W`, `sum p V W` and `sum v V W`, with the pressure of each
 //! particle's current density. The host divides them as `probes::shepard` does.
 
-use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component, delta};
+use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, component, delta, home_cell};
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::eos::cole_pressure;
@@ -38,12 +38,7 @@ pub fn sample<F: Real>(
         let p0 = component::<F>(points, j, 0u32, dim);
         let p1 = component::<F>(points, j, 1u32, dim);
         let p2 = component::<F>(points, j, 2u32, dim);
-        let c0 = cell_of::<F>(p0, grid, 0usize);
-        let c1 = cell_of::<F>(p1, grid, 1usize);
-        let mut c2 = 0u32;
-        if dim == 3 {
-            c2 = cell_of::<F>(p2, grid, 2usize);
-        }
+        let (c0, c1, c2) = home_cell::<F>(p0, p1, p2, grid, dim);
         let mut weight = F::new(0.0);
         let mut pw = F::new(0.0);
         let mut v0 = F::new(0.0);

@@ -8,7 +8,7 @@
 //! (`10^(c0 + c1 / (T - c2))`), 3 table (`table_len` points from `table_start` in `table_t`,
 //! `table_p`).
 
-use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component, delta};
+use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, component, delta, home_cell};
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::kernel::wendland_f;
@@ -108,12 +108,7 @@ pub fn viscosity<F: Real>(
             let va0 = component::<F>(&s.v, a, 0u32, dim);
             let va1 = component::<F>(&s.v, a, 1u32, dim);
             let va2 = component::<F>(&s.v, a, 2u32, dim);
-            let c0 = cell_of::<F>(xa0, grid, 0usize);
-            let c1 = cell_of::<F>(xa1, grid, 1usize);
-            let mut c2 = 0u32;
-            if dim == 3 {
-                c2 = cell_of::<F>(xa2, grid, 2usize);
-            }
+            let (c0, c1, c2) = home_cell::<F>(xa0, xa1, xa2, grid, dim);
             let support2 = F::new(4.0) * h * h;
             // Gradient g_ij = dv_i/dx_j and the symmetric correction matrix m_ij.
             let mut g00 = F::new(0.0);

@@ -2,7 +2,7 @@
 //! its fluid neighbours (Adami et al. 2012), its density from the inverse EOS of its fluid, and
 //! the no-slip mirror velocity `2 v_w - <v_f>`, gathered in the CPU lists' order.
 
-use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component, delta};
+use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, component, delta, home_cell};
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::eos::cole_density;
@@ -48,12 +48,7 @@ pub fn wall<F: Real>(
         let g0 = component::<F>(external, 0usize, 0u32, dim) - component::<F>(&s.a, w, 0u32, dim);
         let g1 = component::<F>(external, 0usize, 1u32, dim) - component::<F>(&s.a, w, 1u32, dim);
         let g2 = component::<F>(external, 0usize, 2u32, dim) - component::<F>(&s.a, w, 2u32, dim);
-        let c0 = cell_of::<F>(xw0, grid, 0usize);
-        let c1 = cell_of::<F>(xw1, grid, 1usize);
-        let mut c2 = 0u32;
-        if dim == 3 {
-            c2 = cell_of::<F>(xw2, grid, 2usize);
-        }
+        let (c0, c1, c2) = home_cell::<F>(xw0, xw1, xw2, grid, dim);
         let mut num = F::new(0.0);
         let mut weight = F::new(0.0);
         let mut sv0 = F::new(0.0);
