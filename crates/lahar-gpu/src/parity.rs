@@ -7,21 +7,49 @@ use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
 use lahar_sim::simulation::Simulation;
+use lahar_sim::validation::poiseuille::Analytic;
 use std::fmt;
 
-/// The shipped cases and sizes parity is checked on: (case, dp, steps).
-pub const CASES: [(&str, f64, usize); 3] = [
+/// The shipped cases and sizes parity is checked on: (case, dp, steps). The Poiseuille
+/// cases start from the analytic steady profile, so that the viscosity varies with the shear
+/// rate from the first step (from rest it sits at its cap everywhere).
+pub const CASES: [(&str, f64, usize); 4] = [
     ("dam_break_2d", 0.02, 300),
     ("dam_break_3d", 0.05, 60),
     ("poiseuille_bingham_2d", 1.0 / 16.0, 200),
+    ("poiseuille_bingham_narrow", 1.0 / 16.0, 100),
 ];
+
+/// Sets the fluid's velocity to the analytic steady profile of a plane Poiseuille case
+/// (plates across the last axis, flow along the first).
+fn steady_profile<const D: usize>(model: &mut Model<D>) {
+    let z = D - 1;
+    let (lo, gap) = (model.space.min[z], model.space.max[z] - model.space.min[z]);
+    let fluid = &model.fluids[0];
+    let analytic = Analytic::of(
+        &fluid.rheology,
+        fluid.temperature,
+        fluid.rho0 * model.physics.body_force[0],
+        0.5 * gap,
+    );
+    let c = model.particles.core;
+    let f = &mut model.particles.fields;
+    let kind = f.ints(c.kind).to_vec();
+    let x = f.vector::<D>(c.x).to_vec();
+    for (i, v) in f.vector_mut::<D>(c.v).iter_mut().enumerate() {
+        if kind[i] == Kind::FLUID {
+            v[0] = analytic.velocity(x[i][z] - lo - 0.5 * gap);
+        }
+    }
+}
 
 /// The bars. The device rounds every field to f32 (relative 6e-8) and sums pair terms in
 /// f32, and the acoustic noise of a weakly compressible flow amplifies such differences step
 /// by step. Measured on lavapipe for [`CASES`]: dam break 2-D after 300 steps (13 sorts on
 /// the device) |dx| 9.1e-6 dp, |dv| 3.9e-6 of the peak speed, |drho| 2.3e-7 rho0, elapsed
 /// time 1.2e-7; 3-D after 60 steps 1.7e-6 dp, 8.9e-6, 1.7e-7, 9.8e-8; Bingham Poiseuille
-/// after 200 steps 1.2e-11 dp, 2.3e-7, 9.2e-13, 4.0e-8. The bars sit about ten times above
+/// from the steady profile, 2-D after 200 steps 1.1e-9 dp, 4.1e-7, 7.4e-9, 4.0e-8, narrow
+/// 3-D after 100 steps 3.6e-10 dp, 3.1e-7, 1.4e-9, 4.0e-8. The bars sit about ten times above
 /// the largest of these, and far below what a wrong term, a lost neighbour or a mis-sorted
 /// cell gives (1e-2 and more).
 pub const POSITION_BAR: f64 = 1e-4;
@@ -29,7 +57,7 @@ pub const VELOCITY_BAR: f64 = 2e-4;
 pub const DENSITY_BAR: f64 = 2e-6;
 pub const TIME_BAR: f64 = 2e-6;
 /// The global diagnostics summed on the device (f64 sums of f32 fields): kinetic energy and
-/// volume relative to the CPU's. Measured for [`CASES`]: at most 4.3e-7 and 3.1e-8.
+/// volume relative to the CPU's. Measured for [`CASES`]: at most 5.6e-7 and 3.2e-8.
 pub const ENERGY_BAR: f64 = 5e-6;
 pub const VOLUME_BAR: f64 = 5e-7;
 
@@ -118,10 +146,13 @@ pub fn compare<const D: usize>(
     other: Box<dyn Backend<D>>,
     steps: usize,
 ) -> Result<Differences, String> {
+    let poiseuille = case.name().starts_with("poiseuille");
     let setup = || {
-        case::build::<D>(case)
-            .map(|s| s.model)
-            .map_err(|e| e.to_string())
+        let mut model = case::build::<D>(case).map_err(|e| e.to_string())?.model;
+        if poiseuille {
+            steady_profile(&mut model);
+        }
+        Ok::<_, String>(model)
     };
     let mut cpu = Simulation::new(setup()?, Cpu::default());
     let mut dev = Simulation::new(setup()?, other);

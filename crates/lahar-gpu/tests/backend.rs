@@ -52,6 +52,11 @@ fn bingham_poiseuille_matches_the_cpu_after_200_steps() {
     parity_of("poiseuille_bingham_2d");
 }
 
+#[test]
+fn narrow_3d_bingham_poiseuille_matches_the_cpu_after_100_steps() {
+    parity_of("poiseuille_bingham_narrow");
+}
+
 /// Displaces the fluid particles of a freshly sorted model by up to `reach` of a cell along
 /// each axis (a fixed pseudo-random pattern), wrapped on periodic axes, and pushes the fluid
 /// particle furthest along axis 0 one dp further (out of the domain when it sits at the
