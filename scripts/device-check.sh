@@ -35,9 +35,20 @@ export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 step "GPU"
 nvidia-smi --query-gpu=name,driver_version,memory.total,compute_cap --format=csv 2>&1 || echo "nvidia-smi: not available"
 step "NVRTC (CUDA compiles kernels at run time with it)"
-ldconfig -p | grep -i nvrtc || echo "no libnvrtc in the linker cache"
+if ! ldconfig -p | grep -i nvrtc; then
+    echo "no libnvrtc in the linker cache; looking in the CUDA and Python installs"
+    lib=$(find /usr/local /opt /usr/lib -name 'libnvrtc.so*' 2>/dev/null | head -n 1)
+    if [ -n "$lib" ]; then
+        export LD_LIBRARY_PATH="$(dirname "$lib")${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+        echo "using $lib"
+    fi
+fi
 step "Vulkan drivers"
-ls /usr/share/vulkan/icd.d /etc/vulkan/icd.d 2>&1
+ls /usr/share/vulkan/icd.d /etc/vulkan/icd.d /usr/local/nvidia/share/vulkan/icd.d 2>&1
+if [ -z "${VK_DRIVER_FILES:-}" ] && [ -e /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ]; then
+    export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+fi
+ldconfig -p | grep -q libvulkan || echo "no Vulkan loader (libvulkan): wgpu will find no adapter"
 step "lahar info"
 "$BIN" info | tee /tmp/lahar-info.txt
 

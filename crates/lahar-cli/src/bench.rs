@@ -45,6 +45,8 @@ const PAPER_TABLE_2: [(f64, f64, f64, f64); 3] = [
 ];
 
 pub fn run(args: &Args) -> CliResult {
+    // Fail before building a large case when the backend is not there.
+    args.device.open::<3>(false)?;
     let mut case = resolve::case(&args.case)?;
     if let Some(dp) = args.dp {
         case.file.particles.dp = dp;
