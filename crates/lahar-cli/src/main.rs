@@ -123,6 +123,9 @@ fn info() {
 
 fn parity(device: &DeviceArgs) -> CliResult {
     use lahar_gpu::parity::{CASES, compare};
+    if device.backend == Choice::Cpu {
+        return Err("parity compares the CPU with a GPU backend: name one with --backend".into());
+    }
     let mut failed = Vec::new();
     for (name, dp, steps) in CASES {
         let mut case = resolve::case(name)?;
@@ -162,8 +165,9 @@ pub type CliResult = Result<(), Box<dyn std::error::Error>>;
 #[derive(clap::Args, Clone, Debug)]
 pub struct DeviceArgs {
     /// cpu, cuda, wgpu, or auto: a real GPU when there is one (CUDA, then a hardware wgpu
-    /// adapter), else the CPU.
-    #[arg(long, default_value = "auto")]
+    /// adapter), else the CPU. The default stays cpu until the GPU backend has been checked
+    /// on GPU hardware (scripts/device-check.sh); so far it is checked on lavapipe.
+    #[arg(long, default_value = "cpu")]
     backend: Choice,
     /// The wgpu adapter, by part of its name as `lahar info` lists it; a software adapter
     /// (llvmpipe) is used only when named here.
