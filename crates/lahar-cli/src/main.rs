@@ -123,9 +123,11 @@ fn info() {
 
 fn parity(device: &DeviceArgs) -> CliResult {
     use lahar_gpu::parity::{CASES, compare};
-    if device.backend == Choice::Cpu {
-        return Err("parity compares the CPU with a GPU backend: name one with --backend".into());
+    let (backend, on) = device.open::<3>(false)?;
+    if backend.name() == "cpu" {
+        return Err("parity compares the CPU with a GPU backend, and none was chosen or found: name one with --backend".into());
     }
+    drop(backend);
     let mut failed = Vec::new();
     for (name, dp, steps) in CASES {
         let mut case = resolve::case(name)?;
@@ -142,7 +144,6 @@ fn parity(device: &DeviceArgs) -> CliResult {
             Err(e) => failed.push(format!("{name}: {e}")),
         }
     }
-    let on = device.open::<3>(false)?.1;
     for f in &failed {
         println!("FAILED {f}");
     }
