@@ -73,6 +73,12 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // Mesa's Vulkan drivers complain on every adapter query without a runtime directory.
+        // SAFETY: nothing else runs yet (no thread has been started), so no other code can
+        // read the environment while it is written.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run {
