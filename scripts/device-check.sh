@@ -8,7 +8,9 @@
 # parity check on CUDA (and on wgpu when a hardware Vulkan driver is present), then the
 # benchmarks: dam_break_3d at 1 M and 4 M particles and the paper's Table 2
 # (poiseuille_bingham at 16, 32, 64 particles/m), each with its per-kernel breakdown.
-# Every step has a time limit; the whole script stays under 5 minutes.
+# The dam breaks warm up for 300 steps, until the water moves and the lists are rebuilt (by a
+# sort on the device) every few steps, as in a real run. Every step has a time limit; the
+# whole script stays under 5 minutes.
 set -u
 cd "$(dirname "$0")/.."
 
@@ -62,9 +64,9 @@ else
 fi
 
 step "bench dam_break_3d, 1 M particles, CUDA"
-timeout 60 "$BIN" bench dam_break_3d --particles 1000000 --steps 20 --backend cuda
+timeout 60 "$BIN" bench dam_break_3d --particles 1000000 --warmup 300 --steps 20 --backend cuda
 step "bench dam_break_3d, 4 M particles, CUDA"
-timeout 75 "$BIN" bench dam_break_3d --particles 4000000 --steps 10 --backend cuda
+timeout 75 "$BIN" bench dam_break_3d --particles 4000000 --warmup 300 --steps 10 --backend cuda
 step "Table 2: bench poiseuille_bingham --ppm 16,32,64, CUDA"
 timeout 60 "$BIN" bench poiseuille_bingham --ppm 16,32,64 --steps 50 --backend cuda
 step "done"
