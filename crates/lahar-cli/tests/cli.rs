@@ -135,3 +135,75 @@ fn run_writes_paraview_output_and_resume_continues_it() {
         .unwrap();
     assert!(last_t >= 0.1, "diagnostics end at {last_t}");
 }
+
+/// The last row of a run's diagnostics, as columns.
+fn last_diagnostics(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("diagnostics.csv")).unwrap();
+    text.lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn a_run_on_lavapipe_writes_the_outputs_the_cpu_run_writes() {
+    let base = std::env::temp_dir().join(format!("lahar-cli-backends-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let run = |backend: &[&str], name: &str| {
+        let dir = base.join(name);
+        let dir_s = dir.to_string_lossy().into_owned();
+        let mut args = vec!["run", "dam_break_2d", "--until", "0.02", "--out", &dir_s];
+        args.extend_from_slice(backend);
+        let o = lahar(&args);
+        assert!(o.status.success(), "{}", text(&o));
+        assert!(
+            text(&o).contains(&format!("{} backend", backend[1])),
+            "{}",
+            text(&o)
+        );
+        dir
+    };
+    let cpu = run(&["--backend", "cpu"], "cpu");
+    let gpu = run(&["--backend", "wgpu", "--adapter", "llvmpipe"], "gpu");
+    for file in [
+        "dam_break_2d.pvd",
+        "probes.csv",
+        "gauges.csv",
+        "checkpoint.bin",
+    ] {
+        assert!(gpu.join(file).is_file(), "{file} missing");
+    }
+    let count = |d: &Path| std::fs::read_dir(d.join("vtu")).unwrap().count();
+    assert_eq!(count(&cpu), count(&gpu), "VTU snapshots");
+    // Same steps and limiting term; time, dt, kinetic energy and volume to f32.
+    let (a, b) = (last_diagnostics(&cpu), last_diagnostics(&gpu));
+    assert_eq!((&a[1], &a[3]), (&b[1], &b[3]), "step and limiting term");
+    for col in [0, 2, 8, 11] {
+        let (x, y): (f64, f64) = (a[col].parse().unwrap(), b[col].parse().unwrap());
+        assert!((x / y - 1.0).abs() < 1e-4, "column {col}: {x} vs {y}");
+    }
+}
+
+#[test]
+fn a_missing_gpu_backend_is_a_clear_error() {
+    let o = lahar(&[
+        "run",
+        "dam_break_2d",
+        "--until",
+        "0.001",
+        "--backend",
+        "cuda",
+    ]);
+    let t = text(&o);
+    if !o.status.success() {
+        assert!(
+            t.contains("--backend cuda:") && !t.contains("panicked"),
+            "{t}"
+        );
+    }
+    let o = lahar(&["parity", "--backend", "cpu"]);
+    assert!(!o.status.success());
+    assert!(text(&o).contains("name one with --backend"), "{}", text(&o));
+}
