@@ -25,8 +25,10 @@ use std::time::Instant;
 /// Threads per workgroup: at 256, 16 M particles stay within the 65 535 workgroups one
 /// dimension of a dispatch allows.
 const BLOCK: u32 = 256;
-/// Cells per thread of the scan's first and last stages.
-const SCAN_CHUNK: u32 = 64;
+/// Cells per thread of the scan's first and last stages. The middle stage scans the chunk
+/// sums on one thread: at 256 cells a chunk, 4 M particles (about 300 000 cells) leave about
+/// 1 200 sums for it.
+const SCAN_CHUNK: u32 = 256;
 /// Entries per thread of a reduction stage.
 const REDUCE_SPAN: usize = 64;
 
@@ -440,6 +442,7 @@ impl<R: Runtime> Gpu<R> {
             Self::blocks(ncells),
             Self::dim(),
             new_cell.arg(),
+            self.int[c.id.0].arg(),
             self.grid(&old_grid),
             counts.arg(),
             D as u32,

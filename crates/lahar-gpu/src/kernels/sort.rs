@@ -83,33 +83,59 @@ pub fn assign_cells<F: Float>(
     }
 }
 
-/// The number of particles whose new cell is `c`, for every cell `c` (grid holds the old
-/// cell ranges).
+/// The number of particles whose new cell is `c` and whose id is below `below`, found in the
+/// 3^D old cells around `c` (grid holds the old cell ranges).
+#[cube]
+fn members_below<F: Float>(
+    c: u32,
+    below: u32,
+    new_cell: &Array<u32>,
+    id: &Array<u32>,
+    grid: &Grid<F>,
+    #[comptime] dim: u32,
+) -> u32 {
+    let total = cell_count::<F>(grid, dim);
+    let (c0, c1, c2) = coords::<F>(c, grid, dim);
+    let mut n = 0u32;
+    for code in 0..adjacent_count(dim) {
+        let old = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
+        if old != total {
+            let old = old as usize;
+            for j in grid.cell_start[old]..grid.cell_start[old + 1] {
+                let j = j as usize;
+                if new_cell[j] == c && id[j] < below {
+                    n += 1u32;
+                }
+            }
+        }
+    }
+    n
+}
+
+/// The number of particles whose new cell is `c`, for every cell `c` (ids are below
+/// `u32::MAX`).
 #[cube(launch)]
 pub fn count_cells<F: Float>(
     new_cell: &Array<u32>,
+    id: &Array<u32>,
     grid: &Grid<F>,
     counts: &mut Array<u32>,
     #[comptime] dim: u32,
 ) {
     let c = ABSOLUTE_POS as u32;
-    let total = cell_count::<F>(grid, dim);
-    if c < total {
-        let (c0, c1, c2) = coords::<F>(c, grid, dim);
-        let mut n = 0u32;
-        for code in 0..adjacent_count(dim) {
-            let old = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
-            if old != total {
-                let old = old as usize;
-                for j in grid.cell_start[old]..grid.cell_start[old + 1] {
-                    if new_cell[j as usize] == c {
-                        n += 1u32;
-                    }
-                }
-            }
-        }
-        counts[c as usize] = n;
+    if c < cell_count::<F>(grid, dim) {
+        counts[c as usize] = members_below::<F>(c, 0xFFFF_FFFFu32, new_cell, id, grid, dim);
     }
+}
+
+/// One past the last entry of chunk `t` of `chunk` entries out of `len`.
+#[cube]
+fn chunk_end(t: u32, chunk: u32, len: u32) -> u32 {
+    let mut end = (t + 1) * chunk;
+    if end > len {
+        end = len;
+    }
+    end
 }
 
 /// Sums of `chunk` consecutive entries of `counts`, one per thread.
@@ -118,10 +144,7 @@ pub fn chunk_sums(counts: &Array<u32>, chunk: u32, sums: &mut Array<u32>) {
     let t = ABSOLUTE_POS;
     if t < sums.len() {
         let start = t as u32 * chunk;
-        let mut end = start + chunk;
-        if end > counts.len() as u32 {
-            end = counts.len() as u32;
-        }
+        let end = chunk_end(t as u32, chunk, counts.len() as u32);
         let mut s = 0u32;
         for k in start..end {
             s += counts[k as usize];
@@ -155,10 +178,7 @@ pub fn chunk_starts(
     let t = ABSOLUTE_POS;
     if t < offsets.len() {
         let start = t as u32 * chunk;
-        let mut end = start + chunk;
-        if end > counts.len() as u32 {
-            end = counts.len() as u32;
-        }
+        let end = chunk_end(t as u32, chunk, counts.len() as u32);
         let mut running = offsets[t];
         for k in start..end {
             starts[k as usize] = running;
@@ -182,23 +202,9 @@ pub fn destinations<F: Float>(
     #[comptime] dim: u32,
 ) {
     let i = ABSOLUTE_POS;
-    let total = cell_count::<F>(grid, dim);
-    if i < new_cell.len() && new_cell[i] != total {
+    if i < new_cell.len() && new_cell[i] != cell_count::<F>(grid, dim) {
         let c = new_cell[i];
-        let (c0, c1, c2) = coords::<F>(c, grid, dim);
-        let mut rank = 0u32;
-        for code in 0..adjacent_count(dim) {
-            let old = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
-            if old != total {
-                let old = old as usize;
-                for j in grid.cell_start[old]..grid.cell_start[old + 1] {
-                    let j = j as usize;
-                    if new_cell[j] == c && id[j] < id[i] {
-                        rank += 1u32;
-                    }
-                }
-            }
-        }
+        let rank = members_below::<F>(c, id[i], new_cell, id, grid, dim);
         let dest = new_start[c as usize] + rank;
         source[dest as usize] = i as u32;
     }
