@@ -55,18 +55,18 @@ step "lahar info"
 "$BIN" info | tee /tmp/lahar-info.txt
 
 step "parity on CUDA"
-timeout 90 "$BIN" parity --backend cuda
+timeout 60 "$BIN" parity --backend cuda
 if grep "^wgpu/" /tmp/lahar-info.txt | grep -vq software; then
     step "parity on wgpu (hardware Vulkan driver)"
-    timeout 60 "$BIN" parity --backend wgpu
+    timeout 45 "$BIN" parity --backend wgpu
 else
     echo "(no hardware wgpu adapter: wgpu parity skipped)"
 fi
 
 step "bench dam_break_3d, 1 M particles, CUDA"
-timeout 60 "$BIN" bench dam_break_3d --particles 1000000 --warmup 300 --steps 20 --backend cuda
+timeout 50 "$BIN" bench dam_break_3d --particles 1000000 --warmup 300 --steps 20 --backend cuda
 step "bench dam_break_3d, 4 M particles, CUDA"
-timeout 75 "$BIN" bench dam_break_3d --particles 4000000 --warmup 300 --steps 10 --backend cuda
+timeout 70 "$BIN" bench dam_break_3d --particles 4000000 --warmup 300 --steps 10 --backend cuda
 step "Table 2: bench poiseuille_bingham --ppm 16,32,64, CUDA"
 timeout 60 "$BIN" bench poiseuille_bingham --ppm 16,32,64 --steps 50 --backend cuda
 step "done"
