@@ -46,7 +46,7 @@ const PAPER_TABLE_2: [(f64, f64, f64, f64); 3] = [
 
 pub fn run(args: &Args) -> CliResult {
     // Fail before building a large case when the backend is not there.
-    args.device.open::<3>(false)?;
+    args.device.open::<3>()?;
     let mut case = resolve::case(&args.case)?;
     if let Some(dp) = args.dp {
         case.file.particles.dp = dp;
@@ -92,7 +92,7 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build()?;
         let r = pool.install(|| -> Result<_, Box<dyn std::error::Error + Send + Sync>> {
             let setup = case::build::<D>(case).map_err(|e| e.to_string())?;
-            let (backend, on) = args.device.open::<D>(false)?;
+            let (backend, on) = args.device.open::<D>()?;
             let mut run = Run::quiet(setup, backend);
             let steps = |run: &mut Run<D, Box<dyn Backend<D>>>, n: u64| -> Result<f64, String> {
                 let start = Instant::now();
@@ -112,6 +112,8 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
                 run.sim.backend.set_profiling(true);
                 steps(&mut run, args.steps)?;
             }
+            // Counts after the steps: a GPU backend holds the particles that are left.
+            run.sim.backend.sync_host(&mut run.sim.model);
             let total = run.sim.model.particles.len();
             let fluid = run.sim.model.particles.count_kind(Kind::FLUID);
             let pairs = run.sim.backend.pair_count();

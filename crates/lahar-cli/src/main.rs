@@ -6,7 +6,7 @@ mod resolve;
 mod validate;
 
 use clap::{Parser, Subcommand};
-use lahar_gpu::select::Choice;
+use lahar_gpu::select::{Choice, Selection};
 use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
@@ -129,7 +129,7 @@ fn info() {
 
 fn parity(device: &DeviceArgs) -> CliResult {
     use lahar_gpu::parity::{CASES, compare};
-    let (backend, on) = device.open::<3>(false)?;
+    let (backend, on) = device.open::<3>()?;
     if backend.name() == "cpu" {
         return Err("parity compares the CPU with a GPU backend, and none was chosen or found: name one with --backend".into());
     }
@@ -139,8 +139,8 @@ fn parity(device: &DeviceArgs) -> CliResult {
         let mut case = resolve::case(name)?;
         case.file.particles.dp = dp;
         let d = match case.dimension() {
-            2 => compare::<2>(&case, device.open::<2>(false)?.0, steps),
-            _ => compare::<3>(&case, device.open::<3>(false)?.0, steps),
+            2 => compare::<2>(&case, device.open::<2>()?.0, steps),
+            _ => compare::<3>(&case, device.open::<3>()?.0, steps),
         };
         match d {
             Ok(d) => {
@@ -183,21 +183,16 @@ pub struct DeviceArgs {
 }
 
 impl DeviceArgs {
-    /// The backend, and the device it runs on.
-    pub fn open<const D: usize>(
-        &self,
-        profile: bool,
-    ) -> Result<(Box<dyn Backend<D>>, String), String> {
-        lahar_gpu::select::backend::<D>(self.backend, self.adapter.as_deref(), profile)
+    pub fn selection(&self) -> Selection {
+        Selection {
+            choice: self.backend,
+            adapter: self.adapter.clone(),
+        }
     }
-}
 
-impl lahar_sim::backend::Backends for DeviceArgs {
-    fn make2(&self) -> Result<Box<dyn Backend<2>>, String> {
-        self.open::<2>(false).map(|b| b.0)
-    }
-    fn make3(&self) -> Result<Box<dyn Backend<3>>, String> {
-        self.open::<3>(false).map(|b| b.0)
+    /// The backend, and the device it runs on.
+    pub fn open<const D: usize>(&self) -> Result<(Box<dyn Backend<D>>, String), String> {
+        self.selection().open::<D>()
     }
 }
 
@@ -258,7 +253,7 @@ fn run_dim<const D: usize>(
     device: &DeviceArgs,
 ) -> CliResult {
     let setup = case::build::<D>(case)?;
-    let (backend, on) = device.open::<D>(false)?;
+    let (backend, on) = device.open::<D>()?;
     for w in &setup.warnings {
         eprintln!("warning: {w}");
     }

@@ -77,11 +77,12 @@ pub fn run(args: &Args) -> CliResult {
         PathBuf::from("runs").join(format!("validate_{name}{suffix}"))
     });
     let stop = crate::stop_flag();
-    let on = args.device.open::<3>(false)?.1;
+    let selection = args.device.selection();
+    let on = selection.open::<3>()?.1;
     eprintln!("{name}: runs on {on}");
     let ctl = Control {
         stop: &stop,
-        backends: &args.device,
+        backends: &selection,
     };
     let mut bar: Option<Progress> = None;
     let mut last = f64::NEG_INFINITY;

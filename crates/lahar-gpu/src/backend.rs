@@ -15,6 +15,7 @@ use lahar_sim::backend::{self, Backend, PassTimings};
 use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
+use lahar_sim::neighbours;
 use lahar_sim::passes::force::Terms;
 use lahar_sim::passes::integrate::integrated;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
@@ -159,7 +160,8 @@ impl<R: Runtime> Gpu<R> {
         }
     }
 
-    fn read_u32(&self, bufs: &[&Buf]) -> Vec<Vec<u32>> {
+    /// The elements of each buffer, in one transfer; `T` is the buffers' element type.
+    fn read<T: CubeElement>(&self, bufs: &[&Buf]) -> Vec<Vec<T>> {
         let bytes = cubecl::future::block_on(
             self.client
                 .read_async(bufs.iter().map(|b| b.handle.clone()).collect()),
@@ -168,24 +170,8 @@ impl<R: Runtime> Gpu<R> {
         bytes
             .iter()
             .zip(bufs)
-            .map(|(b, buf)| u32::from_bytes(b)[..buf.len].to_vec())
+            .map(|(b, buf)| T::from_bytes(b)[..buf.len].to_vec())
             .collect()
-    }
-
-    fn read_f32(&self, buf: &Buf) -> Vec<f32> {
-        let b = self
-            .client
-            .read_one(buf.handle.clone())
-            .expect("reading device memory");
-        f32::from_bytes(&b)[..buf.len].to_vec()
-    }
-
-    fn read_f64(&self, buf: &Buf) -> Vec<f64> {
-        let b = self
-            .client
-            .read_one(buf.handle.clone())
-            .expect("reading device memory");
-        f64::from_bytes(&b)[..buf.len].to_vec()
     }
 
     fn blocks(n: usize) -> CubeCount {
@@ -299,21 +285,9 @@ impl<R: Runtime> Gpu<R> {
             .collect();
         self.int = f.int.iter().map(|i| self.u32_buf(&i.data)).collect();
         self.x32 = self.f32_buf(&f32s(&f.real[core.x.0].data));
-        let space = &model.space;
-        let cells: Vec<u32> = f
-            .vector::<D>(core.x_built)
-            .iter()
-            .map(|x| space.cell_index(&space.cell_coords(x)) as u32)
-            .collect();
-        let mut start = vec![0u32; space.cell_count() + 1];
-        for &c in &cells {
-            start[c as usize + 1] += 1;
-        }
-        for k in 1..start.len() {
-            start[k] += start[k - 1];
-        }
+        let cells = neighbours::cells_of(&model.space, f.vector::<D>(core.x_built));
+        self.cell_start = self.u32_buf(&neighbours::cell_ranges(&cells, model.space.cell_count()));
         self.cell = self.u32_buf(&cells);
-        self.cell_start = self.u32_buf(&start);
         self.shear_scratch = self.empty(self.n, 4);
     }
 
@@ -321,15 +295,20 @@ impl<R: Runtime> Gpu<R> {
     fn download<const D: usize>(&self, model: &mut Model<D>) {
         let f = &mut model.particles.fields;
         f.resize(self.n);
-        for (host, dev) in f.real.iter_mut().zip(&self.real) {
+        let (wide, narrow): (Vec<_>, Vec<_>) = self.real.iter().partition(|d| d.wide);
+        let mut wide_data = self.read::<f64>(&wide.iter().map(|d| &d.buf).collect::<Vec<_>>());
+        let mut narrow_data = self.read::<f32>(&narrow.iter().map(|d| &d.buf).collect::<Vec<_>>());
+        for (host, dev) in f.real.iter_mut().zip(&self.real).rev() {
             host.data = if dev.wide {
-                self.read_f64(&dev.buf)
+                wide_data.pop().expect("one per wide field")
             } else {
-                self.read_f32(&dev.buf).iter().map(|&x| x as f64).collect()
+                let v = narrow_data.pop().expect("one per narrow field");
+                v.iter().map(|&x| x as f64).collect()
             };
         }
-        for (host, dev) in f.int.iter_mut().zip(&self.int) {
-            host.data = self.read_u32(&[dev]).remove(0);
+        let ints = self.read::<u32>(&self.int.iter().collect::<Vec<_>>());
+        for (host, data) in f.int.iter_mut().zip(ints) {
+            host.data = data;
         }
     }
 
@@ -372,7 +351,7 @@ impl<R: Runtime> Gpu<R> {
     fn all_ok(&self, flags: Buf) -> bool {
         let keys = flags.clone();
         let (v, _) = self.min_with_key::<u32>(flags, keys, 1, 4);
-        self.read_u32(&[&v])[0][0] == 1
+        self.read::<u32>(&[&v])[0][0] == 1
     }
 
     /// Waits for the device's queue to drain.
@@ -473,7 +452,7 @@ impl<R: Runtime> Gpu<R> {
             SCAN_CHUNK,
             new_start.arg(),
         );
-        let kept = self.read_u32(&[&new_start])[0][ncells] as usize;
+        let kept = self.read::<u32>(&[&new_start])[0][ncells] as usize;
         let source = self.empty(kept, 4);
         sort::destinations::launch::<f32, R>(
             &self.client,
@@ -510,14 +489,19 @@ impl<R: Runtime> Gpu<R> {
             }
             out
         };
-        // f32 and u32 arrays move alike: a gather copies 4-byte words.
+        // f32 and u32 arrays move alike: a gather copies 4-byte words. The lists are built
+        // from the new positions, so `x_built` receives the sorted `x`.
         let real: Vec<DeviceField> = self
             .real
             .iter()
-            .map(|f| DeviceField {
-                buf: gathered(&f.buf, f.comps, if f.wide { 8 } else { 4 }),
-                comps: f.comps,
-                wide: f.wide,
+            .enumerate()
+            .map(|(i, f)| {
+                let from = if i == c.x_built.0 { c.x.0 } else { i };
+                DeviceField {
+                    buf: gathered(&self.real[from].buf, f.comps, if f.wide { 8 } else { 4 }),
+                    comps: f.comps,
+                    wide: f.wide,
+                }
             })
             .collect();
         let int: Vec<Buf> = self.int.iter().map(|b| gathered(b, 1, 4)).collect();
@@ -531,7 +515,6 @@ impl<R: Runtime> Gpu<R> {
         self.cell_start = new_start;
         self.n = kept;
         self.shear_scratch = self.empty(kept, 4);
-        self.copy(c.x, c.x_built);
         self.device_sorts += 1;
         Some(removed)
     }
@@ -827,7 +810,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             })
             .collect();
         // One read for the six words: the three minima (f32 bits) and their ids.
-        let words = self.read_u32(&reduced.iter().collect::<Vec<_>>());
+        let words = self.read::<u32>(&reduced.iter().collect::<Vec<_>>());
         let limit = |j: usize| {
             let dt = f32::from_bits(words[2 * j][0]);
             Limit {
@@ -916,23 +899,14 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             sums.arg(),
             D as u32,
         );
-        self.read_f32(&sums)
+        self.read::<f32>(&[&sums])[0]
             .chunks_exact(2 + D)
             .map(|s| {
-                let w = s[0] as f64;
-                if w > 0.0 {
-                    Sample {
-                        fraction: w,
-                        pressure: s[1] as f64 / w,
-                        velocity: std::array::from_fn(|k| s[2 + k] as f64 / w),
-                    }
-                } else {
-                    Sample {
-                        fraction: 0.0,
-                        pressure: 0.0,
-                        velocity: [0.0; D],
-                    }
-                }
+                Sample::from_sums(
+                    s[0] as f64,
+                    s[1] as f64,
+                    std::array::from_fn(|k| s[2 + k] as f64),
+                )
             })
             .collect()
     }
@@ -1024,7 +998,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             );
             partial = out;
         }
-        let s = self.read_f64(&partial);
+        let s = self.read::<f64>(&[&partial]).remove(0);
         Summary {
             kinetic_energy: s[0],
             fluid_particles: s[1] as usize,

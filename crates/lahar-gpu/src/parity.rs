@@ -7,7 +7,7 @@ use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
 use lahar_sim::simulation::Simulation;
-use lahar_sim::validation::poiseuille::Analytic;
+use lahar_sim::validation::poiseuille::{self, Analytic};
 use std::fmt;
 
 /// The shipped cases and sizes parity is checked on: (case, dp, steps). The Poiseuille
@@ -24,14 +24,8 @@ pub const CASES: [(&str, f64, usize); 4] = [
 /// (plates across the last axis, flow along the first).
 fn steady_profile<const D: usize>(model: &mut Model<D>) {
     let z = D - 1;
-    let (lo, gap) = (model.space.min[z], model.space.max[z] - model.space.min[z]);
-    let fluid = &model.fluids[0];
-    let analytic = Analytic::of(
-        &fluid.rheology,
-        fluid.temperature,
-        fluid.rho0 * model.physics.body_force[0],
-        0.5 * gap,
-    );
+    let (lo, gap) = poiseuille::plates(model);
+    let analytic = Analytic::of_model(model);
     let c = model.particles.core;
     let f = &mut model.particles.fields;
     let kind = f.ints(c.kind).to_vec();

@@ -7,7 +7,7 @@ use crate::device::{self, Device};
 use cubecl::Runtime;
 use cubecl::cuda::{CudaDevice, CudaRuntime};
 use cubecl::wgpu::{WgpuDevice, WgpuRuntime};
-use lahar_sim::backend::{Backend, Cpu};
+use lahar_sim::backend::{Backend, Backends, Cpu};
 use std::fmt;
 use std::str::FromStr;
 
@@ -81,12 +81,10 @@ fn wgpu_device(d: &Device) -> WgpuDevice {
     }
 }
 
-/// The backend `choice` names, and the device it runs on. `profile` makes a GPU backend
-/// wait for each pass, so that its pass timings mean something (benchmarks).
+/// The backend `choice` names, and the device it runs on.
 pub fn backend<const D: usize>(
     choice: Choice,
     adapter: Option<&str>,
-    profile: bool,
 ) -> Result<(Box<dyn Backend<D>>, String), String> {
     match choice {
         Choice::Cpu => Ok((Box::new(Cpu::default()), "cpu".into())),
@@ -100,24 +98,45 @@ pub fn backend<const D: usize>(
                     }
                 })
                 .map_err(|e| format!("--backend cuda: {e}"))?;
-            let mut gpu = Gpu::new(CudaRuntime::client(&CudaDevice { index: d.index }), "cuda");
-            gpu.profile = profile;
+            let gpu = Gpu::new(CudaRuntime::client(&CudaDevice { index: d.index }), "cuda");
             Ok((Box::new(gpu), d.to_string()))
         }
         Choice::Wgpu => {
             let d = wgpu_adapter(adapter).map_err(|e| format!("--backend wgpu: {e}"))?;
-            let mut gpu = Gpu::new(WgpuRuntime::client(&wgpu_device(&d)), "wgpu");
-            gpu.profile = profile;
+            let gpu = Gpu::new(WgpuRuntime::client(&wgpu_device(&d)), "wgpu");
             Ok((Box::new(gpu), d.to_string()))
         }
         Choice::Auto => {
-            if let Ok(b) = backend::<D>(Choice::Cuda, None, profile) {
+            if let Ok(b) = backend::<D>(Choice::Cuda, None) {
                 return Ok(b);
             }
             if adapter.is_some() || wgpu_adapter(None).is_ok() {
-                return backend::<D>(Choice::Wgpu, adapter, profile);
+                return backend::<D>(Choice::Wgpu, adapter);
             }
-            backend::<D>(Choice::Cpu, None, profile)
+            backend::<D>(Choice::Cpu, None)
         }
+    }
+}
+
+/// A backend named by its choice and adapter, to be made in either dimension.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Selection {
+    pub choice: Choice,
+    pub adapter: Option<String>,
+}
+
+impl Selection {
+    /// The backend, and the device it runs on.
+    pub fn open<const D: usize>(&self) -> Result<(Box<dyn Backend<D>>, String), String> {
+        backend::<D>(self.choice, self.adapter.as_deref())
+    }
+}
+
+impl Backends for Selection {
+    fn make2(&self) -> Result<Box<dyn Backend<2>>, String> {
+        self.open::<2>().map(|b| b.0)
+    }
+    fn make3(&self) -> Result<Box<dyn Backend<3>>, String> {
+        self.open::<3>().map(|b| b.0)
     }
 }

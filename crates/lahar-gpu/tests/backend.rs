@@ -1,8 +1,10 @@
 //! The GPU backend against the CPU backend, end to end, on Mesa's lavapipe: the shipped
 //! cases of `parity::CASES` stepped by both, and the device sort against the host's.
 
-use cubecl::Runtime;
-use cubecl::wgpu::{WgpuDevice, WgpuRuntime};
+mod common;
+
+use common::*;
+use cubecl::wgpu::WgpuRuntime;
 use lahar_gpu::backend::Gpu;
 use lahar_gpu::parity;
 use lahar_sim::backend::Backend;
@@ -11,20 +13,9 @@ use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
 use std::path::Path;
 
-fn shipped(name: &str, dp: f64) -> Case {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
-    let mut case = Case::load(&root.join(format!("{name}.toml"))).unwrap();
-    case.file.particles.dp = dp;
-    case
-}
-
-fn lavapipe() -> Gpu<WgpuRuntime> {
-    Gpu::new(WgpuRuntime::client(&WgpuDevice::Cpu), "wgpu")
-}
-
 fn parity_of(name: &str) {
     let (_, dp, steps) = *parity::CASES.iter().find(|c| c.0 == name).unwrap();
-    let case = shipped(name, dp);
+    let case = shipped_at(name, dp);
     let d = match case.dimension() {
         2 => parity::compare::<2>(&case, Box::new(lavapipe()), steps),
         _ => parity::compare::<3>(&case, Box::new(lavapipe()), steps),
@@ -122,14 +113,14 @@ fn sort_parity<const D: usize>(case: &Case, reach: f64) -> Gpu<WgpuRuntime> {
 #[test]
 fn device_sort_orders_by_cell_and_id_as_the_host_and_drops_leavers() {
     // Within a cell of the old one: sorted on the device.
-    let gpu = sort_parity::<2>(&shipped("dam_break_2d", 0.02), 0.4);
+    let gpu = sort_parity::<2>(&shipped_at("dam_break_2d", 0.02), 0.4);
     assert_eq!((gpu.device_sorts, gpu.host_sorts), (1, 1));
-    let gpu = sort_parity::<2>(&shipped("poiseuille_bingham_2d", 1.0 / 16.0), 0.4);
+    let gpu = sort_parity::<2>(&shipped_at("poiseuille_bingham_2d", 1.0 / 16.0), 0.4);
     assert_eq!((gpu.device_sorts, gpu.host_sorts), (1, 1));
-    let gpu = sort_parity::<3>(&shipped("dam_break_3d", 0.05), 0.4);
+    let gpu = sort_parity::<3>(&shipped_at("dam_break_3d", 0.05), 0.4);
     assert_eq!((gpu.device_sorts, gpu.host_sorts), (1, 1));
     // Two cells away: the device notices and the host sorts.
-    let gpu = sort_parity::<2>(&shipped("dam_break_2d", 0.02), 2.0);
+    let gpu = sort_parity::<2>(&shipped_at("dam_break_2d", 0.02), 2.0);
     assert_eq!((gpu.device_sorts, gpu.host_sorts), (0, 2));
 }
 
@@ -137,7 +128,7 @@ fn device_sort_orders_by_cell_and_id_as_the_host_and_drops_leavers() {
 fn an_unstable_run_stops_with_a_diagnostic_on_the_device() {
     // A time step 30 times the sound limit blows the dam break up within a few steps; the
     // device's check (NaN fails every ordered comparison) stops it as the CPU's does.
-    let base = shipped("dam_break_2d", 0.04);
+    let base = shipped_at("dam_break_2d", 0.04);
     let source = base
         .source
         .replace("dp = 0.01", "dp = 0.04")
@@ -186,17 +177,17 @@ fn auto_never_picks_a_software_adapter() {
     use lahar_gpu::select::{Choice, backend};
     let hardware = device::wgpu_devices().iter().any(|d| !d.software)
         || device::cuda_devices().is_ok_and(|l| !l.is_empty());
-    let (auto, on) = backend::<2>(Choice::Auto, None, false).unwrap();
+    let (auto, on) = backend::<2>(Choice::Auto, None).unwrap();
     eprintln!("auto: {} on {on}", auto.name());
     if !hardware {
         // This machine offers lavapipe only: auto is the CPU, and wgpu must be told to use it.
         assert_eq!(auto.name(), "cpu");
-        let refused = backend::<2>(Choice::Wgpu, None, false).err().unwrap();
+        let refused = backend::<2>(Choice::Wgpu, None).err().unwrap();
         assert!(refused.contains("--adapter"), "{refused}");
-        let cuda = backend::<2>(Choice::Cuda, None, false).err().unwrap();
+        let cuda = backend::<2>(Choice::Cuda, None).err().unwrap();
         assert!(cuda.contains("CUDA"), "{cuda}");
     }
-    let (named, on) = backend::<2>(Choice::Wgpu, Some("llvmpipe"), false).unwrap();
+    let (named, on) = backend::<2>(Choice::Wgpu, Some("llvmpipe")).unwrap();
     assert_eq!(named.name(), "wgpu");
     assert!(on.contains("llvmpipe"), "{on}");
 }
@@ -205,21 +196,16 @@ fn auto_never_picks_a_software_adapter() {
 fn a_resumed_device_run_is_bit_identical_to_the_uninterrupted_one() {
     use lahar_sim::run::{Ended, Run};
     use std::sync::atomic::AtomicBool;
-    let case = shipped("dam_break_2d", 0.03);
+    let case = shipped_at("dam_break_2d", 0.03);
     let stop = AtomicBool::new(false);
-    let dir = |name: &str| {
-        let d = std::env::temp_dir().join(format!("lahar-gpu-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        d
-    };
     let start = |d: &Path| {
         Run::create(&case, case::build::<2>(&case).unwrap(), lavapipe(), d, None).unwrap()
     };
     let (t1, t2) = (0.03, 0.06);
-    let whole_dir = dir("whole");
+    let whole_dir = fresh_dir("whole");
     let mut whole = start(&whole_dir);
     assert_eq!(whole.advance(t2, &stop, |_, _| {}).unwrap(), Ended::Reached);
-    let split_dir = dir("split");
+    let split_dir = fresh_dir("split");
     let mut first = start(&split_dir);
     first.advance(t1, &stop, |_, _| {}).unwrap();
     drop(first);

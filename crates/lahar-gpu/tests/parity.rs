@@ -7,12 +7,10 @@ use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
-use std::path::Path;
 
-fn shipped(name: &str) -> Case {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
-    Case::load(&root.join(format!("{name}.toml"))).unwrap()
-}
+mod common;
+
+use common::shipped;
 
 fn f32s(v: &[f64]) -> Vec<f32> {
     v.iter().map(|&x| x as f32).collect()

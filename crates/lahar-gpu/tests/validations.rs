@@ -1,42 +1,11 @@
 //! Validations on the GPU backend (lavapipe) at small sizes: the hydrostatic tank and the
 //! Newtonian Poiseuille flow meet the bars the CPU meets, with the same figures to f32.
 
-use cubecl::Runtime;
-use cubecl::wgpu::{WgpuDevice, WgpuRuntime};
-use lahar_gpu::backend::Gpu;
-use lahar_sim::backend::{Backend, Backends};
-use lahar_sim::case::Case;
+mod common;
+
+use common::*;
 use lahar_sim::validation::{Control, hydrostatic, poiseuille, with_replaced};
-use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
-
-struct Lavapipe;
-
-impl Backends for Lavapipe {
-    fn make2(&self) -> Result<Box<dyn Backend<2>>, String> {
-        Ok(Box::new(Gpu::new(
-            WgpuRuntime::client(&WgpuDevice::Cpu),
-            "wgpu",
-        )))
-    }
-    fn make3(&self) -> Result<Box<dyn Backend<3>>, String> {
-        Ok(Box::new(Gpu::new(
-            WgpuRuntime::client(&WgpuDevice::Cpu),
-            "wgpu",
-        )))
-    }
-}
-
-fn shipped(name: &str) -> Case {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
-    Case::load(&root.join(format!("{name}.toml"))).unwrap()
-}
-
-fn fresh_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lahar-gpu-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 #[test]
 fn hydrostatic_2d_passes_on_the_gpu_backend() {
@@ -45,7 +14,7 @@ fn hydrostatic_2d_passes_on_the_gpu_backend() {
     let stop = AtomicBool::new(false);
     let ctl = Control {
         stop: &stop,
-        backends: &Lavapipe,
+        backends: &lavapipe_selection(),
     };
     let report =
         hydrostatic::validate::<2>(&case, &fresh_dir("hydrostatic"), &ctl, |_, _| {}).unwrap();
@@ -66,7 +35,7 @@ fn poiseuille_2d_matches_the_analytic_profile_on_the_gpu_backend() {
     let stop = AtomicBool::new(false);
     let ctl = Control {
         stop: &stop,
-        backends: &Lavapipe,
+        backends: &lavapipe_selection(),
     };
     let p = poiseuille::profile_at::<2>(&case, &fresh_dir("poiseuille"), &ctl, |_, _| {}).unwrap();
     eprintln!(

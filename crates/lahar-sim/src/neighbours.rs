@@ -47,6 +47,25 @@ pub fn sort_order<const D: usize>(space: &Space<D>, x: &[Vector<D>], id: &[u32])
     keys.into_iter().map(|(_, i)| i).collect()
 }
 
+/// The cell of each position.
+pub fn cells_of<const D: usize>(space: &Space<D>, x: &[Vector<D>]) -> Vec<u32> {
+    x.iter()
+        .map(|p| space.cell_index(&space.cell_coords(p)) as u32)
+        .collect()
+}
+
+/// For particles sorted by cell, the particles of cell `c` are `start[c]..start[c + 1]`.
+pub fn cell_ranges(cells: &[u32], ncells: usize) -> Vec<u32> {
+    let mut start = vec![0u32; ncells + 1];
+    for &c in cells {
+        start[c as usize + 1] += 1;
+    }
+    for c in 0..ncells {
+        start[c + 1] += start[c];
+    }
+    start
+}
+
 /// Builds the lists for particles already sorted by (cell, id). Only pairs with at least one
 /// fluid particle are listed: walls need only their fluid neighbours, and a wall particle
 /// skips cells that hold no fluid.
@@ -58,15 +77,11 @@ pub fn build<const D: usize>(
 ) -> NeighbourList {
     let n = x.len();
     let ncells = space.cell_count();
-    let mut cell_start = vec![0u32; ncells + 1];
+    let cells = cells_of(space, x);
+    let cell_start = cell_ranges(&cells, ncells);
     let mut cell_fluid = vec![false; ncells];
-    for (i, p) in x.iter().enumerate() {
-        let cell = space.cell_index(&space.cell_coords(p));
-        cell_start[cell + 1] += 1;
-        cell_fluid[cell] |= is_fluid(i);
-    }
-    for c in 0..ncells {
-        cell_start[c + 1] += cell_start[c];
+    for (i, &cell) in cells.iter().enumerate() {
+        cell_fluid[cell as usize] |= is_fluid(i);
     }
     let r2max = radius * radius;
     let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(CHUNK))

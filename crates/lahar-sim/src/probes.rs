@@ -14,6 +14,25 @@ pub struct Sample<const D: usize> {
     pub velocity: Vector<D>,
 }
 
+impl<const D: usize> Sample<D> {
+    /// From the sums `sum V W`, `sum p V W` and `sum v V W`.
+    pub fn from_sums(weight: f64, pressure: f64, velocity: Vector<D>) -> Self {
+        if weight > 0.0 {
+            Sample {
+                fraction: weight,
+                pressure: pressure / weight,
+                velocity: velocity.map(|v| v / weight),
+            }
+        } else {
+            Sample {
+                fraction: 0.0,
+                pressure: 0.0,
+                velocity: [0.0; D],
+            }
+        }
+    }
+}
+
 /// Gathers [`Sample`] sums from `(volume, W, p, v)` of the fluid particles within reach.
 pub fn shepard<const D: usize>(
     contributions: impl Iterator<Item = (f64, f64, f64, Vector<D>)>,
@@ -27,19 +46,7 @@ pub fn shepard<const D: usize>(
             v[k] += vf[k] * vw;
         }
     }
-    if weight > 0.0 {
-        Sample {
-            fraction: weight,
-            pressure: p / weight,
-            velocity: std::array::from_fn(|k| v[k] / weight),
-        }
-    } else {
-        Sample {
-            fraction: 0.0,
-            pressure: 0.0,
-            velocity: [0.0; D],
-        }
-    }
+    Sample::from_sums(weight, p, v)
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -14,6 +14,7 @@
 use super::{Control, Report, ValidationResult, run_to_end, with_period, with_replaced};
 use crate::case::{self, Case};
 use crate::materials::Rheology;
+use crate::model::Model;
 use crate::output::plot::{self, Panel, Series, Style};
 use crate::particles::Kind;
 use std::path::Path;
@@ -56,6 +57,18 @@ impl Analytic {
         }
     }
 
+    /// The profile of a model's plane Poiseuille case: its first fluid, driven along the first
+    /// axis by the body force, between the plates of [`plates`].
+    pub fn of_model<const D: usize>(model: &Model<D>) -> Self {
+        let fluid = &model.fluids[0];
+        Analytic::of(
+            &fluid.rheology,
+            fluid.temperature,
+            fluid.rho0 * model.physics.body_force[0],
+            0.5 * plates(model).1,
+        )
+    }
+
     /// Plug half-width `tau0 / G`.
     pub fn plug(&self) -> f64 {
         (self.tau0 / self.g).min(self.half_gap)
@@ -77,6 +90,13 @@ impl Analytic {
     pub fn shear_rate(&self, z: f64) -> f64 {
         (self.g * (z.abs() - self.plug()).max(0.0) / self.k).powf(1.0 / self.n)
     }
+}
+
+/// The lower no-slip plane and the gap of a plane Poiseuille case (plates across the last
+/// axis, at the domain's bounds).
+pub fn plates<const D: usize>(model: &Model<D>) -> (f64, f64) {
+    let z = D - 1;
+    (model.space.min[z], model.space.max[z] - model.space.min[z])
 }
 
 /// One resolution's outcome.
@@ -116,17 +136,8 @@ pub fn profile_at<const D: usize>(
 ) -> Result<Profile, Box<dyn std::error::Error>> {
     let setup = case::build::<D>(case)?;
     let z = D - 1;
-    let (lo, gap) = (
-        setup.model.space.min[z],
-        setup.model.space.max[z] - setup.model.space.min[z],
-    );
-    let fluid = &setup.model.fluids[0];
-    let analytic = Analytic::of(
-        &fluid.rheology,
-        fluid.temperature,
-        fluid.rho0 * setup.model.physics.body_force[0],
-        0.5 * gap,
-    );
+    let (lo, gap) = plates(&setup.model);
+    let analytic = Analytic::of_model(&setup.model);
     let checkpoint_every = (setup.run.end_time / 20.0).max(setup.run.vtu_interval);
     let run = run_to_end::<D>(case, dir, Some(checkpoint_every), ctl, on_step)?;
     let steadiness = steadiness(
