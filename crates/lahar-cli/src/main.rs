@@ -40,6 +40,9 @@ enum Command {
         /// Stop at this simulated time instead of the case's end.
         #[arg(long)]
         until: Option<f64>,
+        /// Stop after this many steps (regression checks), or at the end time if sooner.
+        #[arg(long)]
+        steps: Option<u64>,
         /// Write a checkpoint every T simulated seconds (one is always written at the end).
         #[arg(long, value_name = "T")]
         checkpoint_every: Option<f64>,
@@ -86,15 +89,19 @@ fn main() -> ExitCode {
             out,
             threads,
             until,
+            steps,
             checkpoint_every,
             device,
-        } => set_threads(threads).and_then(|_| run(&case, out, until, checkpoint_every, &device)),
+        } => set_threads(threads).and_then(|_| {
+            let stop = Stop { until, steps };
+            run(&case, out, stop, checkpoint_every, &device)
+        }),
         Command::Resume {
             dir,
             threads,
             until,
             device,
-        } => set_threads(threads).and_then(|_| resume(&dir, until, &device)),
+        } => set_threads(threads).and_then(|_| resume(&dir, Stop { until, steps: None }, &device)),
         Command::Check { case } => check(&case),
         Command::Bench(args) => bench::run(&args),
         Command::Validate(args) => validate::run(&args),
@@ -224,10 +231,17 @@ pub fn stop_flag() -> Arc<AtomicBool> {
     flag
 }
 
+/// Where a `run` or `resume` stops before the case's end: a simulated time, a step count.
+#[derive(Clone, Copy, Debug)]
+struct Stop {
+    until: Option<f64>,
+    steps: Option<u64>,
+}
+
 fn run(
     name: &str,
     out: Option<PathBuf>,
-    until: Option<f64>,
+    stop: Stop,
     checkpoint_every: Option<f64>,
     device: &DeviceArgs,
 ) -> CliResult {
@@ -235,19 +249,19 @@ fn run(
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(case.name()));
     with_dim!(
         case,
-        run_dim(&case, &dir, until, checkpoint_every, false, device)
+        run_dim(&case, &dir, stop, checkpoint_every, false, device)
     )
 }
 
-fn resume(dir: &std::path::Path, until: Option<f64>, device: &DeviceArgs) -> CliResult {
+fn resume(dir: &std::path::Path, stop: Stop, device: &DeviceArgs) -> CliResult {
     let case = Case::load(&dir.join("case.toml"))?;
-    with_dim!(case, run_dim(&case, dir, until, None, true, device))
+    with_dim!(case, run_dim(&case, dir, stop, None, true, device))
 }
 
 fn run_dim<const D: usize>(
     case: &Case,
     dir: &std::path::Path,
-    until: Option<f64>,
+    stop: Stop,
     checkpoint_every: Option<f64>,
     resume: bool,
     device: &DeviceArgs,
@@ -264,7 +278,9 @@ fn run_dim<const D: usize>(
     } else {
         Run::create(case, setup, backend, dir, checkpoint_every)?
     };
-    let end = until
+    run.stop_at_step = stop.steps.map(|n| run.sim.step + n);
+    let end = stop
+        .until
         .unwrap_or(run.settings.end_time)
         .min(run.settings.end_time);
     eprintln!(
@@ -275,9 +291,9 @@ fn run_dim<const D: usize>(
         run.sim.time,
         dir.display()
     );
-    let stop = stop_flag();
+    let interrupt = stop_flag();
     let mut bar = progress::Progress::new(run.sim.time, end);
-    let ended = run.advance(end, &stop, |r, info| {
+    let ended = run.advance(end, &interrupt, |r, info| {
         bar.update(r.sim.time, r.sim.step, info)
     });
     bar.finish();

@@ -11,12 +11,12 @@ use crate::kernels::{cells, eos, force, integrate, probes, reduce, sort, step, v
 use crate::materials::RheologyTables;
 use cubecl::prelude::*;
 use cubecl::server::Handle;
+use lahar_physics::interaction::force::ForceSums;
 use lahar_sim::backend::{self, Backend, PassTimings};
 use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
-use lahar_sim::passes::force::Terms;
 use lahar_sim::passes::integrate::integrated;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
 use lahar_sim::probes::Sample;
@@ -568,12 +568,15 @@ impl<R: Runtime> Gpu<R> {
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            wall::FluidLaunch::new(
+            wall::ParticlesLaunch::new(
                 self.x32.arg(),
                 self.field(c.v).arg(),
                 self.field(c.a).arg(),
                 self.int[c.kind.0].arg(),
                 self.int[c.fluid.0].arg(),
+                self.field(c.p).arg(),
+                self.field(c.rho).arg(),
+                self.field(c.v_mirror).arg(),
                 k.rho0.arg(),
                 k.stiffness.arg(),
                 k.gamma.arg(),
@@ -583,9 +586,6 @@ impl<R: Runtime> Gpu<R> {
             model.h() as f32,
             model.kernel.w_norm as f32,
             u32::from(model.physics.clamp_wall_pressure),
-            self.field(c.p).arg(),
-            self.field(c.rho).arg(),
-            self.field(c.v_mirror).arg(),
             D as u32,
         );
     }
@@ -671,6 +671,7 @@ impl<R: Runtime> Gpu<R> {
             model.physics.artificial_viscosity.unwrap_or(0.0) as f32,
             u32::from(dd.is_some()),
             u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
+            u32::from(model.physics.artificial_viscosity.is_some()),
             self.field(c.a).arg(),
             self.field(c.drho).arg(),
             D as u32,
@@ -861,7 +862,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
 
     /// The terms on the host, in f64, from the device's state (`find_unstable` brought the
     /// host fields up to date; the diagnosis re-evaluates on the device first).
-    fn particle_terms(&self, model: &Model<D>, index: usize) -> Terms<D> {
+    fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {
         let mut host = model.clone();
         self.download(&mut host);
         let lists = backend::host_lists(&host);

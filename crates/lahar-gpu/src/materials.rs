@@ -1,6 +1,7 @@
 //! The materials table as the device reads it: flat arrays per fluid and per rheological
 //! parameter (see `kernels::viscosity` for the layout).
 
+use lahar_physics::codes;
 use lahar_sim::materials::{Fluid, Parameter, Regularisation};
 
 /// Host copies of the arrays of `kernels::viscosity::Rheology`, in f32.
@@ -28,14 +29,14 @@ impl RheologyTables {
             let r = &f.rheology;
             for p in [&r.consistency, &r.index, &r.yield_stress] {
                 let (law, c) = match p {
-                    Parameter::Constant(v) => (0, [*v, 0.0, 0.0]),
+                    Parameter::Constant(v) => (codes::LAW_CONSTANT, [*v, 0.0, 0.0]),
                     Parameter::Exponential {
                         value,
                         b,
                         reference,
-                    } => (1, [*value, *b, *reference]),
-                    Parameter::Vft { a, b, c } => (2, [*a, *b, *c]),
-                    Parameter::Table { .. } => (3, [0.0; 3]),
+                    } => (codes::LAW_EXPONENTIAL, [*value, *b, *reference]),
+                    Parameter::Vft { a, b, c } => (codes::LAW_VFT, [*a, *b, *c]),
+                    Parameter::Table { .. } => (codes::LAW_TABLE, [0.0; 3]),
                 };
                 t.law.push(law);
                 t.c0.push(c[0] as f32);
@@ -51,8 +52,8 @@ impl RheologyTables {
                 }
             }
             let (code, time) = match r.regularisation {
-                Regularisation::Papanastasiou { time } => (0, time),
-                Regularisation::BiViscosity => (1, 0.0),
+                Regularisation::Papanastasiou { time } => (codes::PAPANASTASIOU, time),
+                Regularisation::BiViscosity => (codes::BI_VISCOSITY, 0.0),
             };
             t.regularisation.push(code);
             t.time.push(time as f32);

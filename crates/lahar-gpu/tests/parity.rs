@@ -252,6 +252,7 @@ fn force_parity<const D: usize>(name: &str) {
         phys.artificial_viscosity.unwrap_or(0.0) as f32,
         u32::from(dd.is_some()),
         u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
+        u32::from(phys.artificial_viscosity.is_some()),
         arg(&acc),
         arg(&drho),
         D as u32,
@@ -314,17 +315,20 @@ fn wall_parity<const D: usize>(name: &str) {
     let gamma = upload(&client, &per_fluid(|m| m.gamma));
     let external = upload(&client, &model.physics.external_acceleration());
     let vm_out = (client.empty(n * D * 4), n * D);
-    use lahar_gpu::kernels::wall::{FluidLaunch, wall};
+    use lahar_gpu::kernels::wall::{ParticlesLaunch, wall};
     wall::launch::<f32, WgpuRuntime>(
         &client,
         CubeCount::Static(n.div_ceil(64) as u32, 1, 1),
         CubeDim::new_1d(64),
-        FluidLaunch::new(
+        ParticlesLaunch::new(
             arg(&x),
             arg(&v),
             arg(&a),
             arg(&kind),
             arg(&fluid),
+            arg(&p_out),
+            arg(&rho_out),
+            arg(&vm_out),
             arg(&rho0),
             arg(&b),
             arg(&gamma),
@@ -334,9 +338,6 @@ fn wall_parity<const D: usize>(name: &str) {
         model.h() as f32,
         model.kernel.w_norm as f32,
         u32::from(model.physics.clamp_wall_pressure),
-        arg(&p_out),
-        arg(&rho_out),
-        arg(&vm_out),
         D as u32,
     );
     let p_gpu = f32::from_bytes(&client.read_one(p_out.0).unwrap()).to_vec();

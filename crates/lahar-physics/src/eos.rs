@@ -3,6 +3,15 @@
 use crate::math::Real;
 use cubecl::prelude::*;
 
+/// The constants of one fluid's equation of state.
+#[derive(CubeType, Clone, Copy, Debug, PartialEq)]
+pub struct Eos<F: Float> {
+    pub rho0: F,
+    /// `B`.
+    pub stiffness: F,
+    pub gamma: F,
+}
+
 /// `P = B [(rho/rho0)^gamma - 1]`.
 #[cube]
 pub fn cole_pressure<F: Real>(rho: F, rho0: F, b: F, gamma: F) -> F {

@@ -17,15 +17,19 @@ pub trait Real: Float + CubeElement {
 
 #[cube]
 impl Real for f32 {
+    #[inline(always)]
     fn sqrt_of(x: f32) -> f32 {
         x.sqrt()
     }
+    #[inline(always)]
     fn exp_of(x: f32) -> f32 {
         x.exp()
     }
+    #[inline(always)]
     fn ln_of(x: f32) -> f32 {
         x.ln()
     }
+    #[inline(always)]
     fn powf_of(x: f32, y: f32) -> f32 {
         (y * x.ln()).exp()
     }
@@ -33,15 +37,19 @@ impl Real for f32 {
 
 #[cube]
 impl Real for f64 {
+    #[inline(always)]
     fn sqrt_of(x: f64) -> f64 {
         x.sqrt()
     }
+    #[inline(always)]
     fn exp_of(x: f64) -> f64 {
         x.exp()
     }
+    #[inline(always)]
     fn ln_of(x: f64) -> f64 {
         x.ln()
     }
+    #[inline(always)]
     fn powf_of(x: f64, y: f64) -> f64 {
         (y * x.ln()).exp()
     }

@@ -5,11 +5,14 @@ use crate::diagnostics::{self, Summary};
 use crate::model::Model;
 use crate::neighbours::{self, NeighbourList};
 use crate::particles::Kind;
-use crate::passes::{self, force::Terms, timestep::DtLimits};
-use crate::probes::{Sample, shepard};
+use crate::passes::gather::Walker;
+use crate::passes::{self, timestep::DtLimits};
+use crate::probes::Sample;
 use crate::vector::{Vector, dot, is_finite};
-use lahar_physics::eos::cole_pressure;
-use lahar_physics::kernel::wendland_w;
+use lahar_physics::eos::Eos;
+use lahar_physics::interaction::force::ForceSums;
+use lahar_physics::interaction::sample::{sample_pair, sample_sums};
+use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
 pub trait Backend<const D: usize> {
@@ -33,7 +36,7 @@ pub trait Backend<const D: usize> {
     fn predictor(&mut self, model: &mut Model<D>, dt: f64);
     fn corrector(&mut self, model: &mut Model<D>, dt: f64);
     /// The separate terms of one fluid particle at the current state (diagnostics).
-    fn particle_terms(&self, model: &Model<D>, index: usize) -> Terms<D>;
+    fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64>;
     /// Fluid quantities interpolated at points (probes and gauges) from the current state.
     fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>>;
     /// Number of neighbour pairs in the current lists (benchmarks), where the backend keeps
@@ -189,7 +192,7 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     fn corrector(&mut self, model: &mut Model<D>, dt: f64) {
         (**self).corrector(model, dt)
     }
-    fn particle_terms(&self, model: &Model<D>, index: usize) -> Terms<D> {
+    fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {
         (**self).particle_terms(model, index)
     }
     fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {
@@ -351,7 +354,7 @@ impl<const D: usize> Backend<D> for Cpu {
         });
     }
 
-    fn particle_terms(&self, model: &Model<D>, index: usize) -> Terms<D> {
+    fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {
         passes::force::particle_terms(model, &self.neighbours, index)
     }
 
@@ -380,37 +383,30 @@ impl<const D: usize> Backend<D> for Cpu {
     fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {
         let c = model.particles.core;
         let f = &model.particles.fields;
-        let (x, v) = (f.vector::<D>(c.x), f.vector::<D>(c.v));
-        let (rho, m, kind, fluid) = (
-            f.scalar(c.rho),
-            f.scalar(c.m),
-            f.ints(c.kind),
-            f.ints(c.fluid),
-        );
+        let (v, rho, m) = (f.vector::<D>(c.v), f.scalar(c.rho), f.scalar(c.m));
+        let (kind, fluid) = (f.ints(c.kind), f.ints(c.fluid));
         let k = model.kernel;
-        let cells = &self.neighbours.cell_start;
+        let eos: Vec<Eos<f64>> = model.fluids.iter().map(|f| f.eos()).collect();
+        let walker = Walker::of(model);
         points
             .par_iter()
             .map(|point| {
-                let mut within = Vec::new();
-                model
-                    .space
-                    .for_each_adjacent_cell(&model.space.cell_coords(point), |cell| {
-                        for b in cells[cell] as usize..cells[cell + 1] as usize {
-                            if kind[b] == Kind::FLUID {
-                                let r = model.space.delta(point, &x[b]);
-                                let q = dot(&r, &r).sqrt() / k.h;
-                                if q < 2.0 {
-                                    // Pressure of the current density: `p` holds the last evaluation's.
-                                    let mat = &model.fluids[fluid[b] as usize];
-                                    let p =
-                                        cole_pressure(rho[b], mat.rho0, mat.stiffness(), mat.gamma);
-                                    within.push((m[b] / rho[b], wendland_w(q, k.w_norm), p, v[b]));
-                                }
-                            }
-                        }
-                    });
-                shepard(within.into_iter())
+                let mut s = sample_sums();
+                walker.around(&self.neighbours.cell_start, point, |b, _, r2| {
+                    sample_pair(
+                        &mut s,
+                        kind[b],
+                        m[b],
+                        rho[b],
+                        V3::of(&v[b]),
+                        &eos[fluid[b] as usize],
+                        r2,
+                        k.h,
+                        k.w_norm,
+                        D as u32,
+                    )
+                });
+                Sample::from_sums(s.weight, s.pressure, s.velocity.to::<D>())
             })
             .collect()
     }

@@ -2,7 +2,7 @@
 //! parameters from it. Each fluid carries its equation of state and its rheology
 //! (PHYSICS.md §2 and §4), whose parameters may depend on temperature.
 
-use lahar_physics::eos::stiffness;
+use lahar_physics::eos::{Eos, stiffness};
 use lahar_physics::rheology::{
     bi_viscosity, exponential_law, papanastasiou_viscosity, table_segment, vft_law,
 };
@@ -214,5 +214,14 @@ impl Fluid {
     /// `B = rho0 c0^2 / gamma`.
     pub fn stiffness(&self) -> f64 {
         stiffness(self.rho0, self.c0, self.gamma)
+    }
+
+    /// The equation of state as the interactions read it.
+    pub fn eos(&self) -> Eos<f64> {
+        Eos {
+            rho0: self.rho0,
+            stiffness: self.stiffness(),
+            gamma: self.gamma,
+        }
     }
 }

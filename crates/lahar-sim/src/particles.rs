@@ -1,13 +1,14 @@
 //! The particle set: the field registry plus handles to the fields every scheme uses.
 
 use crate::fields::{Fields, IntId, RealId, Role};
+use lahar_physics::codes;
 
 /// What a particle is. Stored as the `kind` integer field.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]
 pub enum Kind {
-    Fluid = 0,
-    Wall = 1,
+    Fluid = codes::FLUID,
+    Wall = codes::WALL,
 }
 
 impl Kind {

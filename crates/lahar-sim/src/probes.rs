@@ -33,22 +33,6 @@ impl<const D: usize> Sample<D> {
     }
 }
 
-/// Gathers [`Sample`] sums from `(volume, W, p, v)` of the fluid particles within reach.
-pub fn shepard<const D: usize>(
-    contributions: impl Iterator<Item = (f64, f64, f64, Vector<D>)>,
-) -> Sample<D> {
-    let (mut weight, mut p, mut v) = (0.0, 0.0, [0.0; D]);
-    for (vol, w, pf, vf) in contributions {
-        let vw = vol * w;
-        weight += vw;
-        p += pf * vw;
-        for k in 0..D {
-            v[k] += vf[k] * vw;
-        }
-    }
-    Sample::from_sums(weight, p, v)
-}
-
 #[derive(Clone, Debug, PartialEq)]
 pub struct Probe<const D: usize> {
     pub name: String,

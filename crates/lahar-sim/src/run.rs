@@ -80,6 +80,8 @@ pub struct Run<const D: usize, B: Backend<D>> {
     pub settings: RunSettings,
     pub probes: Vec<Probe<D>>,
     pub gauges: Vec<Gauge<D>>,
+    /// A step count at which [`Run::advance`] stops even before its end time.
+    pub stop_at_step: Option<u64>,
     outputs: Option<Outputs>,
 }
 
@@ -99,6 +101,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             settings: setup.run,
             probes: setup.probes,
             gauges: setup.gauges,
+            stop_at_step: None,
             outputs: None,
         }
     }
@@ -157,6 +160,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             settings: setup.run,
             probes: setup.probes,
             gauges: setup.gauges,
+            stop_at_step: None,
             outputs: None,
         };
         run.outputs = Some(run.new_outputs(case, dir, checkpoint_every, Some(&clock)));
@@ -228,7 +232,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         }
     }
 
-    /// Steps until `until` (or the case's end time), calling `on_step` after each step.
+    /// Steps until `until` (or the case's end time, or [`Run::stop_at_step`]), calling
+    /// `on_step` after each step.
     pub fn advance(
         &mut self,
         until: f64,
@@ -236,7 +241,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         mut on_step: impl FnMut(&Self, &StepInfo),
     ) -> Result<Ended, RunError> {
         let until = until.min(self.settings.end_time);
-        while self.sim.time < until - 1e-12 {
+        let step_limit = self.stop_at_step.unwrap_or(u64::MAX);
+        while self.sim.time < until - 1e-12 && self.sim.step < step_limit {
             if stop.load(Ordering::Relaxed) {
                 self.finish(true)?;
                 return Ok(Ended::Interrupted);

@@ -5,10 +5,11 @@
 mod common;
 
 use common::*;
+use lahar_physics::interaction::gradient::{M3, shear_rate_of};
 use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::materials::Parameter;
 use lahar_sim::particles::Kind;
-use lahar_sim::passes::viscosity::{shear_rate_of, velocity_gradient};
+use lahar_sim::passes::viscosity::velocity_gradient_of;
 use lahar_sim::validation::Control;
 use lahar_sim::validation::poiseuille::{self, Analytic};
 use std::sync::atomic::AtomicBool;
@@ -36,7 +37,7 @@ fn linear_field_gradient<const D: usize>(name: &str, a: [[f64; D]; D]) {
     };
     let mut checked = 0;
     for i in (0..x.len()).filter(|&i| kind[i] == Kind::FLUID && inside(&x[i])) {
-        let g = velocity_gradient(&model, &cpu.neighbours, i);
+        let g = velocity_gradient_of(&model, &cpu.neighbours, i).to::<D>();
         for r in 0..D {
             for s in 0..D {
                 assert!(
@@ -65,10 +66,13 @@ fn the_velocity_gradient_of_a_linear_field_is_exact_in_the_bulk() {
 #[test]
 fn the_shear_rate_of_simple_shear_and_of_a_rotation() {
     // v_x = 2 z: shear rate 2. A rigid rotation deforms nothing.
-    assert!((shear_rate_of(&[[0.0, 2.0], [0.0, 0.0]]) - 2.0).abs() < 1e-15);
-    assert_eq!(shear_rate_of(&[[0.0, -1.5], [1.5, 0.0]]), 0.0);
+    assert!((shear_rate_of(&M3::of(&[[0.0, 2.0], [0.0, 0.0]]), 2) - 2.0).abs() < 1e-15);
+    assert_eq!(shear_rate_of(&M3::of(&[[0.0, -1.5], [1.5, 0.0]]), 2), 0.0);
     // Uniaxial extension diag(1, -1/2, -1/2): D:D / 2 = (4 + 1 + 1) / 2 = 3.
-    let e = shear_rate_of(&[[1.0, 0.0, 0.0], [0.0, -0.5, 0.0], [0.0, 0.0, -0.5]]);
+    let e = shear_rate_of(
+        &M3::of(&[[1.0, 0.0, 0.0], [0.0, -0.5, 0.0], [0.0, 0.0, -0.5]]),
+        3,
+    );
     assert!((e - 3f64.sqrt()).abs() < 1e-15);
 }
 

@@ -1,10 +1,84 @@
 //! The neighbour-cell walk every gather kernel shares: the cell grid, a particle's cell, its
 //! 3^D adjacent cells in the order of `Space::for_each_adjacent_cell` (axis 0 fastest,
-//! wrapping on periodic axes), and nearest-image differences.
+//! wrapping on periodic axes), nearest-image differences, and [`walk`], which hands every
+//! candidate neighbour to a [`Gather`] (the device side of a `lahar_physics::interaction`).
 //!
 //! Vectors are stored with stride `dim`; the third component of a 2-D case reads as zero.
 
 use cubecl::prelude::*;
+use lahar_physics::vector::{V3, dot};
+
+/// A pass's view of the particles as one interaction reads them: `pair` loads candidate `b`
+/// and calls the interaction's pair function with the home particle's values and sums.
+#[cube]
+pub trait Gather<F: Float>: CubeType {
+    /// What the pair function needs of the home particle (or point) and its constants.
+    type Home: CubeType;
+    type Sums: CubeType;
+    fn pair(
+        this: &Self,
+        home: &Self::Home,
+        sums: &mut Self::Sums,
+        b: usize,
+        r: V3<F>,
+        r2: F,
+        #[comptime] dim: u32,
+    );
+}
+
+/// Every particle of the 3^D cells around `at`, in the CPU lists' order (adjacent cells in
+/// the order of `Space::for_each_adjacent_cell`, then by position in the (cell, id) sort), so
+/// that CPU and GPU sum the same terms in the same order.
+#[cube]
+#[allow(clippy::too_many_arguments)]
+pub fn walk<F: Float, G: Gather<F>>(
+    gather: &G,
+    home: &G::Home,
+    sums: &mut G::Sums,
+    at: V3<F>,
+    x: &Array<F>,
+    grid: &Grid<F>,
+    #[comptime] dim: u32,
+) {
+    let (c0, c1, c2) = home_cell::<F>(at.x, at.y, at.z, grid, dim);
+    let off_grid = cell_count::<F>(grid, dim);
+    for code in 0..adjacent_count(dim) {
+        let cell = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
+        if cell != off_grid {
+            let cell = cell as usize;
+            for b32 in grid.cell_start[cell]..grid.cell_start[cell + 1] {
+                let b = b32 as usize;
+                let r = V3::<F> {
+                    x: delta::<F>(at.x, x, b, 0u32, grid, dim),
+                    y: delta::<F>(at.y, x, b, 1u32, grid, dim),
+                    z: delta::<F>(at.z, x, b, 2u32, grid, dim),
+                };
+                G::pair(gather, home, sums, b, r, dot::<F>(r, r, dim), dim);
+            }
+        }
+    }
+}
+
+/// Particle `i`'s vector (stride `dim`).
+#[cube]
+pub fn load<F: Float>(a: &Array<F>, i: usize, #[comptime] dim: u32) -> V3<F> {
+    V3::<F> {
+        x: component::<F>(a, i, 0u32, dim),
+        y: component::<F>(a, i, 1u32, dim),
+        z: component::<F>(a, i, 2u32, dim),
+    }
+}
+
+/// Writes particle `i`'s vector (stride `dim`).
+#[cube]
+pub fn store<F: Float>(a: &mut Array<F>, i: usize, v: V3<F>, #[comptime] dim: u32) {
+    let base = i * dim as usize;
+    a[base] = v.x;
+    a[base + 1] = v.y;
+    if dim == 3 {
+        a[base + 2] = v.z;
+    }
+}
 
 /// The number of cells, which also marks an adjacent cell off a non-periodic edge of the grid.
 #[cube]

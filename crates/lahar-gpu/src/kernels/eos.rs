@@ -3,6 +3,7 @@
 
 use cubecl::prelude::*;
 use lahar_physics::Real;
+use lahar_physics::codes::FLUID;
 use lahar_physics::eos::{cole_pressure, sound_speed};
 
 /// Fluid constants, one entry per fluid id in each array.
@@ -21,7 +22,7 @@ pub fn eos<F: Real>(
     let i = ABSOLUTE_POS;
     if i < rho.len() {
         let m = fluid[i] as usize;
-        if kind[i] == 0u32 {
+        if kind[i] == FLUID {
             p[i] = cole_pressure::<F>(rho[i], rho0[m], stiffness[m], gamma[m]);
             cs[i] = sound_speed::<F>(rho[i], rho0[m], c0[m], gamma[m]);
         } else {

@@ -9,6 +9,7 @@
 //! (d - bb)` to zero, and wgpu's SPIR-V does not mark it precise.
 
 use cubecl::prelude::*;
+use lahar_physics::codes::FLUID;
 
 /// `out = saved + step * rate`, `comps` components per particle.
 #[cube(launch)]
@@ -21,7 +22,7 @@ pub fn advance<F: Float + CubeElement>(
     #[comptime] comps: u32,
 ) {
     let i = ABSOLUTE_POS;
-    if i < kind.len() && kind[i] == 0u32 {
+    if i < kind.len() && kind[i] == FLUID {
         for k in 0..comps {
             let j = i * comps as usize + k as usize;
             out[j] = saved[j] + step * rate[j];
@@ -61,7 +62,7 @@ pub fn advance_positions<P: Float + CubeElement, F: Float + CubeElement>(
     #[comptime] dim: u32,
 ) {
     let i = ABSOLUTE_POS;
-    if i < kind.len() && kind[i] == 0u32 {
+    if i < kind.len() && kind[i] == FLUID {
         for k in 0..dim {
             let j = i * dim as usize + k as usize;
             let ku = k as usize;

@@ -1,12 +1,12 @@
-//! Probes and gauges on the device: the Shepard sums of the fluid particles in reach of each
-//! point (PHYSICS.md §7), `sum V W`, `sum p V W` and `sum v V W`, with the pressure of each
-//! particle's current density. The host divides them as `probes::shepard` does.
+//! Probes and gauges on the device: the Shepard sums of `lahar_physics::interaction::sample`
+//! at each point (PHYSICS.md §7). The host divides them as `Sample::from_sums` does.
 
-use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, component, delta, home_cell};
+use super::cells::{Gather, Grid, load, walk};
 use cubecl::prelude::*;
 use lahar_physics::Real;
-use lahar_physics::eos::cole_pressure;
-use lahar_physics::kernel::wendland_w;
+use lahar_physics::eos::Eos;
+use lahar_physics::interaction::sample::{SampleSums, sample_pair, sample_sums};
+use lahar_physics::vector::V3;
 
 /// What sampling reads of the particles and their fluids.
 #[derive(CubeLaunch, CubeType)]
@@ -22,6 +22,47 @@ pub struct Fluid<F: Float> {
     pub gamma: Array<F>,
 }
 
+/// The kernel's constants.
+#[derive(CubeType)]
+pub struct Home<F: Float> {
+    pub h: F,
+    pub w_norm: F,
+}
+
+#[cube]
+impl<F: Real> Gather<F> for Fluid<F> {
+    type Home = Home<F>;
+    type Sums = SampleSums<F>;
+    fn pair(
+        this: &Self,
+        home: &Home<F>,
+        sums: &mut SampleSums<F>,
+        b: usize,
+        _r: V3<F>,
+        r2: F,
+        #[comptime] dim: u32,
+    ) {
+        let f = this.fluid[b] as usize;
+        let eos = Eos::<F> {
+            rho0: this.rho0[f],
+            stiffness: this.stiffness[f],
+            gamma: this.gamma[f],
+        };
+        sample_pair::<F>(
+            sums,
+            this.kind[b],
+            this.m[b],
+            this.rho[b],
+            load::<F>(&this.v, b, dim),
+            &eos,
+            r2,
+            home.h,
+            home.w_norm,
+            dim,
+        );
+    }
+}
+
 /// `sums[(2 + dim) j ..]` = (`sum V W`, `sum p V W`, `sum v V W`) at point `j`.
 #[cube(launch)]
 pub fn sample<F: Real>(
@@ -35,49 +76,24 @@ pub fn sample<F: Real>(
 ) {
     let j = ABSOLUTE_POS;
     if j * (dim as usize) < points.len() {
-        let p0 = component::<F>(points, j, 0u32, dim);
-        let p1 = component::<F>(points, j, 1u32, dim);
-        let p2 = component::<F>(points, j, 2u32, dim);
-        let (c0, c1, c2) = home_cell::<F>(p0, p1, p2, grid, dim);
-        let mut weight = F::new(0.0);
-        let mut pw = F::new(0.0);
-        let mut v0 = F::new(0.0);
-        let mut v1 = F::new(0.0);
-        let mut v2 = F::new(0.0);
-        let off_grid = cell_count::<F>(grid, dim);
-        for code in 0..adjacent_count(dim) {
-            let cell = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
-            if cell != off_grid {
-                let cell = cell as usize;
-                for b32 in grid.cell_start[cell]..grid.cell_start[cell + 1] {
-                    let b = b32 as usize;
-                    if s.kind[b] == 0u32 {
-                        let r0 = delta::<F>(p0, &s.x, b, 0u32, grid, dim);
-                        let r1 = delta::<F>(p1, &s.x, b, 1u32, grid, dim);
-                        let r2 = delta::<F>(p2, &s.x, b, 2u32, grid, dim);
-                        let q = F::sqrt_of(r0 * r0 + r1 * r1 + r2 * r2) / h;
-                        if q < F::new(2.0) {
-                            let f = s.fluid[b] as usize;
-                            let vw = s.m[b] / s.rho[b] * wendland_w::<F>(q, w_norm);
-                            let p =
-                                cole_pressure::<F>(s.rho[b], s.rho0[f], s.stiffness[f], s.gamma[f]);
-                            weight += vw;
-                            pw += p * vw;
-                            v0 += component::<F>(&s.v, b, 0u32, dim) * vw;
-                            v1 += component::<F>(&s.v, b, 1u32, dim) * vw;
-                            v2 += component::<F>(&s.v, b, 2u32, dim) * vw;
-                        }
-                    }
-                }
-            }
-        }
-        let base = j * (2 + dim as usize);
-        sums[base] = weight;
-        sums[base + 1] = pw;
-        sums[base + 2] = v0;
-        sums[base + 3] = v1;
+        let home = Home::<F> { h, w_norm };
+        let mut acc = sample_sums::<F>();
+        walk::<F, Fluid<F>>(
+            s,
+            &home,
+            &mut acc,
+            load::<F>(points, j, dim),
+            &s.x,
+            grid,
+            dim,
+        );
+        let stride = 2 + dim as usize;
+        sums[j * stride] = acc.weight;
+        sums[j * stride + 1] = acc.pressure;
+        sums[j * stride + 2] = acc.velocity.x;
+        sums[j * stride + 3] = acc.velocity.y;
         if dim == 3 {
-            sums[base + 4] = v2;
+            sums[j * stride + 4] = acc.velocity.z;
         }
     }
 }

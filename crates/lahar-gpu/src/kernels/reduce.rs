@@ -4,6 +4,7 @@
 //! the grouping, so the result does not depend on the device or the launch shape.
 
 use cubecl::prelude::*;
+use lahar_physics::codes::FLUID;
 
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
@@ -66,7 +67,7 @@ pub fn summary_stage<F: Float, P: Float>(
                 break;
             }
             let iu = i as usize;
-            if kind[iu] == 0u32 {
+            if kind[iu] == FLUID {
                 let mi = P::cast_from(m[iu]);
                 let base = iu * dim as usize;
                 let v0 = P::cast_from(v[base]);

@@ -11,6 +11,7 @@
 
 use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component};
 use cubecl::prelude::*;
+use lahar_physics::codes::FLUID;
 
 /// The coordinates of cell `index` (axis 0 fastest).
 #[cube]
@@ -64,7 +65,7 @@ pub fn assign_cells<F: Float>(
         }
         let none = cell_count::<F>(grid, dim);
         let mut ok = 1u32;
-        if kind[i] == 0u32 && !inside {
+        if kind[i] == FLUID && !inside {
             new_cell[i] = none;
         } else {
             let c0 = cell_of::<F>(component::<F>(x, i, 0u32, dim), grid, 0usize);

@@ -4,6 +4,7 @@
 use super::cells::component;
 use cubecl::prelude::*;
 use lahar_physics::Real;
+use lahar_physics::codes::FLUID;
 use lahar_physics::timestep::{force_limit, sound_limit, viscous_limit};
 
 /// Squared length of particle `i`'s vector.
@@ -41,7 +42,7 @@ pub fn limits<F: Real>(
         let mut f = big;
         let mut s = big;
         let mut vi = big;
-        if kind[i] == 0u32 {
+        if kind[i] == FLUID {
             f = force_limit::<F>(co[0], h, norm2::<F>(a, i, dim), big);
             s = sound_limit::<F>(co[1], h, cs[i], norm2::<F>(v, i, dim));
             vi = viscous_limit::<F>(co[2], h, rho[i], mu[i], big);
@@ -73,7 +74,7 @@ pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
     let i = ABSOLUTE_POS;
     if i < kind.len() {
         let mut good = 1u32;
-        if kind[i] == 0u32 {
+        if kind[i] == FLUID {
             for k in 0..dim {
                 let j = i * dim as usize + k as usize;
                 let finite = P::abs(x[j]) <= big_p && F::abs(v[j]) <= big;
@@ -126,7 +127,7 @@ pub fn lists_valid<P: Float + CubeElement>(
             d2 += d * d;
         }
         let mut good = 1u32;
-        if d2 > limit2 || (kind[i] == 0u32 && !inside) {
+        if d2 > limit2 || (kind[i] == FLUID && !inside) {
             good = 0u32;
         }
         ok[i] = good;

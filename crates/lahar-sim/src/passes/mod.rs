@@ -6,6 +6,7 @@
 
 pub mod eos;
 pub mod force;
+pub mod gather;
 pub mod integrate;
 pub mod timestep;
 pub mod viscosity;

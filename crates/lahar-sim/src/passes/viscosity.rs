@@ -1,115 +1,54 @@
 //! Viscosity pass (PHYSICS.md §4): each fluid particle's effective viscosity `mu_eff` from its
-//! fluid's rheology at its temperature and, for shear-dependent fluids, its shear rate.
-//!
-//! The velocity gradient `-sum_b V_b v_ab (x) r_ab F_ab` is multiplied by the inverse of the
-//! same sum taken over `r_ab (x) r_ab` (Randles–Libersky correction), so that the gradient of
-//! a linear field is exact wherever the neighbourhood is complete, also beside walls. Wall
-//! neighbours contribute their no-slip mirror velocity `2 v_w - <v_f>` from the wall pass.
-//! Where the correction matrix is nearly singular (a few neighbours at a free surface), the
-//! uncorrected sum is used.
+//! fluid's rheology at its temperature and, for shear-dependent fluids, the shear rate of its
+//! corrected velocity gradient (`lahar_physics::interaction::gradient`).
 
 use crate::model::Model;
 use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
-use crate::vector::{dot, sub};
-use lahar_physics::kernel::wendland_f;
-use lahar_physics::rheology::{MIN_CORRECTION_DETERMINANT, gradient_weight, shear_rate};
+use crate::passes::gather::{HostParticles, Walker};
+use lahar_physics::interaction::gradient::{
+    M3, gradient_pair, gradient_sums, shear_rate_of, velocity_gradient,
+};
+use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
-type Matrix<const D: usize> = [[f64; D]; D];
-
-fn determinant<const D: usize>(m: &Matrix<D>) -> f64 {
-    match D {
-        2 => m[0][0] * m[1][1] - m[0][1] * m[1][0],
-        _ => {
-            m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-        }
-    }
-}
-
-/// Inverse by cofactors (D = 2 or 3), for a matrix whose determinant `det` is not small.
-fn inverse<const D: usize>(m: &Matrix<D>, det: f64) -> Matrix<D> {
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            let cofactor = match D {
-                2 => {
-                    let s = if (i + j) % 2 == 0 { 1.0 } else { -1.0 };
-                    s * m[1 - j][1 - i]
-                }
-                _ => {
-                    let (r0, r1) = ((j + 1) % 3, (j + 2) % 3);
-                    let (c0, c1) = ((i + 1) % 3, (i + 2) % 3);
-                    m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
-                }
-            };
-            cofactor / det
-        })
-    })
-}
-
 /// Corrected velocity gradient `(grad v)_ij = dv_i/dx_j` of fluid particle `a`.
-pub fn velocity_gradient<const D: usize>(
+#[inline(always)]
+fn gradient_of<const D: usize>(
+    model: &Model<D>,
+    walker: &Walker<D>,
+    particles: &HostParticles<D>,
+    nl: &NeighbourList,
+    a: usize,
+) -> M3<f64> {
+    let k = model.kernel;
+    let support2 = 4.0 * k.h * k.h;
+    let v_a = V3::of(&particles.v[a]);
+    let mut s = gradient_sums();
+    walker.listed(nl, a, |b, r, r2| {
+        gradient_pair(
+            &mut s,
+            v_a,
+            particles.viscous_velocity(b),
+            particles.m[b] / particles.rho[b],
+            r,
+            r2,
+            support2,
+            k.h,
+            k.f_norm,
+            D as u32,
+        )
+    });
+    velocity_gradient(&s, D as u32)
+}
+
+/// The corrected velocity gradient of fluid particle `a` (tests, diagnostics).
+pub fn velocity_gradient_of<const D: usize>(
     model: &Model<D>,
     nl: &NeighbourList,
     a: usize,
-) -> Matrix<D> {
-    let c = model.particles.core;
-    let f = &model.particles.fields;
-    let (x, v, vm) = (
-        f.vector::<D>(c.x),
-        f.vector::<D>(c.v),
-        f.vector::<D>(c.v_mirror),
-    );
-    let (rho, m, kind) = (f.scalar(c.rho), f.scalar(c.m), f.ints(c.kind));
-    let k = model.kernel;
-    let support2 = 4.0 * k.h * k.h;
-    let mut grad = [[0.0; D]; D];
-    let mut moment = [[0.0; D]; D];
-    for &b in nl.of(a) {
-        let b = b as usize;
-        let r = model.space.delta(&x[a], &x[b]);
-        let r2 = dot(&r, &r);
-        if r2 >= support2 || r2 == 0.0 {
-            continue;
-        }
-        let w = gradient_weight(m[b] / rho[b], wendland_f(r2.sqrt() / k.h, k.f_norm));
-        let v_b = if kind[b] == Kind::WALL { &vm[b] } else { &v[b] };
-        let v_ab = sub(&v[a], v_b);
-        for i in 0..D {
-            let (wv, wr) = (w * v_ab[i], w * r[i]);
-            for j in 0..D {
-                grad[i][j] += wv * r[j];
-            }
-            for j in i..D {
-                moment[i][j] += wr * r[j];
-            }
-        }
-    }
-    for i in 1..D {
-        for j in 0..i {
-            moment[i][j] = moment[j][i];
-        }
-    }
-    let det = determinant(&moment);
-    if det < MIN_CORRECTION_DETERMINANT as f64 {
-        return grad;
-    }
-    let inv = inverse(&moment, det);
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..D).map(|l| grad[i][l] * inv[l][j]).sum()))
-}
-
-/// Shear rate `sqrt(D:D / 2)` of a velocity gradient, `D = grad v + grad v^T`.
-pub fn shear_rate_of<const D: usize>(grad: &Matrix<D>) -> f64 {
-    let mut dd = 0.0;
-    for i in 0..D {
-        for j in 0..D {
-            let s = grad[i][j] + grad[j][i];
-            dd += s * s;
-        }
-    }
-    shear_rate(dd)
+) -> M3<f64> {
+    gradient_of(model, &Walker::of(model), &HostParticles::of(model), nl, a)
 }
 
 /// Writes `viscosity` (and `shear_rate`, when registered) of every fluid particle.
@@ -127,19 +66,23 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
         let viscosity_at =
             |a: usize, gd: f64| m.fluids[fluid[a] as usize].rheology.viscosity(gd, t[a]);
         match gd.as_mut() {
-            Some(gd) => mu
-                .par_iter_mut()
-                .zip(gd.par_iter_mut())
-                .enumerate()
-                .for_each(|(a, (mu, gd))| {
-                    if kind[a] == Kind::FLUID {
-                        // A Newtonian fluid beside a non-Newtonian one needs no gradient.
-                        if m.fluids[fluid[a] as usize].rheology.needs_shear_rate() {
-                            *gd = shear_rate_of(&velocity_gradient(m, nl, a));
+            Some(gd) => {
+                let walker = Walker::of(m);
+                let particles = HostParticles::of(m);
+                mu.par_iter_mut()
+                    .zip(gd.par_iter_mut())
+                    .enumerate()
+                    .for_each(|(a, (mu, gd))| {
+                        if kind[a] == Kind::FLUID {
+                            // A Newtonian fluid beside a non-Newtonian one needs no gradient.
+                            if m.fluids[fluid[a] as usize].rheology.needs_shear_rate() {
+                                let g = gradient_of(m, &walker, &particles, nl, a);
+                                *gd = shear_rate_of(&g, D as u32);
+                            }
+                            *mu = viscosity_at(a, *gd);
                         }
-                        *mu = viscosity_at(a, *gd);
-                    }
-                }),
+                    })
+            }
             None => mu.par_iter_mut().enumerate().for_each(|(a, mu)| {
                 if kind[a] == Kind::FLUID {
                     *mu = viscosity_at(a, 0.0);

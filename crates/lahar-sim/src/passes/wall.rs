@@ -1,31 +1,31 @@
 //! Wall pass (PHYSICS.md §6): each dummy wall particle takes its pressure from the fluid
-//! around it (Adami et al. 2012), its density from the inverse EOS of its fluid, and the
-//! mirrored velocity `2 v_w - <v_f>` used for no-slip in the viscous term.
+//! around it (`lahar_physics::interaction::wall`), its density from the inverse EOS of its
+//! fluid, and the mirrored velocity `2 v_w - <v_f>` used for no-slip in the viscous terms.
 
 use crate::model::Model;
 use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
-use crate::vector::{Vector, dot};
+use crate::passes::gather::Walker;
 use lahar_physics::eos::cole_density;
-use lahar_physics::kernel::wendland_w;
-use lahar_physics::wall::{adami_numerator, adami_pressure, mirrored_velocity};
+use lahar_physics::interaction::wall::{wall_mirror_velocity, wall_pair, wall_pressure, wall_sums};
+use lahar_physics::vector::{V3, sub};
 use rayon::prelude::*;
 
 pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     let c = model.particles.core;
-    let f = &mut model.particles.fields;
-    let mut p = f.take(c.p);
-    let mut rho = f.take(c.rho);
-    let mut vm = f.take(c.v_mirror);
-    let (x, v, a) = (f.vector::<D>(c.x), f.vector::<D>(c.v), f.vector::<D>(c.a));
+    let mut p = model.particles.fields.take(c.p);
+    let mut rho = model.particles.fields.take(c.rho);
+    let mut vm = model.particles.fields.take(c.v_mirror);
+    // The fluid's values, read while the walls' are written.
+    let (p_fluid, rho_fluid) = (p.clone(), rho.clone());
+    let m: &Model<D> = model;
+    let f = &m.particles.fields;
+    let (v, a) = (f.vector::<D>(c.v), f.vector::<D>(c.a));
     let (kind, fluid) = (f.ints(c.kind), f.ints(c.fluid));
-    let space = &model.space;
-    let k = model.kernel;
-    let g = model.physics.external_acceleration();
-    let clamp = model.physics.clamp_wall_pressure;
-    let fluids = &model.fluids;
-    let rho_fluid = rho.clone();
-    let p_fluid = p.clone();
+    let walker = Walker::of(m);
+    let k = m.kernel;
+    let g = V3::of(&m.physics.external_acceleration());
+    let clamp = u32::from(m.physics.clamp_wall_pressure);
     p.par_iter_mut()
         .zip(rho.par_iter_mut())
         .zip(vm.par_chunks_exact_mut(D))
@@ -34,28 +34,29 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
             if kind[w] != Kind::WALL {
                 return;
             }
-            // Walls are fixed so far: their acceleration field stays zero.
-            let accel: Vector<D> = std::array::from_fn(|d| g[d] - a[w][d]);
-            let (mut num, mut weight) = (0.0, 0.0);
-            let mut sum_v = [0.0; D];
-            for &b in nl.of(w) {
-                let b = b as usize;
-                let r = space.delta(&x[w], &x[b]);
-                let q = dot(&r, &r).sqrt() / k.h;
-                let wk = wendland_w(q, k.w_norm);
-                num += adami_numerator(p_fluid[b], rho_fluid[b], dot(&accel, &r), wk);
-                weight += wk;
-                for d in 0..D {
-                    sum_v[d] += v[b][d] * wk;
-                }
-            }
-            *p_w = adami_pressure(num, weight, clamp);
-            let m = &fluids[fluid[w] as usize];
-            *rho_w = cole_density(*p_w, m.rho0, m.stiffness(), m.gamma);
-            for d in 0..D {
-                vm_w[d] = mirrored_velocity(v[w][d], sum_v[d], weight);
-            }
+            let accel = sub(g, V3::of(&a[w]), D as u32);
+            let mut s = wall_sums();
+            walker.listed(nl, w, |b, r, r2| {
+                wall_pair(
+                    &mut s,
+                    kind[b],
+                    p_fluid[b],
+                    rho_fluid[b],
+                    V3::of(&v[b]),
+                    r,
+                    r2,
+                    accel,
+                    k.h,
+                    k.w_norm,
+                    D as u32,
+                )
+            });
+            *p_w = wall_pressure(&s, clamp);
+            let mat = &m.fluids[fluid[w] as usize];
+            *rho_w = cole_density(*p_w, mat.rho0, mat.stiffness(), mat.gamma);
+            vm_w.copy_from_slice(&wall_mirror_velocity(&s, V3::of(&v[w]), D as u32).to::<D>());
         });
+    let f = &mut model.particles.fields;
     f.restore(c.p, p);
     f.restore(c.rho, rho);
     f.restore(c.v_mirror, vm);

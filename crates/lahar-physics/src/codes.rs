@@ -1,0 +1,22 @@
+//! The integer codes that cross the CPU/GPU seam, defined once: particle kinds, the laws of a
+//! rheological parameter and the regularisations of a yield stress. Host code stores them in
+//! integer fields and tables; kernels compare against the same constants.
+
+/// A fluid particle (`kind` field).
+pub const FLUID: u32 = 0;
+/// A dummy wall particle.
+pub const WALL: u32 = 1;
+
+/// A rheological parameter that does not depend on temperature: `c0`.
+pub const LAW_CONSTANT: u32 = 0;
+/// `c0 exp(-c1 (T - c2))`.
+pub const LAW_EXPONENTIAL: u32 = 1;
+/// `10^(c0 + c1 / (T - c2))`.
+pub const LAW_VFT: u32 = 2;
+/// Piecewise linear in a table of (temperature, value) points.
+pub const LAW_TABLE: u32 = 3;
+
+/// Papanastasiou's exponential regularisation of a yield stress.
+pub const PAPANASTASIOU: u32 = 0;
+/// The bi-viscosity cap.
+pub const BI_VISCOSITY: u32 = 1;

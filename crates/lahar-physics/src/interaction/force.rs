@@ -1,0 +1,169 @@
+//! The force interaction (PHYSICS.md §3): a fluid particle's density rate (continuity and
+//! density diffusion inside one fluid) and acceleration (pressure, Morris viscosity,
+//! artificial viscosity, gravity and body force), gathered term by term so that an
+//! instability can be traced to the term that produced it.
+
+use super::{SAME_FLUID, WALL_NEIGHBOUR, in_support, relation};
+use crate::kernel::wendland_f;
+use crate::math::Real;
+use crate::pair;
+use crate::vector::{V3, add, add_scaled, dot, sub, zero};
+use cubecl::prelude::*;
+
+/// A particle as the force interaction reads it.
+#[derive(CubeType, CubeTypeMut, Clone, Copy, Debug)]
+pub struct ForcePoint<F: Float> {
+    pub v: V3<F>,
+    /// The velocity viscous terms see: its own, or a wall's mirror velocity.
+    pub v_viscous: V3<F>,
+    pub rho: F,
+    pub p: F,
+    pub m: F,
+    pub mu: F,
+    pub c: F,
+    pub kind: u32,
+    pub fluid: u32,
+}
+
+/// The constants of the interaction for a particle of one fluid. Flags are 0 or 1.
+#[derive(CubeType, CubeTypeMut, Clone, Copy, Debug)]
+pub struct ForceConsts<F: Float> {
+    pub h: F,
+    pub f_norm: F,
+    /// `(2h)^2`, computed as `4 h h`.
+    pub support2: F,
+    /// `h h`.
+    pub h2: F,
+    pub diffusion: u32,
+    pub hydrostatic: u32,
+    /// `delta h c0` of the particle's fluid.
+    pub delta_h_c0: F,
+    pub rho0: F,
+    pub c0: F,
+    pub artificial: u32,
+    /// `alpha h` of the artificial viscosity.
+    pub alpha_h: F,
+    /// Gravity alone: hydrostatic equilibrium follows it, a body force drives flow instead.
+    pub gravity: V3<F>,
+}
+
+/// The terms of one particle's rates, summed over its neighbours.
+#[derive(CubeType, CubeTypeMut, Clone, Copy, Debug, PartialEq)]
+pub struct ForceSums<F: Float> {
+    pub continuity: F,
+    pub diffusion: F,
+    pub pressure: V3<F>,
+    pub viscous: V3<F>,
+    pub artificial: V3<F>,
+    pub external: V3<F>,
+}
+
+/// Empty sums, with the external acceleration (gravity plus body force) every fluid particle
+/// feels.
+#[cube]
+#[inline(always)]
+pub fn force_sums<F: Float>(external: V3<F>) -> ForceSums<F> {
+    ForceSums::<F> {
+        continuity: F::new(0.0),
+        diffusion: F::new(0.0),
+        pressure: zero::<F>(),
+        viscous: zero::<F>(),
+        artificial: zero::<F>(),
+        external,
+    }
+}
+
+/// Neighbour `b`'s contribution to fluid particle `a`'s sums.
+#[cube]
+#[inline(always)]
+pub fn force_pair<F: Real>(
+    s: &mut ForceSums<F>,
+    a: &ForcePoint<F>,
+    b: &ForcePoint<F>,
+    r: V3<F>,
+    r2: F,
+    k: &ForceConsts<F>,
+    #[comptime] dim: u32,
+) {
+    if in_support::<F>(r2, k.support2) {
+        let fab = wendland_f::<F>(F::sqrt_of(r2) / k.h, k.f_norm);
+        let rel = relation(a.fluid, b.kind, b.fluid);
+        let v_ab = sub::<F>(a.v, b.v, dim);
+        let v_dot_r = dot::<F>(v_ab, r, dim);
+        s.continuity += pair::continuity::<F>(b.m, v_dot_r, fab);
+        if k.diffusion == 1u32 && rel == SAME_FLUID {
+            let mut hydro = F::new(0.0);
+            if k.hydrostatic == 1u32 {
+                hydro = pair::hydrostatic_density_difference::<F>(
+                    k.rho0,
+                    dot::<F>(k.gravity, r, dim),
+                    k.c0,
+                );
+            }
+            s.diffusion +=
+                pair::density_diffusion::<F>(k.delta_h_c0, a.rho, b.rho, hydro, b.m / b.rho, fab);
+        }
+        add_scaled::<F>(
+            &mut s.pressure,
+            pair::pressure::<F>(b.m, a.p, a.rho, b.p, b.rho, fab),
+            r,
+            dim,
+        );
+        // A wall lends the fluid particle its own viscosity and sound speed.
+        let mut mu_b = b.mu;
+        let mut c_b = b.c;
+        if rel == WALL_NEIGHBOUR {
+            mu_b = a.mu;
+            c_b = a.c;
+        }
+        add_scaled::<F>(
+            &mut s.viscous,
+            pair::morris_viscosity::<F>(b.m, a.mu, mu_b, a.rho, b.rho, fab),
+            sub::<F>(a.v, b.v_viscous, dim),
+            dim,
+        );
+        if k.artificial == 1u32 {
+            let coef = pair::artificial_viscosity::<F>(
+                k.alpha_h,
+                F::new(0.5) * (a.c + c_b),
+                F::new(0.5) * (a.rho + b.rho),
+                b.m,
+                v_dot_r,
+                r2,
+                k.h2,
+                fab,
+            );
+            add_scaled::<F>(&mut s.artificial, coef, r, dim);
+        }
+    }
+}
+
+/// The acceleration: pressure, viscous, artificial and external terms, summed in that order.
+#[cube]
+#[inline(always)]
+pub fn acceleration<F: Float>(s: &ForceSums<F>, #[comptime] dim: u32) -> V3<F> {
+    let pv = add::<F>(s.pressure, s.viscous, dim);
+    add::<F>(add::<F>(pv, s.artificial, dim), s.external, dim)
+}
+
+/// The density rate: continuity plus diffusion.
+#[cube]
+#[inline(always)]
+pub fn density_rate<F: Float>(s: &ForceSums<F>) -> F {
+    s.continuity + s.diffusion
+}
+
+impl ForceSums<f64> {
+    /// Name and magnitude of each term, for diagnostics.
+    pub fn named(&self) -> Vec<(&'static str, f64)> {
+        let n = |v: &V3<f64>| (v.x * v.x + v.y * v.y + v.z * v.z).sqrt();
+        vec![
+            ("continuity", self.continuity.abs()),
+            ("density diffusion", self.diffusion.abs()),
+            ("pressure gradient", n(&self.pressure)),
+            ("viscosity", n(&self.viscous)),
+            ("artificial viscosity", n(&self.artificial)),
+            ("gravity and body force", n(&self.external)),
+        ]
+    }
+}

@@ -1,0 +1,56 @@
+//! The sampling interaction (PHYSICS.md §7): the Shepard sums of the fluid particles in reach
+//! of a point (a probe or a gauge sample), `sum V W`, `sum p V W` and `sum v V W`, with the
+//! pressure of each particle's current density.
+
+use crate::codes::FLUID;
+use crate::eos::{Eos, cole_pressure};
+use crate::kernel::wendland_w;
+use crate::math::Real;
+use crate::vector::{V3, add_scaled, zero};
+use cubecl::prelude::*;
+
+#[derive(CubeType, CubeTypeMut, Clone, Copy, Debug, PartialEq)]
+pub struct SampleSums<F: Float> {
+    pub weight: F,
+    pub pressure: F,
+    pub velocity: V3<F>,
+}
+
+#[cube]
+#[inline(always)]
+pub fn sample_sums<F: Float>() -> SampleSums<F> {
+    SampleSums::<F> {
+        weight: F::new(0.0),
+        pressure: F::new(0.0),
+        velocity: zero::<F>(),
+    }
+}
+
+/// Neighbour `b`'s contribution to a point's sums (fluid particles within the support only);
+/// `eos` is the EOS of `b`'s fluid.
+#[cube]
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn sample_pair<F: Real>(
+    s: &mut SampleSums<F>,
+    kind_b: u32,
+    m_b: F,
+    rho_b: F,
+    v_b: V3<F>,
+    eos: &Eos<F>,
+    r2: F,
+    h: F,
+    w_norm: F,
+    #[comptime] dim: u32,
+) {
+    if kind_b == FLUID {
+        let q = F::sqrt_of(r2) / h;
+        if q < F::new(2.0) {
+            let vw = m_b / rho_b * wendland_w::<F>(q, w_norm);
+            let p = cole_pressure::<F>(rho_b, eos.rho0, eos.stiffness, eos.gamma);
+            s.weight += vw;
+            s.pressure += p * vw;
+            add_scaled::<F>(&mut s.velocity, vw, v_b, dim);
+        }
+    }
+}

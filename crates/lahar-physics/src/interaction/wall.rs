@@ -1,0 +1,77 @@
+//! The Adami et al. (2012) wall interaction (PHYSICS.md §6): a dummy wall particle gathers
+//! from its fluid neighbours the sums that give its pressure (extrapolated with the
+//! acceleration `g - a_w`), and the Shepard mean fluid velocity that gives its no-slip
+//! mirror velocity `2 v_w - <v_f>`.
+
+use crate::codes::FLUID;
+use crate::kernel::wendland_w;
+use crate::math::Real;
+use crate::vector::{V3, add_scaled, dot, zero};
+use crate::wall::{adami_numerator, adami_pressure, mirrored_velocity};
+use cubecl::prelude::*;
+
+/// `sum (p_f + rho_f (g - a_w) . r_wf) W`, `sum W` and `sum v_f W`.
+#[derive(CubeType, CubeTypeMut, Clone, Copy, Debug, PartialEq)]
+pub struct WallSums<F: Float> {
+    pub numerator: F,
+    pub weight: F,
+    pub velocity: V3<F>,
+}
+
+#[cube]
+#[inline(always)]
+pub fn wall_sums<F: Float>() -> WallSums<F> {
+    WallSums::<F> {
+        numerator: F::new(0.0),
+        weight: F::new(0.0),
+        velocity: zero::<F>(),
+    }
+}
+
+/// Neighbour `b`'s contribution to a wall particle's sums (fluid neighbours only);
+/// `accel` is `g - a_w`.
+#[cube]
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn wall_pair<F: Real>(
+    s: &mut WallSums<F>,
+    kind_b: u32,
+    p_b: F,
+    rho_b: F,
+    v_b: V3<F>,
+    r: V3<F>,
+    r2: F,
+    accel: V3<F>,
+    h: F,
+    w_norm: F,
+    #[comptime] dim: u32,
+) {
+    if kind_b == FLUID {
+        let w = wendland_w::<F>(F::sqrt_of(r2) / h, w_norm);
+        s.numerator += adami_numerator::<F>(p_b, rho_b, dot::<F>(accel, r, dim), w);
+        s.weight += w;
+        add_scaled::<F>(&mut s.velocity, w, v_b, dim);
+    }
+}
+
+/// The wall's pressure from its sums (clamped at zero when `clamp` is 1).
+#[cube]
+#[inline(always)]
+pub fn wall_pressure<F: Float>(s: &WallSums<F>, clamp: u32) -> F {
+    adami_pressure::<F>(s.numerator, s.weight, clamp == 1u32)
+}
+
+/// The wall's no-slip mirror velocity from its own velocity `v_w` and its sums.
+#[cube]
+#[inline(always)]
+pub fn wall_mirror_velocity<F: Float>(s: &WallSums<F>, v_w: V3<F>, #[comptime] dim: u32) -> V3<F> {
+    let mut z = F::new(0.0);
+    if dim == 3 {
+        z = mirrored_velocity::<F>(v_w.z, s.velocity.z, s.weight);
+    }
+    V3::<F> {
+        x: mirrored_velocity::<F>(v_w.x, s.velocity.x, s.weight),
+        y: mirrored_velocity::<F>(v_w.y, s.velocity.y, s.weight),
+        z,
+    }
+}

@@ -1,0 +1,90 @@
+//! The interaction layer's host calls: vectors of a 2-D case keep a zero third component,
+//! the velocity gradient's correction inverts its matrix, and the rules of what a neighbour is.
+
+use lahar_physics::codes::{FLUID, WALL};
+use lahar_physics::interaction::gradient::{GradientSums, M3, shear_rate_of, velocity_gradient};
+use lahar_physics::interaction::{OTHER_FLUID, SAME_FLUID, WALL_NEIGHBOUR, relation};
+use lahar_physics::vector::{V3, add_scaled, dot, sub};
+
+#[test]
+fn a_2d_vector_never_touches_its_third_component() {
+    let a = V3 {
+        x: 1.0,
+        y: 2.0,
+        z: 7.0,
+    };
+    let b = V3 {
+        x: 0.5,
+        y: 0.25,
+        z: 9.0,
+    };
+    assert_eq!(
+        sub(a, b, 2),
+        V3 {
+            x: 0.5,
+            y: 1.75,
+            z: 0.0
+        }
+    );
+    assert_eq!(dot(a, b, 2), 1.0);
+    assert_eq!(dot(a, b, 3), 64.0);
+    let mut acc = V3 {
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+    };
+    add_scaled(&mut acc, 2.0, a, 2);
+    assert_eq!(
+        acc,
+        V3 {
+            x: 2.0,
+            y: 4.0,
+            z: 0.0
+        }
+    );
+}
+
+/// The corrected gradient is `G M^-1`: with `G = A M` it returns `A`, in 2-D and 3-D.
+#[test]
+fn the_correction_recovers_a_gradient_through_its_matrix() {
+    let m3 = [[2.0, 0.3, -0.4], [0.3, 1.5, 0.2], [-0.4, 0.2, 1.1]];
+    let a3 = [[0.3, -1.2, 0.4], [0.7, 0.05, -0.9], [0.2, 1.1, -0.35]];
+    check(&m3, &a3);
+    check(&[[1.2, -0.25], [-0.25, 0.8]], &[[0.3, -1.2], [0.7, 0.05]]);
+}
+
+fn check<const D: usize>(m: &[[f64; D]; D], a: &[[f64; D]; D]) {
+    let g: [[f64; D]; D] =
+        std::array::from_fn(|i| std::array::from_fn(|j| (0..D).map(|l| a[i][l] * m[l][j]).sum()));
+    let mut upper = *m;
+    for i in 1..D {
+        for j in 0..i {
+            upper[i][j] = 0.0;
+        }
+    }
+    let sums = GradientSums {
+        gradient: M3::of(&g),
+        moment: M3::of(&upper),
+    };
+    let got = velocity_gradient(&sums, D as u32).to::<D>();
+    for i in 0..D {
+        for j in 0..D {
+            assert!(
+                (got[i][j] - a[i][j]).abs() < 1e-12,
+                "{D}-D ({i}, {j}): {got:?}"
+            );
+        }
+    }
+    // Simple shear v_x = 2 y has shear rate 2 whatever the dimension.
+    let mut shear = [[0.0; D]; D];
+    shear[0][1] = 2.0;
+    assert!((shear_rate_of(&M3::of(&shear), D as u32) - 2.0).abs() < 1e-15);
+}
+
+#[test]
+fn a_neighbour_is_of_the_same_fluid_of_another_or_a_wall() {
+    assert_eq!(relation(0, FLUID, 0), SAME_FLUID);
+    assert_eq!(relation(0, FLUID, 1), OTHER_FLUID);
+    // A wall is a wall whatever fluid it was built with.
+    assert_eq!(relation(1, WALL, 1), WALL_NEIGHBOUR);
+}

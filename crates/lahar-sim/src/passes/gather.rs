@@ -1,0 +1,138 @@
+//! The CPU side of the interaction layer: one walker that hands each candidate neighbour to
+//! an interaction of `lahar_physics::interaction` (from a particle's neighbour list, or from
+//! the cells around a point), and the host loaders that read a particle's values into the
+//! interaction's types.
+
+use crate::model::Model;
+use crate::neighbours::NeighbourList;
+use crate::space::Space;
+use crate::vector::{Vector, dot};
+use lahar_physics::interaction::force::{ForceConsts, ForcePoint};
+use lahar_physics::interaction::lends_mirror_velocity;
+use lahar_physics::vector::V3;
+
+/// Candidates `b` with `r = x_a - x_b` (nearest image) and `r2 = |r|^2`.
+#[derive(Clone, Copy)]
+pub struct Walker<'a, const D: usize> {
+    pub space: &'a Space<D>,
+    pub x: &'a [Vector<D>],
+}
+
+impl<'a, const D: usize> Walker<'a, D> {
+    pub fn of(model: &'a Model<D>) -> Self {
+        let c = model.particles.core;
+        Walker {
+            space: &model.space,
+            x: model.particles.fields.vector::<D>(c.x),
+        }
+    }
+
+    #[inline(always)]
+    fn visit(&self, at: &Vector<D>, b: usize, pair: &mut impl FnMut(usize, V3<f64>, f64)) {
+        let r = self.space.delta(at, &self.x[b]);
+        pair(b, V3::of(&r), dot(&r, &r));
+    }
+
+    /// Particle `a`'s listed neighbours, in the lists' canonical order.
+    #[inline(always)]
+    pub fn listed(&self, nl: &NeighbourList, a: usize, mut pair: impl FnMut(usize, V3<f64>, f64)) {
+        for &b in nl.of(a) {
+            self.visit(&self.x[a], b as usize, &mut pair);
+        }
+    }
+
+    /// The particles of the 3^D cells around `point` (cell ranges `cell_start` of the
+    /// particles as sorted), in the cells' fixed order.
+    pub fn around(
+        &self,
+        cell_start: &[u32],
+        point: &Vector<D>,
+        mut pair: impl FnMut(usize, V3<f64>, f64),
+    ) {
+        let space = self.space;
+        space.for_each_adjacent_cell(&space.cell_coords(point), |cell| {
+            for b in cell_start[cell] as usize..cell_start[cell + 1] as usize {
+                self.visit(point, b, &mut pair);
+            }
+        });
+    }
+}
+
+/// The host fields every interaction reads, by particle.
+#[derive(Clone, Copy)]
+pub struct HostParticles<'a, const D: usize> {
+    pub v: &'a [Vector<D>],
+    pub v_mirror: &'a [Vector<D>],
+    pub rho: &'a [f64],
+    pub p: &'a [f64],
+    pub m: &'a [f64],
+    pub mu: &'a [f64],
+    pub c: &'a [f64],
+    pub kind: &'a [u32],
+    pub fluid: &'a [u32],
+}
+
+impl<'a, const D: usize> HostParticles<'a, D> {
+    pub fn of(model: &'a Model<D>) -> Self {
+        let c = model.particles.core;
+        let f = &model.particles.fields;
+        HostParticles {
+            v: f.vector::<D>(c.v),
+            v_mirror: f.vector::<D>(c.v_mirror),
+            rho: f.scalar(c.rho),
+            p: f.scalar(c.p),
+            m: f.scalar(c.m),
+            mu: f.scalar(c.mu),
+            c: f.scalar(c.c),
+            kind: f.ints(c.kind),
+            fluid: f.ints(c.fluid),
+        }
+    }
+
+    /// The velocity particle `i` shows viscous terms (a wall's mirror velocity).
+    #[inline(always)]
+    pub fn viscous_velocity(&self, i: usize) -> V3<f64> {
+        if lends_mirror_velocity(self.kind[i]) {
+            V3::of(&self.v_mirror[i])
+        } else {
+            V3::of(&self.v[i])
+        }
+    }
+
+    #[inline(always)]
+    pub fn force_point(&self, i: usize) -> ForcePoint<f64> {
+        ForcePoint {
+            v: V3::of(&self.v[i]),
+            v_viscous: self.viscous_velocity(i),
+            rho: self.rho[i],
+            p: self.p[i],
+            m: self.m[i],
+            mu: self.mu[i],
+            c: self.c[i],
+            kind: self.kind[i],
+            fluid: self.fluid[i],
+        }
+    }
+}
+
+/// The force interaction's constants for particles of fluid `fluid`.
+pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceConsts<f64> {
+    let h = model.kernel.h;
+    let phys = &model.physics;
+    let mat = &model.fluids[fluid];
+    let diffusion = phys.density_diffusion;
+    ForceConsts {
+        h,
+        f_norm: model.kernel.f_norm,
+        support2: 4.0 * h * h,
+        h2: h * h,
+        diffusion: u32::from(diffusion.is_some()),
+        hydrostatic: u32::from(diffusion.is_some_and(|d| d.hydrostatic_correction)),
+        delta_h_c0: diffusion.map_or(0.0, |d| d.delta * h * mat.c0),
+        rho0: mat.rho0,
+        c0: mat.c0,
+        artificial: u32::from(phys.artificial_viscosity.is_some()),
+        alpha_h: phys.artificial_viscosity.map_or(0.0, |alpha| alpha * h),
+        gravity: V3::of(&phys.gravity),
+    }
+}
