@@ -2,6 +2,7 @@
 
 mod bench;
 mod progress;
+mod regress;
 mod resolve;
 mod validate;
 
@@ -65,6 +66,9 @@ enum Command {
     Bench(bench::Args),
     /// Run a validation against its analytic or experimental reference.
     Validate(validate::Args),
+    /// Step every shipped case 200 times and compare its diagnostics and probes with the
+    /// stored regression series (`--update` rewrites them).
+    Regress(regress::Args),
     /// List the compute devices this machine offers: CPU threads, CUDA GPUs, wgpu adapters.
     Info,
     /// Step the parity cases (small dam breaks 2-D and 3-D, Bingham Poiseuille) on the CPU and
@@ -105,6 +109,7 @@ fn main() -> ExitCode {
         Command::Check { case } => check(&case),
         Command::Bench(args) => bench::run(&args),
         Command::Validate(args) => validate::run(&args),
+        Command::Regress(args) => regress::run(&args),
         Command::Info => {
             info();
             Ok(())

@@ -20,7 +20,7 @@ fn shipped(name: &str) -> Option<PathBuf> {
 }
 
 /// Names of the shipped cases, for error messages.
-fn shipped_names() -> Vec<String> {
+pub fn shipped_names() -> Vec<String> {
     let dir = case_dirs().into_iter().find(|d| d.is_dir());
     let mut names: Vec<String> = dir
         .and_then(|d| std::fs::read_dir(d).ok())

@@ -16,6 +16,7 @@ pub mod output;
 pub mod particles;
 pub mod passes;
 pub mod probes;
+pub mod regression;
 pub mod run;
 pub mod simulation;
 pub mod space;
