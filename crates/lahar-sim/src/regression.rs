@@ -88,8 +88,10 @@ impl Series {
         for (j, name) in self.columns.iter().enumerate() {
             let scale = self.rows.iter().map(|r| r[j].abs()).fold(0.0, f64::max);
             for (a, b) in self.rows.iter().zip(&now.rows) {
+                // A NaN on either side is a drift unless both are the same NaN.
                 let same = a[j].to_bits() == b[j].to_bits();
-                if !same && !((a[j] - b[j]).abs() <= TOLERANCE * scale) {
+                let close = (a[j] - b[j]).abs() <= TOLERANCE * scale;
+                if !same && !close {
                     out.push(Drift {
                         column: name.clone(),
                         step: a[0],
