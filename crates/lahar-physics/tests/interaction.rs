@@ -56,12 +56,9 @@ fn the_correction_recovers_a_gradient_through_its_matrix() {
 fn check<const D: usize>(m: &[[f64; D]; D], a: &[[f64; D]; D]) {
     let g: [[f64; D]; D] =
         std::array::from_fn(|i| std::array::from_fn(|j| (0..D).map(|l| a[i][l] * m[l][j]).sum()));
-    let mut upper = *m;
-    for i in 1..D {
-        for j in 0..i {
-            upper[i][j] = 0.0;
-        }
-    }
+    // The sums hold the upper triangle only.
+    let upper: [[f64; D]; D] =
+        std::array::from_fn(|i| std::array::from_fn(|j| if j >= i { m[i][j] } else { 0.0 }));
     let sums = GradientSums {
         gradient: M3::of(&g),
         moment: M3::of(&upper),
