@@ -12,12 +12,12 @@ use crate::materials::RheologyTables;
 use cubecl::prelude::*;
 use cubecl::server::Handle;
 use lahar_physics::interaction::force::ForceSums;
+use lahar_physics::timestep::LIMITS;
 use lahar_sim::backend::{self, Backend, PassTimings};
 use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
-use lahar_sim::passes::integrate::integrated;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
 use lahar_sim::probes::Sample;
 use lahar_sim::vector::Vector;
@@ -76,7 +76,6 @@ struct Consts {
     delta_h_c0: Buf,
     gravity: Buf,
     external: Buf,
-    dt_coefficients: Buf,
     rheology: [Buf; 13],
     cells: usize,
 }
@@ -215,7 +214,6 @@ impl<R: Runtime> Gpu<R> {
         };
         let h = model.h();
         let dd = model.physics.density_diffusion;
-        let co = model.physics.dt;
         let t = RheologyTables::of(&model.fluids);
         let rheology = [
             self.u32_buf(&t.law),
@@ -250,7 +248,6 @@ impl<R: Runtime> Gpu<R> {
             delta_h_c0: self.f32_buf(&per_fluid(&|f| dd.map_or(0.0, |d| d.delta * h * f.c0))),
             gravity: self.f32_buf(&f32s(&model.physics.gravity)),
             external: self.f32_buf(&f32s(&model.physics.external_acceleration())),
-            dt_coefficients: self.f32_buf(&f32s(&[co.force, co.sound, co.viscous])),
             rheology,
             cells: sp.cell_count(),
         });
@@ -359,10 +356,10 @@ impl<R: Runtime> Gpu<R> {
         cubecl::future::block_on(self.client.sync()).expect("device synchronisation");
     }
 
-    fn timed(&mut self, pick: fn(&mut PassTimings) -> &mut f64, start: Instant) {
+    fn timed(&mut self, pass: &'static str, start: Instant) {
         if self.profile {
             self.finish();
-            *pick(&mut self.timings) += start.elapsed().as_secs_f64();
+            self.timings.add(pass, start.elapsed().as_secs_f64());
         }
     }
 
@@ -681,7 +678,7 @@ impl<R: Runtime> Gpu<R> {
     /// `field = saved + step * rate` for each integrated pair, fluid particles only.
     fn advance_pairs<const D: usize>(&self, model: &Model<D>, step: f64) {
         let c = model.particles.core;
-        for pair in integrated(&c) {
+        for pair in &model.particles.integrated {
             integrate::advance::launch::<f32, R>(
                 &self.client,
                 Self::blocks(self.n),
@@ -717,7 +714,7 @@ impl<R: Runtime> Gpu<R> {
 
     fn copy_state<const D: usize>(&self, model: &Model<D>, to_saved: bool) {
         let c = model.particles.core;
-        for pair in integrated(&c) {
+        for pair in &model.particles.integrated {
             if to_saved {
                 self.copy(pair.field, pair.saved);
             } else {
@@ -756,7 +753,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             self.host_sorts += 1;
             removed
         });
-        self.timed(|t| &mut t.prepare, start);
+        self.timed(backend::PREPARE, start);
         removed
     }
 
@@ -768,65 +765,60 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         let c = model.particles.core;
         let start = Instant::now();
         self.eos(&c);
-        self.timed(|t| &mut t.eos, start);
+        self.timed("eos", start);
         let start = Instant::now();
         self.wall(model);
-        self.timed(|t| &mut t.wall, start);
+        self.timed("wall", start);
         let start = Instant::now();
         self.viscosity(model);
-        self.timed(|t| &mut t.viscosity, start);
+        self.timed("viscosity", start);
         let start = Instant::now();
         self.force(model);
-        self.timed(|t| &mut t.force, start);
+        self.timed("force", start);
     }
 
     fn dt_limits(&self, model: &Model<D>) -> DtLimits {
         let c = model.particles.core;
-        let k = self.consts();
-        let out: [Buf; 3] = std::array::from_fn(|_| self.empty(self.n, 4));
-        step::limits::launch::<f32, R>(
-            &self.client,
-            Self::blocks(self.n),
-            Self::dim(),
-            self.field(c.v).arg(),
-            self.field(c.a).arg(),
-            self.field(c.rho).arg(),
-            self.field(c.mu).arg(),
-            self.field(c.c).arg(),
-            self.int[c.kind.0].arg(),
-            k.dt_coefficients.arg(),
-            model.h() as f32,
-            f32::MAX,
-            out[0].arg(),
-            out[1].arg(),
-            out[2].arg(),
-            D as u32,
-        );
         let ids = &self.int[c.id.0];
-        let reduced: Vec<Buf> = out
-            .into_iter()
-            .flat_map(|v| {
-                let (v, key) = self.min_with_key::<f32>(v, ids.clone(), f32::MAX, 4);
+        let coefficients = model.physics.dt.of_limits();
+        let reduced: Vec<Buf> = (0..LIMITS.len())
+            .flat_map(|which| {
+                let out = self.empty(self.n, 4);
+                step::limit::launch::<f32, R>(
+                    &self.client,
+                    Self::blocks(self.n),
+                    Self::dim(),
+                    self.field(c.v).arg(),
+                    self.field(c.a).arg(),
+                    self.field(c.rho).arg(),
+                    self.field(c.mu).arg(),
+                    self.field(c.c).arg(),
+                    self.int[c.kind.0].arg(),
+                    coefficients[which] as f32,
+                    model.h() as f32,
+                    f32::MAX,
+                    out.arg(),
+                    which as u32,
+                    D as u32,
+                );
+                let (v, key) = self.min_with_key::<f32>(out, ids.clone(), f32::MAX, 4);
                 [v, key]
             })
             .collect();
-        // One read for the six words: the three minima (f32 bits) and their ids.
+        // One read for every minimum (f32 bits) and its id.
         let words = self.read::<u32>(&reduced.iter().collect::<Vec<_>>());
-        let limit = |j: usize| {
-            let dt = f32::from_bits(words[2 * j][0]);
-            Limit {
-                dt: if dt == f32::MAX {
-                    f64::INFINITY
-                } else {
-                    dt as f64
-                },
-                id: words[2 * j + 1][0],
-            }
-        };
         DtLimits {
-            force: limit(0),
-            sound: limit(1),
-            viscous: limit(2),
+            limits: std::array::from_fn(|j| {
+                let dt = f32::from_bits(words[2 * j][0]);
+                Limit {
+                    dt: if dt == f32::MAX {
+                        f64::INFINITY
+                    } else {
+                        dt as f64
+                    },
+                    id: words[2 * j + 1][0],
+                }
+            }),
         }
     }
 
@@ -850,14 +842,14 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         let start = Instant::now();
         self.advance_positions(model, 0.5 * dt);
         self.advance_pairs(model, 0.5 * dt);
-        self.timed(|t| &mut t.integrate, start);
+        self.timed(backend::INTEGRATE, start);
     }
 
     fn corrector(&mut self, model: &mut Model<D>, dt: f64) {
         let start = Instant::now();
         self.advance_pairs(model, dt);
         self.advance_positions(model, dt);
-        self.timed(|t| &mut t.integrate, start);
+        self.timed(backend::INTEGRATE, start);
     }
 
     /// The terms on the host, in f64, from the device's state (`find_unstable` brought the
@@ -949,7 +941,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
     }
 
     fn timings(&self) -> PassTimings {
-        self.timings
+        self.timings.clone()
     }
 
     fn reset_timings(&mut self) {

@@ -29,3 +29,46 @@ pub fn viscous_limit<F: Float>(c3: F, h: F, rho: F, mu: F, big: F) -> F {
     }
     dt
 }
+
+/// The dt limits, by name, in the order of their codes below: the diagnostics CSV, the
+/// progress bar and the `limit` column take their names from here, and every backend reduces
+/// each entry over the fluid particles.
+pub const LIMITS: [&str; 3] = ["force", "sound", "viscous"];
+pub const FORCE: u32 = 0;
+pub const SOUND: u32 = 1;
+pub const VISCOUS: u32 = 2;
+
+/// What the limits read of one particle.
+#[derive(CubeType, Clone, Copy, Debug, PartialEq)]
+pub struct LimitInputs<F: Float> {
+    /// `|a|^2`.
+    pub accel2: F,
+    /// `|v|^2`.
+    pub speed2: F,
+    /// Sound speed.
+    pub c: F,
+    pub rho: F,
+    pub mu: F,
+}
+
+/// Limit number `which` (one of the codes above) of a particle, with its coefficient;
+/// `big` stands for unbounded.
+#[cube]
+#[inline(always)]
+pub fn particle_limit<F: Real>(
+    #[comptime] which: u32,
+    p: &LimitInputs<F>,
+    coefficient: F,
+    h: F,
+    big: F,
+) -> F {
+    let mut dt = big;
+    if which == FORCE {
+        dt = force_limit::<F>(coefficient, h, p.accel2, big);
+    } else if which == SOUND {
+        dt = sound_limit::<F>(coefficient, h, p.c, p.speed2);
+    } else if which == VISCOUS {
+        dt = viscous_limit::<F>(coefficient, h, p.rho, p.mu, big);
+    }
+    dt
+}

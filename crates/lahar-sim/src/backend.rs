@@ -227,30 +227,32 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     }
 }
 
-/// Wall time spent in each pass, accumulated.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Wall time spent in each pass, accumulated, by pass name in the order the passes first ran.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct PassTimings {
-    pub prepare: f64,
-    pub eos: f64,
-    pub wall: f64,
-    pub viscosity: f64,
-    pub force: f64,
-    pub integrate: f64,
+    pub passes: Vec<(&'static str, f64)>,
 }
 
 impl PassTimings {
+    pub fn add(&mut self, pass: &'static str, seconds: f64) {
+        match self.passes.iter_mut().find(|(n, _)| *n == pass) {
+            Some((_, t)) => *t += seconds,
+            None => self.passes.push((pass, seconds)),
+        }
+    }
+
+    /// Runs `f`, adding its wall time to `pass`.
+    pub fn time<R>(&mut self, pass: &'static str, f: impl FnOnce() -> R) -> R {
+        let start = std::time::Instant::now();
+        let r = f();
+        self.add(pass, start.elapsed().as_secs_f64());
+        r
+    }
+
     /// Milliseconds per step per pass, and each pass's share.
     pub fn breakdown(&self, steps: u64) -> String {
-        let parts = [
-            ("sort+neighbours", self.prepare),
-            ("eos", self.eos),
-            ("wall", self.wall),
-            ("viscosity", self.viscosity),
-            ("force", self.force),
-            ("integrate+dt", self.integrate),
-        ];
-        let total: f64 = parts.iter().map(|p| p.1).sum();
-        parts
+        let total: f64 = self.passes.iter().map(|p| p.1).sum();
+        self.passes
             .iter()
             .map(|(n, t)| {
                 format!(
@@ -264,6 +266,10 @@ impl PassTimings {
     }
 }
 
+/// The timing names of the steps around the passes, shared by the backends.
+pub const PREPARE: &str = "sort+neighbours";
+pub const INTEGRATE: &str = "integrate";
+
 /// Whether a particle has moved further than the lists' skin allows, or a fluid particle
 /// has left the domain.
 fn needs_rebuild<const D: usize>(model: &Model<D>) -> bool {
@@ -275,13 +281,6 @@ fn needs_rebuild<const D: usize>(model: &Model<D>) -> bool {
         let d = model.space.delta(&x[i], &built[i]);
         dot(&d, &d) > limit2 || (kind[i] == Kind::FLUID && !model.space.contains(&x[i]))
     })
-}
-
-fn timed<R>(slot: &mut f64, f: impl FnOnce() -> R) -> R {
-    let start = std::time::Instant::now();
-    let r = f();
-    *slot += start.elapsed().as_secs_f64();
-    r
 }
 
 #[derive(Default)]
@@ -297,8 +296,8 @@ impl<const D: usize> Backend<D> for Cpu {
     }
 
     fn update_neighbours(&mut self, model: &mut Model<D>) -> usize {
-        let mut slot = self.timings.prepare;
-        let removed = timed(&mut slot, || {
+        let mut timings = std::mem::take(&mut self.timings);
+        let removed = timings.time(PREPARE, || {
             if self.neighbours.start.len() == model.particles.len() + 1 && !needs_rebuild(model) {
                 0
             } else {
@@ -308,7 +307,7 @@ impl<const D: usize> Backend<D> for Cpu {
                 removed
             }
         });
-        self.timings.prepare = slot;
+        self.timings = timings;
         removed
     }
 
@@ -318,10 +317,10 @@ impl<const D: usize> Backend<D> for Cpu {
 
     fn evaluate(&mut self, model: &mut Model<D>) {
         let (t, nl) = (&mut self.timings, &self.neighbours);
-        timed(&mut t.eos, || passes::eos::run(model));
-        timed(&mut t.wall, || passes::wall::run(model, nl));
-        timed(&mut t.viscosity, || passes::viscosity::run(model, nl));
-        timed(&mut t.force, || passes::force::run(model, nl));
+        t.time("eos", || passes::eos::run(model));
+        t.time("wall", || passes::wall::run(model, nl));
+        t.time("viscosity", || passes::viscosity::run(model, nl));
+        t.time("force", || passes::force::run(model, nl));
     }
 
     fn dt_limits(&self, model: &Model<D>) -> DtLimits {
@@ -343,15 +342,13 @@ impl<const D: usize> Backend<D> for Cpu {
     }
 
     fn predictor(&mut self, model: &mut Model<D>, dt: f64) {
-        timed(&mut self.timings.integrate, || {
-            passes::integrate::predictor(model, dt)
-        });
+        self.timings
+            .time(INTEGRATE, || passes::integrate::predictor(model, dt));
     }
 
     fn corrector(&mut self, model: &mut Model<D>, dt: f64) {
-        timed(&mut self.timings.integrate, || {
-            passes::integrate::corrector(model, dt)
-        });
+        self.timings
+            .time(INTEGRATE, || passes::integrate::corrector(model, dt));
     }
 
     fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {
@@ -369,7 +366,7 @@ impl<const D: usize> Backend<D> for Cpu {
     fn sync_host(&mut self, _model: &mut Model<D>) {}
 
     fn timings(&self) -> PassTimings {
-        self.timings
+        self.timings.clone()
     }
 
     fn reset_timings(&mut self) {

@@ -20,5 +20,6 @@ pub mod regression;
 pub mod run;
 pub mod simulation;
 pub mod space;
+pub mod stepper;
 pub mod validation;
 pub mod vector;

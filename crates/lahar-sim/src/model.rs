@@ -6,6 +6,7 @@ use crate::particles::Particles;
 use crate::space::Space;
 use crate::vector::Vector;
 use lahar_physics::kernel::KernelConsts;
+use lahar_physics::timestep::LIMITS;
 
 /// Time-step coefficients of PHYSICS.md §5.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -13,6 +14,13 @@ pub struct DtCoefficients {
     pub force: f64,
     pub sound: f64,
     pub viscous: f64,
+}
+
+impl DtCoefficients {
+    /// The coefficient of each entry of `lahar_physics::timestep::LIMITS`.
+    pub fn of_limits(&self) -> [f64; LIMITS.len()] {
+        [self.force, self.sound, self.viscous]
+    }
 }
 
 impl Default for DtCoefficients {

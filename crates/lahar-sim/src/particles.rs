@@ -46,10 +46,21 @@ pub struct Core {
     pub body: IntId,
 }
 
+/// A field integrated in time: its storage, its rate, and where state n is kept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Integrated {
+    pub field: RealId,
+    pub rate: RealId,
+    pub saved: RealId,
+}
+
 #[derive(Clone, Debug)]
 pub struct Particles {
     pub fields: Fields,
     pub core: Core,
+    /// The fields every fluid particle integrates besides its position (velocity, density;
+    /// a new conservation law registers its own).
+    pub integrated: Vec<Integrated>,
     /// Shear rate, registered only when some fluid's viscosity depends on it.
     pub shear_rate: Option<RealId>,
 }
@@ -78,9 +89,22 @@ impl Particles {
             fluid: f.add_int("fluid", Role::State),
             body: f.add_int("body", Role::State),
         };
+        let integrated = vec![
+            Integrated {
+                field: core.v,
+                rate: core.a,
+                saved: core.v_n,
+            },
+            Integrated {
+                field: core.rho,
+                rate: core.drho,
+                saved: core.rho_n,
+            },
+        ];
         Particles {
             fields: f,
             core,
+            integrated,
             shear_rate: None,
         }
     }

@@ -9,6 +9,7 @@ use crate::output::csv::CsvSeries;
 use crate::output::vtu;
 use crate::probes::{Gauge, Probe};
 use crate::simulation::{Failure, Simulation, StepInfo};
+use lahar_physics::timestep::LIMITS;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -225,10 +226,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             collection,
             probes_csv: (!self.probes.is_empty()).then(|| series("probes.csv", probe_header, 0)),
             gauges_csv: (!self.gauges.is_empty()).then(|| series("gauges.csv", gauge_header, 1)),
-            diag_csv: series(
-                "diagnostics.csv",
-                "t,step,dt,limit,limit_particle,dt_force,dt_sound,dt_viscous,kinetic_energy,fluid_particles,removed,volume".into(), 2,
-            ),
+            diag_csv: series("diagnostics.csv", diagnostics_header(), 2),
         }
     }
 
@@ -329,28 +327,22 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
     fn diagnostics_row(&self, o: &mut Outputs) {
         let s = self.sim.backend.summary(&self.sim.model);
         let t = self.sim.time;
-        let row = match &self.sim.last {
+        let mut row = format!("{t:.6},{}", self.sim.step);
+        match &self.sim.last {
             Some(info) => {
                 let (name, lim) = info.limits.limiting();
-                format!(
-                    "{t:.6},{},{:.6e},{name},{},{:.6e},{:.6e},{:.6e},{:.9e},{},{},{:.9e}",
-                    self.sim.step,
-                    info.dt,
-                    lim.id,
-                    info.limits.force.dt,
-                    info.limits.sound.dt,
-                    info.limits.viscous.dt,
-                    s.kinetic_energy,
-                    s.fluid_particles,
-                    self.sim.removed,
-                    s.volume
-                )
+                row.push_str(&format!(",{:.6e},{name},{}", info.dt, lim.id));
+                for (_, l) in info.limits.all() {
+                    row.push_str(&format!(",{:.6e}", l.dt));
+                }
             }
-            None => format!(
-                "{t:.6},0,,,,,,,{:.9e},{},{},{:.9e}",
-                s.kinetic_energy, s.fluid_particles, self.sim.removed, s.volume
-            ),
-        };
+            // dt, limit, limit_particle and each limit: empty before the first step.
+            None => row.push_str(&",".repeat(3 + LIMITS.len())),
+        }
+        row.push_str(&format!(
+            ",{:.9e},{},{},{:.9e}",
+            s.kinetic_energy, s.fluid_particles, self.sim.removed, s.volume
+        ));
         o.diag_csv.push(row);
     }
 
@@ -429,6 +421,12 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         self.outputs = Some(o);
         result
     }
+}
+
+/// The columns of `diagnostics.csv`: one `dt_<name>` per dt limit.
+fn diagnostics_header() -> String {
+    let limits: String = LIMITS.iter().map(|n| format!(",dt_{n}")).collect();
+    format!("t,step,dt,limit,limit_particle{limits},kinetic_energy,fluid_particles,removed,volume")
 }
 
 /// The first `count` entries of an existing collection (for resume).

@@ -4,6 +4,7 @@
 use crate::backend::Backend;
 use crate::model::Model;
 use crate::passes::timestep::DtLimits;
+use crate::stepper::{Coupler, NoCoupling, PredictorCorrector, Stepper, Until};
 use crate::vector::Vector;
 use std::fmt;
 
@@ -69,6 +70,8 @@ impl fmt::Display for Failure {
 pub struct Simulation<const D: usize, B: Backend<D>> {
     pub model: Model<D>,
     pub backend: B,
+    pub stepper: Box<dyn Stepper<D>>,
+    pub coupler: Box<dyn Coupler<D>>,
     pub time: f64,
     pub step: u64,
     /// Fluid particles removed so far because they left the domain.
@@ -81,6 +84,8 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         Simulation {
             model,
             backend,
+            stepper: Box::new(PredictorCorrector),
+            coupler: Box::new(NoCoupling),
             time: 0.0,
             step: 0,
             removed: 0,
@@ -115,16 +120,16 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
                 max_fraction: m.leaving.max_fraction,
             });
         }
-        self.backend.save_state(m);
-        self.backend.evaluate(m);
-        let limits = self.backend.dt_limits(m);
-        let dt = limits.dt();
-        self.backend.predictor(m, dt);
-        let at_predictor = self.backend.update_neighbours(m);
-        removed += at_predictor;
-        self.removed += at_predictor;
-        self.backend.evaluate(m);
-        self.backend.corrector(m, dt);
+        let stepped = self.stepper.step(
+            &mut self.backend,
+            &mut self.model,
+            self.coupler.as_mut(),
+            None,
+            Until::End,
+        );
+        removed += stepped.removed;
+        self.removed += stepped.removed;
+        let (dt, limits) = (stepped.dt, stepped.limits);
         if let Some((index, quantity)) = self.backend.find_unstable(&mut self.model) {
             return Err(self.diagnose(index, quantity, dt));
         }
@@ -146,9 +151,13 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         let id = self.model.particles.fields.ints(c.id)[index];
         let bad_position: Vector<D> = self.model.particles.fields.vector::<D>(c.x)[index];
         self.backend.restore_state(&mut self.model);
-        self.backend.evaluate(&mut self.model);
-        self.backend.predictor(&mut self.model, dt);
-        self.backend.evaluate(&mut self.model);
+        self.stepper.step(
+            &mut self.backend,
+            &mut self.model,
+            self.coupler.as_mut(),
+            Some(dt),
+            Until::LastEvaluation,
+        );
         let terms = self.backend.particle_terms(&self.model, index);
         self.backend.restore_state(&mut self.model);
         self.backend.evaluate(&mut self.model);

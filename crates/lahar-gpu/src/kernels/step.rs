@@ -1,11 +1,11 @@
-//! Per-particle quantities the time loop reduces: the three dt limits of PHYSICS.md §5, the
+//! Per-particle quantities the time loop reduces: the dt limits of PHYSICS.md §5, the
 //! instability check, and whether the lists must be rebuilt.
 
 use super::cells::component;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
-use lahar_physics::timestep::{force_limit, sound_limit, viscous_limit};
+use lahar_physics::timestep::{LimitInputs, particle_limit};
 
 /// Squared length of particle `i`'s vector.
 #[cube]
@@ -18,38 +18,38 @@ fn norm2<F: Float>(a: &Array<F>, i: usize, #[comptime] dim: u32) -> F {
     s
 }
 
-/// The force, sound and viscous limits of each fluid particle (`big` elsewhere); `co` holds
-/// the three coefficients.
+/// Limit `which` (a code of `lahar_physics::timestep`) of each fluid particle (`big`
+/// elsewhere), with its coefficient.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
-pub fn limits<F: Real>(
+pub fn limit<F: Real>(
     v: &Array<F>,
     a: &Array<F>,
     rho: &Array<F>,
     mu: &Array<F>,
     cs: &Array<F>,
     kind: &Array<u32>,
-    co: &Array<F>,
+    coefficient: F,
     h: F,
     big: F,
-    force: &mut Array<F>,
-    sound: &mut Array<F>,
-    viscous: &mut Array<F>,
+    out: &mut Array<F>,
+    #[comptime] which: u32,
     #[comptime] dim: u32,
 ) {
     let i = ABSOLUTE_POS;
     if i < kind.len() {
-        let mut f = big;
-        let mut s = big;
-        let mut vi = big;
+        let mut dt = big;
         if kind[i] == FLUID {
-            f = force_limit::<F>(co[0], h, norm2::<F>(a, i, dim), big);
-            s = sound_limit::<F>(co[1], h, cs[i], norm2::<F>(v, i, dim));
-            vi = viscous_limit::<F>(co[2], h, rho[i], mu[i], big);
+            let p = LimitInputs::<F> {
+                accel2: norm2::<F>(a, i, dim),
+                speed2: norm2::<F>(v, i, dim),
+                c: cs[i],
+                rho: rho[i],
+                mu: mu[i],
+            };
+            dt = particle_limit::<F>(which, &p, coefficient, h, big);
         }
-        force[i] = f;
-        sound[i] = s;
-        viscous[i] = vi;
+        out[i] = dt;
     }
 }
 

@@ -3,43 +3,21 @@
 //! Positions are the one special pair: the corrector advances them with the mean of the old
 //! and new velocities, `x^{n+1} = x^n + dt (v^n + dt/2 a*)`.
 
-use crate::fields::RealId;
 use crate::model::Model;
-use crate::particles::{Core, Kind};
+use crate::particles::Kind;
 use rayon::prelude::*;
-
-/// A field integrated in time: its storage, its rate, and where state n is kept.
-#[derive(Clone, Copy, Debug)]
-pub struct Integrated {
-    pub field: RealId,
-    pub rate: RealId,
-    pub saved: RealId,
-}
-
-/// The pairs every fluid particle integrates besides its position.
-pub fn integrated(c: &Core) -> [Integrated; 2] {
-    [
-        Integrated {
-            field: c.v,
-            rate: c.a,
-            saved: c.v_n,
-        },
-        Integrated {
-            field: c.rho,
-            rate: c.drho,
-            saved: c.rho_n,
-        },
-    ]
-}
 
 /// Copies the integrated fields (positions included) to or from their state-n copies.
 fn copy_state<const D: usize>(model: &mut Model<D>, to_saved: bool) {
     let c = model.particles.core;
     let f = &mut model.particles.fields;
-    for (field, saved) in [(c.x, c.x_n)]
-        .into_iter()
-        .chain(integrated(&c).map(|i| (i.field, i.saved)))
-    {
+    for (field, saved) in [(c.x, c.x_n)].into_iter().chain(
+        model
+            .particles
+            .integrated
+            .iter()
+            .map(|i| (i.field, i.saved)),
+    ) {
         let (from, to) = if to_saved {
             (field, saved)
         } else {
@@ -66,7 +44,7 @@ pub fn restore_state<const D: usize>(model: &mut Model<D>) {
 /// `field = saved + factor * dt * rate` for every integrated pair, fluid particles only.
 fn advance_pairs<const D: usize>(model: &mut Model<D>, step: f64) {
     let c = model.particles.core;
-    for pair in integrated(&c) {
+    for pair in model.particles.integrated.clone() {
         let f = &mut model.particles.fields;
         let comps = f.real[pair.field.0].comps;
         let mut out = f.take(pair.field);

@@ -1,11 +1,11 @@
-//! dt-reduce pass (PHYSICS.md §5): the force, sound and viscous limits, each the minimum over
-//! fluid particles, with the particle that sets it. Reduced in fixed chunks so the result
-//! (ties included) never depends on the thread count.
+//! dt-reduce pass (PHYSICS.md §5): each limit of `lahar_physics::timestep::LIMITS`, the
+//! minimum over fluid particles, with the particle that sets it. Reduced in fixed chunks so
+//! the result (ties included) never depends on the thread count.
 
 use crate::model::Model;
 use crate::particles::Kind;
 use crate::vector::dot;
-use lahar_physics::timestep::{force_limit, sound_limit, viscous_limit};
+use lahar_physics::timestep::{LIMITS, LimitInputs, particle_limit};
 use rayon::prelude::*;
 
 const CHUNK: usize = 4096;
@@ -18,7 +18,7 @@ pub struct Limit {
 }
 
 impl Limit {
-    const NONE: Limit = Limit {
+    pub const NONE: Limit = Limit {
         dt: f64::INFINITY,
         id: u32::MAX,
     };
@@ -32,31 +32,27 @@ impl Limit {
     }
 }
 
+/// Every limit, in the order of `LIMITS`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DtLimits {
-    pub force: Limit,
-    pub sound: Limit,
-    pub viscous: Limit,
+    pub limits: [Limit; LIMITS.len()],
 }
 
 impl DtLimits {
-    pub fn all(&self) -> [(&'static str, Limit); 3] {
-        [
-            ("force", self.force),
-            ("sound", self.sound),
-            ("viscous", self.viscous),
-        ]
+    pub const NONE: DtLimits = DtLimits {
+        limits: [Limit::NONE; LIMITS.len()],
+    };
+
+    /// Each limit with its name.
+    pub fn all(&self) -> impl Iterator<Item = (&'static str, Limit)> + '_ {
+        LIMITS.iter().copied().zip(self.limits.iter().copied())
     }
 
-    /// The smallest limit: the step's dt and the term that sets it.
+    /// The smallest limit (the first of equal ones): the step's dt and the term that sets it.
     pub fn limiting(&self) -> (&'static str, Limit) {
-        let mut best = self.all()[0];
-        for (name, l) in self.all() {
-            if l.dt < best.1.dt {
-                best = (name, l);
-            }
-        }
-        best
+        let mut all = self.all();
+        let first = all.next().expect("at least one limit");
+        all.fold(first, |best, l| if l.1.dt < best.1.dt { l } else { best })
     }
 
     pub fn dt(&self) -> f64 {
@@ -65,9 +61,7 @@ impl DtLimits {
 
     fn merge(self, o: DtLimits) -> DtLimits {
         DtLimits {
-            force: self.force.min(o.force),
-            sound: self.sound.min(o.sound),
-            viscous: self.viscous.min(o.viscous),
+            limits: std::array::from_fn(|j| self.limits[j].min(o.limits[j])),
         }
     }
 }
@@ -79,38 +73,32 @@ pub fn run<const D: usize>(model: &Model<D>) -> DtLimits {
     let (rho, mu, cs) = (f.scalar(c.rho), f.scalar(c.mu), f.scalar(c.c));
     let (kind, id) = (f.ints(c.kind), f.ints(c.id));
     let h = model.kernel.h;
-    let co = model.physics.dt;
-    let none = DtLimits {
-        force: Limit::NONE,
-        sound: Limit::NONE,
-        viscous: Limit::NONE,
-    };
+    let co = model.physics.dt.of_limits();
     let partial: Vec<DtLimits> = (0..f.len().div_ceil(CHUNK))
         .into_par_iter()
         .map(|chunk| {
-            let mut l = none;
+            let mut l = DtLimits::NONE;
             for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(f.len()) {
                 if kind[i] != Kind::FLUID {
                     continue;
                 }
+                let p = LimitInputs {
+                    accel2: dot(&a[i], &a[i]),
+                    speed2: dot(&v[i], &v[i]),
+                    c: cs[i],
+                    rho: rho[i],
+                    mu: mu[i],
+                };
                 let here = DtLimits {
-                    force: Limit {
-                        dt: force_limit(co.force, h, dot(&a[i], &a[i]), f64::INFINITY),
+                    limits: std::array::from_fn(|j| Limit {
+                        dt: particle_limit(j as u32, &p, co[j], h, f64::INFINITY),
                         id: id[i],
-                    },
-                    sound: Limit {
-                        dt: sound_limit(co.sound, h, cs[i], dot(&v[i], &v[i])),
-                        id: id[i],
-                    },
-                    viscous: Limit {
-                        dt: viscous_limit(co.viscous, h, rho[i], mu[i], f64::INFINITY),
-                        id: id[i],
-                    },
+                    }),
                 };
                 l = l.merge(here);
             }
             l
         })
         .collect();
-    partial.into_iter().fold(none, DtLimits::merge)
+    partial.into_iter().fold(DtLimits::NONE, DtLimits::merge)
 }

@@ -1,0 +1,98 @@
+//! Time steppers and couplers. A stepper advances the state by one step through the
+//! backend's primitives; [`PredictorCorrector`] (PHYSICS.md §5) is the one so far, and a
+//! semi-implicit stepper will sit beside it. A coupler is called after the force evaluation of
+//! each stage, before the state is advanced (a rigid-body engine will read the fluid's forces
+//! on its bodies there and move their walls); [`NoCoupling`] does nothing.
+
+use crate::backend::Backend;
+use crate::model::Model;
+use crate::passes::timestep::DtLimits;
+
+/// The stage of a step whose evaluation has just been done.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Predictor,
+    Corrector,
+}
+
+pub trait Coupler<const D: usize> {
+    fn couple(&mut self, model: &mut Model<D>, stage: Stage, dt: f64);
+}
+
+/// Nothing is coupled to the particles.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoCoupling;
+
+impl<const D: usize> Coupler<D> for NoCoupling {
+    fn couple(&mut self, _model: &mut Model<D>, _stage: Stage, _dt: f64) {}
+}
+
+/// How far a step goes: to its end, or only up to its last force evaluation (a diagnosis
+/// then reads the terms that produced the step's final state).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Until {
+    End,
+    LastEvaluation,
+}
+
+/// What a step did.
+#[derive(Clone, Copy, Debug)]
+pub struct Stepped {
+    pub dt: f64,
+    /// The limits at state n, which chose `dt` unless it was given.
+    pub limits: DtLimits,
+    /// Fluid particles that left the domain during the step (removed at a re-sort).
+    pub removed: usize,
+}
+
+pub trait Stepper<const D: usize> {
+    fn name(&self) -> &'static str;
+    /// One step from the current state, which is saved first (so that `restore_state` gives
+    /// it back); `dt` from the limits at that state unless given.
+    fn step(
+        &mut self,
+        backend: &mut dyn Backend<D>,
+        model: &mut Model<D>,
+        coupler: &mut dyn Coupler<D>,
+        dt: Option<f64>,
+        until: Until,
+    ) -> Stepped;
+}
+
+/// The predictor–corrector of PHYSICS.md §5: rates at state n, a half step, rates there, a
+/// full step from state n with them.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PredictorCorrector;
+
+impl<const D: usize> Stepper<D> for PredictorCorrector {
+    fn name(&self) -> &'static str {
+        "predictor-corrector"
+    }
+
+    fn step(
+        &mut self,
+        backend: &mut dyn Backend<D>,
+        model: &mut Model<D>,
+        coupler: &mut dyn Coupler<D>,
+        dt: Option<f64>,
+        until: Until,
+    ) -> Stepped {
+        backend.save_state(model);
+        backend.evaluate(model);
+        let limits = backend.dt_limits(model);
+        let dt = dt.unwrap_or_else(|| limits.dt());
+        coupler.couple(model, Stage::Predictor, dt);
+        backend.predictor(model, dt);
+        let removed = backend.update_neighbours(model);
+        backend.evaluate(model);
+        if until == Until::End {
+            coupler.couple(model, Stage::Corrector, dt);
+            backend.corrector(model, dt);
+        }
+        Stepped {
+            dt,
+            limits,
+            removed,
+        }
+    }
+}
