@@ -133,7 +133,9 @@ fn info() {
         Err(why) => println!("cuda: none ({why})"),
     }
     let adapters = lahar_gpu::device::wgpu_devices();
-    if adapters.is_empty() {
+    if !cfg!(feature = "wgpu") {
+        println!("wgpu: none (this lahar was built without the `wgpu` cargo feature)");
+    } else if adapters.is_empty() {
         println!("wgpu: no adapter (no Vulkan, Metal or DX12 driver found)");
     }
     adapters.iter().for_each(|d| println!("{d}"));

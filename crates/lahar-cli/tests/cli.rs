@@ -137,6 +137,7 @@ fn run_writes_paraview_output_and_resume_continues_it() {
 }
 
 /// The last row of a run's diagnostics, as columns.
+#[cfg(feature = "wgpu")]
 fn last_diagnostics(dir: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(dir.join("diagnostics.csv")).unwrap();
     text.lines()
@@ -148,6 +149,7 @@ fn last_diagnostics(dir: &Path) -> Vec<String> {
 }
 
 #[test]
+#[cfg(feature = "wgpu")]
 fn a_run_on_lavapipe_writes_the_outputs_the_cpu_run_writes() {
     let base = std::env::temp_dir().join(format!("lahar-cli-backends-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&base);

@@ -35,6 +35,13 @@ impl fmt::Display for Device {
 }
 
 /// CUDA devices, or why there are none (no driver, or no NVRTC to compile kernels with).
+#[cfg(not(feature = "cuda"))]
+pub fn cuda_devices() -> Result<Vec<Device>, String> {
+    Err("this lahar was built without the `cuda` cargo feature".into())
+}
+
+/// CUDA devices, or why there are none (no driver, or no NVRTC to compile kernels with).
+#[cfg(feature = "cuda")]
 pub fn cuda_devices() -> Result<Vec<Device>, String> {
     // SAFETY: only tries to open the driver library and resolve its symbols; no driver call
     // is made unless it is present.
@@ -64,8 +71,15 @@ pub fn cuda_devices() -> Result<Vec<Device>, String> {
         .collect()
 }
 
+/// wgpu adapters: none in a build without the `wgpu` cargo feature.
+#[cfg(not(feature = "wgpu"))]
+pub fn wgpu_devices() -> Vec<Device> {
+    Vec::new()
+}
+
 /// wgpu adapters, each with its index among adapters of the same device type (the index
 /// cubecl's `WgpuDevice` takes).
+#[cfg(feature = "wgpu")]
 pub fn wgpu_devices() -> Vec<Device> {
     // Vulkan, Metal and DX12: the backends cubecl computes on (OpenGL is not one of them).
     let backends = wgpu::Backends::PRIMARY;

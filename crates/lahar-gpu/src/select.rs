@@ -2,10 +2,14 @@
 //! there is one (CUDA first, then a hardware wgpu adapter) and the CPU otherwise; a software
 //! adapter such as lavapipe is used only when named with `adapter`.
 
+#[cfg(any(feature = "cuda", feature = "wgpu"))]
 use crate::backend::Gpu;
 use crate::device::{self, Device};
+#[cfg(any(feature = "cuda", feature = "wgpu"))]
 use cubecl::Runtime;
+#[cfg(feature = "cuda")]
 use cubecl::cuda::{CudaDevice, CudaRuntime};
+#[cfg(feature = "wgpu")]
 use cubecl::wgpu::{WgpuDevice, WgpuRuntime};
 use lahar_sim::backend::{Backend, Backends, Cpu};
 use std::fmt;
@@ -72,6 +76,7 @@ fn wgpu_adapter(adapter: Option<&str>) -> Result<Device, String> {
     })
 }
 
+#[cfg(feature = "wgpu")]
 fn wgpu_device(d: &Device) -> WgpuDevice {
     match d.kind.as_str() {
         "DiscreteGpu" => WgpuDevice::DiscreteGpu(d.index),
@@ -82,12 +87,18 @@ fn wgpu_device(d: &Device) -> WgpuDevice {
 }
 
 /// The backend `choice` names, and the device it runs on.
+#[cfg(not(all(feature = "cuda", feature = "wgpu")))]
+fn without(choice: Choice) -> String {
+    format!("--backend {choice}: this lahar was built without the `{choice}` cargo feature")
+}
+
 pub fn backend<const D: usize>(
     choice: Choice,
     adapter: Option<&str>,
 ) -> Result<(Box<dyn Backend<D>>, String), String> {
     match choice {
         Choice::Cpu => Ok((Box::new(Cpu::default()), "cpu".into())),
+        #[cfg(feature = "cuda")]
         Choice::Cuda => {
             let d = device::cuda_devices()
                 .and_then(|mut list| {
@@ -101,11 +112,16 @@ pub fn backend<const D: usize>(
             let gpu = Gpu::new(CudaRuntime::client(&CudaDevice { index: d.index }), "cuda");
             Ok((Box::new(gpu), d.to_string()))
         }
+        #[cfg(feature = "wgpu")]
         Choice::Wgpu => {
             let d = wgpu_adapter(adapter).map_err(|e| format!("--backend wgpu: {e}"))?;
             let gpu = Gpu::new(WgpuRuntime::client(&wgpu_device(&d)), "wgpu");
             Ok((Box::new(gpu), d.to_string()))
         }
+        #[cfg(not(feature = "cuda"))]
+        Choice::Cuda => Err(without(choice)),
+        #[cfg(not(feature = "wgpu"))]
+        Choice::Wgpu => Err(without(choice)),
         Choice::Auto => {
             if let Ok(b) = backend::<D>(Choice::Cuda, None) {
                 return Ok(b);

@@ -1,5 +1,6 @@
 //! The GPU backend against the CPU backend, end to end, on Mesa's lavapipe: the shipped
 //! cases of `parity::CASES` stepped by both, and the device sort against the host's.
+#![cfg(feature = "wgpu")]
 
 mod common;
 

@@ -1,5 +1,6 @@
 //! CPU/GPU parity on Mesa's lavapipe (a software Vulkan device): the GPU kernels in f32
 //! against the CPU passes in f64 on the particles of shipped cases.
+#![cfg(feature = "wgpu")]
 
 use cubecl::prelude::*;
 use cubecl::wgpu::{WgpuDevice, WgpuRuntime};

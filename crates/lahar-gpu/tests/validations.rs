@@ -1,5 +1,6 @@
 //! Validations on the GPU backend (lavapipe) at small sizes: the hydrostatic tank and the
 //! Newtonian Poiseuille flow meet the bars the CPU meets, with the same figures to f32.
+#![cfg(feature = "wgpu")]
 
 mod common;
 

@@ -2,9 +2,13 @@
 //! model with every default resolved and reported.
 
 pub mod build;
+mod context;
 pub mod error;
+mod pieces;
 mod rheology;
 pub mod schema;
+mod sensors;
+mod sizing;
 
 pub use build::{RunSettings, Setup, build};
 pub use error::CaseError;

@@ -3,7 +3,7 @@
 //! each parameter a number or a law of temperature. Every combination that would give an
 //! undefined viscosity (n < 1 at zero shear rate, an unregularised yield stress) is refused.
 
-use super::build::Ctx;
+use super::context::Ctx;
 use super::error::CaseError;
 use super::schema::{
     FluidSpec, LawSpec, ParameterSpec, RegularisationSpec, RheologyModel, RheologySpec,

@@ -1,0 +1,403 @@
+//! The geometry of a case as pieces: the particles of each primitive (on a lattice at dp/2
+//! from its surfaces), the regions where other fluid is removed, the overlap checks and the
+//! resolution of overlapping fluid.
+
+use super::Case;
+use super::context::{AXES, Ctx, axis_index};
+use super::error::CaseError;
+use super::schema::Shape;
+use crate::geometry::{Region, fill, tank_outer, tank_walls};
+use crate::particles::Kind;
+use crate::vector::{Vector, dot, norm};
+use std::collections::HashMap;
+
+/// Particles of one primitive.
+pub(super) struct Piece<const D: usize> {
+    pub(super) kind: u32,
+    pub(super) fluid: u32,
+    pub(super) points: Vec<Vector<D>>,
+    /// Region where fluid from other primitives is removed.
+    pub(super) solid: Vec<Region<D>>,
+    /// A fluid piece's region: it replaces fluid of earlier pieces there.
+    pub(super) fills: Option<Region<D>>,
+}
+
+impl<const D: usize> Piece<D> {
+    /// A region filled with fluid.
+    fn fluid(fluid: u32, region: Region<D>, dp: f64) -> Self {
+        Piece {
+            kind: Kind::FLUID,
+            fluid,
+            points: fill(&region, dp, None),
+            solid: vec![],
+            fills: Some(region),
+        }
+    }
+
+    /// A solid region: wall particles within `thickness` of its surface (all of it for `None`).
+    fn solid(region: Region<D>, dp: f64, thickness: Option<f64>) -> Self {
+        Piece {
+            kind: Kind::WALL,
+            fluid: 0,
+            points: fill(&region, dp, thickness),
+            solid: vec![region],
+            fills: None,
+        }
+    }
+}
+
+/// What shaping a piece needs to know of the case.
+pub(super) struct Frame<'a, const D: usize> {
+    pub(super) dp: f64,
+    /// Wall thickness: the layers that cover the kernel support.
+    pub(super) thickness: f64,
+    pub(super) layers: u32,
+    pub(super) domain: (Vector<D>, Vector<D>),
+    pub(super) periodic: [bool; D],
+    pub(super) fluids: &'a FluidNames<'a>,
+}
+
+impl<const D: usize> Frame<'_, D> {
+    fn inside_domain(&self, lo: &Vector<D>, hi: &Vector<D>) -> bool {
+        let eps = 1e-9 * self.dp;
+        let (dmin, dmax) = &self.domain;
+        (0..D).all(|k| lo[k] >= dmin[k] - eps && hi[k] <= dmax[k] + eps)
+    }
+}
+
+/// The fluids by name, for the `fluid` keys of shapes.
+pub(super) struct FluidNames<'a> {
+    pub(super) ids: HashMap<&'a str, u32>,
+}
+
+impl FluidNames<'_> {
+    pub(super) fn id(&self, cx: &Ctx, key: &str, name: &str) -> Result<u32, CaseError> {
+        self.ids.get(name).copied().ok_or_else(|| {
+            let mut known: Vec<(&str, u32)> = self.ids.iter().map(|(n, i)| (*n, *i)).collect();
+            known.sort_by_key(|k| k.1);
+            let known: Vec<&str> = known.into_iter().map(|k| k.0).collect();
+            cx.err(
+                key,
+                format!("no fluid named `{name}` (fluids: {})", known.join(", ")),
+            )
+        })
+    }
+}
+
+/// The pieces of every `[[geometry]]` entry, in order.
+pub(super) fn pieces<const D: usize>(
+    cx: &Ctx,
+    shapes: &[Shape],
+    g: &Frame<D>,
+) -> Result<Vec<Piece<D>>, CaseError> {
+    shapes
+        .iter()
+        .enumerate()
+        .map(|(i, shape)| piece(cx, &format!("geometry[{i}]"), shape, g))
+        .collect()
+}
+
+fn piece<const D: usize>(
+    cx: &Ctx,
+    key: &str,
+    shape: &Shape,
+    g: &Frame<D>,
+) -> Result<Piece<D>, CaseError> {
+    let key = key.to_string();
+    let (dp, thickness, layers, periodic) = (g.dp, g.thickness, g.layers, g.periodic);
+    let (dmin, dmax) = g.domain;
+    let eps = 1e-9 * dp;
+    Ok(match shape {
+        Shape::FluidBox { min, max, fluid } => {
+            let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
+            if !g.inside_domain(&lo, &hi) {
+                return Err(cx.err(&key, "fluid box lies outside the domain"));
+            }
+            let fl = g.fluids.id(cx, &format!("{key}.fluid"), fluid)?;
+            Piece::fluid(fl, Region::Box { min: lo, max: hi }, dp)
+        }
+        Shape::WallBox { min, max } => {
+            let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
+            if (0..D).any(|k| periodic[k] && (lo[k] < dmin[k] - eps || hi[k] > dmax[k] + eps)) {
+                return Err(cx.err(
+                    &key,
+                    "wall box extends beyond the period of a periodic axis",
+                ));
+            }
+            if let Some(k) = (0..D).find(|&k| hi[k] - lo[k] < thickness - eps) {
+                return Err(cx.err(
+                    &key,
+                    format!(
+                        "wall box is {:.2} dp thick along {}: the kernel support needs {layers} layers",
+                        (hi[k] - lo[k]) / dp,
+                        AXES[k]
+                    ),
+                ));
+            }
+            Piece::solid(Region::Box { min: lo, max: hi }, dp, None)
+        }
+        Shape::ObstacleBox { min, max } => {
+            let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
+            if !g.inside_domain(&lo, &hi) {
+                return Err(cx.err(&key, "obstacle lies outside the domain"));
+            }
+            Piece::solid(Region::Box { min: lo, max: hi }, dp, Some(thickness))
+        }
+        Shape::Tank { min, max, walls } => tank(cx, g, &key, min, max, walls)?,
+        Shape::Cylinder {
+            center,
+            radius,
+            axis,
+            length,
+            fluid,
+        } => {
+            let (c, r) = cx.ball::<D>(&key, center, *radius)?;
+            let region = if D == 2 {
+                if axis.is_some() || length.is_some() {
+                    return Err(cx.err(
+                        &key,
+                        "a 2-D cylinder is a disk: give only center and radius",
+                    ));
+                }
+                Region::Ball {
+                    center: c,
+                    radius: r,
+                }
+            } else {
+                let a = axis.as_deref().unwrap_or("z");
+                let k = axis_index(a, D)
+                    .ok_or_else(|| cx.err(&format!("{key}.axis"), format!("unknown axis `{a}`")))?;
+                let len = length
+                    .ok_or_else(|| cx.err(&key, "a 3-D cylinder needs `length` along its axis"))?;
+                let len = cx.positive(&format!("{key}.length"), len)?;
+                Region::Cylinder {
+                    center: c,
+                    radius: r,
+                    axis: k,
+                    half_length: 0.5 * len,
+                }
+            };
+            round_piece(cx, &key, region, fluid.as_deref(), g)?
+        }
+        Shape::Sphere {
+            center,
+            radius,
+            fluid,
+        } => {
+            let (c, r) = cx.ball::<D>(&key, center, *radius)?;
+            round_piece(
+                cx,
+                &key,
+                Region::Ball {
+                    center: c,
+                    radius: r,
+                },
+                fluid.as_deref(),
+                g,
+            )?
+        }
+    })
+}
+
+/// A tank: wall layers outside the named faces of its inner box.
+fn tank<const D: usize>(
+    cx: &Ctx,
+    g: &Frame<D>,
+    key: &str,
+    min: &[f64],
+    max: &[f64],
+    walls: &[String],
+) -> Result<Piece<D>, CaseError> {
+    let (thickness, dp, periodic) = (g.thickness, g.dp, g.periodic);
+    let (lo, hi) = cx.ordered_box::<D>(key, min, max)?;
+    if !g.inside_domain(&lo, &hi) {
+        return Err(cx.err(key, "tank lies outside the domain"));
+    }
+    let mut faces = [(false, false); D];
+    for (j, w) in walls.iter().enumerate() {
+        let wkey = format!("{key}.walls[{j}]");
+        let (axis, side) = w.split_at(w.len().saturating_sub(1));
+        let k = axis_index(axis, D)
+            .filter(|_| side == "-" || side == "+")
+            .ok_or_else(|| {
+                cx.err(
+                    &wkey,
+                    format!(
+                        "unknown face `{w}` (faces are x-, x+, y-, y+{})",
+                        if D == 3 { ", z-, z+" } else { "" }
+                    ),
+                )
+            })?;
+        if periodic[k] {
+            return Err(cx.err(
+                &wkey,
+                format!("face `{w}` lies across the periodic axis {axis}"),
+            ));
+        }
+        if side == "-" {
+            faces[k].0 = true
+        } else {
+            faces[k].1 = true
+        }
+    }
+    let (olo, ohi) = tank_outer(&lo, &hi, &faces, thickness);
+    let points = tank_walls(&lo, &hi, &faces, thickness, dp);
+    // Fluid is removed from the wall layers: the outer box minus the inner one.
+    let mut solid = Vec::new();
+    for k in 0..D {
+        for (walled, low) in [(faces[k].0, true), (faces[k].1, false)] {
+            if walled {
+                let (mut a, mut b) = (olo, ohi);
+                if low {
+                    b[k] = lo[k]
+                } else {
+                    a[k] = hi[k]
+                }
+                solid.push(Region::Box { min: a, max: b });
+            }
+        }
+    }
+    Ok(Piece {
+        kind: Kind::WALL,
+        fluid: 0,
+        points,
+        solid,
+        fills: None,
+    })
+}
+
+fn round_piece<const D: usize>(
+    cx: &Ctx,
+    key: &str,
+    region: Region<D>,
+    fluid: Option<&str>,
+    g: &Frame<D>,
+) -> Result<Piece<D>, CaseError> {
+    let (dp, thickness) = (g.dp, g.thickness);
+    let (lo, hi) = region.bounds();
+    if !g.inside_domain(&lo, &hi) {
+        return Err(cx.err(key, "shape lies outside the domain"));
+    }
+    Ok(match fluid {
+        Some(name) => {
+            let fl = g.fluids.id(cx, &format!("{key}.fluid"), name)?;
+            Piece::fluid(fl, region, dp)
+        }
+        None => Piece::solid(region, dp, Some(thickness)),
+    })
+}
+
+/// A fluid shape replaces the fluid of earlier shapes where they overlap (a drop in a pool),
+/// so no two fluid particles share a place; fluid inside solids is removed.
+pub(super) fn resolve_overlaps<const D: usize>(pieces: &mut [Piece<D>]) {
+    for j in 1..pieces.len() {
+        let (earlier, later) = pieces.split_at_mut(j);
+        if let Some(region) = &later[0].fills {
+            for p in earlier.iter_mut().filter(|p| p.kind == Kind::FLUID) {
+                p.points.retain(|x| !region.contains(x));
+            }
+        }
+    }
+    let solids: Vec<Region<D>> = pieces
+        .iter()
+        .flat_map(|p| p.solid.iter().cloned())
+        .collect();
+    for p in pieces.iter_mut().filter(|p| p.kind == Kind::FLUID) {
+        p.points.retain(|x| !solids.iter().any(|s| s.contains(x)));
+    }
+}
+
+/// Boxes (and periods) that are not a whole number of dp: their particles cannot all sit at
+/// dp/2 from both faces.
+pub(super) fn off_lattice_warnings<const D: usize>(
+    case: &Case,
+    dp: f64,
+    periodic: &[bool; D],
+) -> Vec<String> {
+    let f = &case.file;
+    // (key, min, max, axes to check)
+    type Span<'a, const D: usize> = (String, &'a [f64], &'a [f64], [bool; D]);
+    let mut spans: Vec<Span<D>> = vec![("domain".into(), &f.domain.min, &f.domain.max, *periodic)];
+    for (i, shape) in f.geometry.iter().enumerate() {
+        if let Shape::FluidBox { min, max, .. }
+        | Shape::WallBox { min, max }
+        | Shape::ObstacleBox { min, max }
+        | Shape::Tank { min, max, .. } = shape
+        {
+            spans.push((format!("geometry[{i}]"), min, max, [true; D]));
+        }
+    }
+    let mut out = Vec::new();
+    for (key, min, max, axes) in spans {
+        for k in (0..D).filter(|&k| axes[k]) {
+            let n = (max[k] - min[k]) / dp;
+            if (n - n.round()).abs() > 0.05 {
+                out.push(format!(
+                    "{}: {key} spans {n:.2} dp along {}: particles there do not sit at dp/2 from both faces",
+                    case.path.display(),
+                    AXES[k]
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Height of a set of lattice points along a direction, surfaces included.
+pub(super) fn extent_along<const D: usize>(points: &[Vector<D>], dir: &Vector<D>, dp: f64) -> f64 {
+    if points.is_empty() || norm(dir) == 0.0 {
+        return 0.0;
+    }
+    let (lo, hi) = points
+        .iter()
+        .map(|x| dot(x, dir))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    hi - lo + dp
+}
+
+/// Wall particles of different primitives closer than dp/2: the primitives overlap.
+pub(super) fn check_wall_overlap<const D: usize>(
+    cx: &Ctx,
+    pieces: &[Piece<D>],
+    dp: f64,
+) -> Result<(), CaseError> {
+    let mut grid: HashMap<[i64; D], Vec<(usize, Vector<D>)>> = HashMap::new();
+    let key = |x: &Vector<D>| -> [i64; D] { std::array::from_fn(|k| (x[k] / dp).floor() as i64) };
+    for (pi, p) in pieces
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.kind == Kind::WALL)
+    {
+        for x in &p.points {
+            grid.entry(key(x)).or_default().push((pi, *x));
+        }
+    }
+    let limit2 = 0.25 * dp * dp;
+    for (cell, entries) in &grid {
+        for &(pi, x) in entries {
+            let total = 3usize.pow(D as u32);
+            for code in 0..total {
+                let mut rest = code;
+                let n: [i64; D] = std::array::from_fn(|k| {
+                    let o = (rest % 3) as i64 - 1;
+                    rest /= 3;
+                    cell[k] + o
+                });
+                for &(pj, y) in grid.get(&n).into_iter().flatten() {
+                    if pj > pi {
+                        let d: Vector<D> = std::array::from_fn(|k| x[k] - y[k]);
+                        if dot(&d, &d) < limit2 {
+                            return Err(cx.err(
+                                &format!("geometry[{pj}]"),
+                                format!("walls overlap geometry[{pi}] near {x:?}: wall primitives must not share space"),
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
