@@ -7,6 +7,7 @@
 //! current ones, those of state n and those the cells were built from), which are f64 as on
 //! the CPU (see `kernels::integrate`), with an f32 copy for the pair kernels.
 
+use crate::bind::Named;
 use crate::kernels::{cells, eos, force, integrate, probes, reduce, sort, step, viscosity, wall};
 use crate::materials::RheologyTables;
 use cubecl::prelude::*;
@@ -18,6 +19,7 @@ use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
+use lahar_sim::passes::declare::{EOS, FORCE, Pass, VISCOSITY, WALL};
 use lahar_sim::passes::timestep::{DtLimits, Limit};
 use lahar_sim::probes::Sample;
 use lahar_sim::vector::Vector;
@@ -69,14 +71,8 @@ struct Consts {
     lo64: Buf,
     hi64: Buf,
     period64: Buf,
-    rho0: Buf,
-    stiffness: Buf,
-    gamma: Buf,
-    c0: Buf,
-    delta_h_c0: Buf,
-    gravity: Buf,
-    external: Buf,
-    rheology: [Buf; 13],
+    /// Per-fluid tables and the force vectors, by the names kernels bind them with.
+    named: Vec<(&'static str, Buf)>,
     cells: usize,
 }
 
@@ -86,6 +82,9 @@ pub struct Gpu<R: Runtime> {
     consts: Option<Consts>,
     real: Vec<DeviceField>,
     int: Vec<Buf>,
+    /// The registry names of `real` and `int`.
+    real_names: Vec<&'static str>,
+    int_names: Vec<&'static str>,
     /// f32 copy of the positions, for the pair kernels.
     x32: Buf,
     /// Each particle's cell at the last build, and the cell ranges of that build.
@@ -119,6 +118,8 @@ impl<R: Runtime> Gpu<R> {
             consts: None,
             real: Vec::new(),
             int: Vec::new(),
+            real_names: Vec::new(),
+            int_names: Vec::new(),
             x32: empty.clone(),
             cell: empty.clone(),
             cell_start: empty.clone(),
@@ -215,20 +216,33 @@ impl<R: Runtime> Gpu<R> {
         let h = model.h();
         let dd = model.physics.density_diffusion;
         let t = RheologyTables::of(&model.fluids);
-        let rheology = [
-            self.u32_buf(&t.law),
-            self.f32_buf(&t.c0),
-            self.f32_buf(&t.c1),
-            self.f32_buf(&t.c2),
-            self.u32_buf(&t.table_start),
-            self.u32_buf(&t.table_len),
-            self.f32_buf(&t.table_t),
-            self.f32_buf(&t.table_p),
-            self.u32_buf(&t.regularisation),
-            self.f32_buf(&t.time),
-            self.f32_buf(&t.min_shear_rate),
-            self.f32_buf(&t.max_viscosity),
-            self.u32_buf(&t.needs_shear_rate),
+        let named = vec![
+            ("rheology_law", self.u32_buf(&t.law)),
+            ("rheology_c0", self.f32_buf(&t.c0)),
+            ("rheology_c1", self.f32_buf(&t.c1)),
+            ("rheology_c2", self.f32_buf(&t.c2)),
+            ("rheology_table_start", self.u32_buf(&t.table_start)),
+            ("rheology_table_len", self.u32_buf(&t.table_len)),
+            ("rheology_table_t", self.f32_buf(&t.table_t)),
+            ("rheology_table_p", self.f32_buf(&t.table_p)),
+            ("regularisation", self.u32_buf(&t.regularisation)),
+            ("regularisation_time", self.f32_buf(&t.time)),
+            ("min_shear_rate", self.f32_buf(&t.min_shear_rate)),
+            ("max_viscosity", self.f32_buf(&t.max_viscosity)),
+            ("needs_shear_rate", self.u32_buf(&t.needs_shear_rate)),
+            ("rho0", self.f32_buf(&per_fluid(&|f| f.rho0))),
+            ("stiffness", self.f32_buf(&per_fluid(&|f| f.stiffness()))),
+            ("gamma", self.f32_buf(&per_fluid(&|f| f.gamma))),
+            ("c0", self.f32_buf(&per_fluid(&|f| f.c0))),
+            (
+                "delta_h_c0",
+                self.f32_buf(&per_fluid(&|f| dd.map_or(0.0, |d| d.delta * h * f.c0))),
+            ),
+            ("gravity", self.f32_buf(&f32s(&model.physics.gravity))),
+            (
+                "external",
+                self.f32_buf(&f32s(&model.physics.external_acceleration())),
+            ),
         ];
         self.consts = Some(Consts {
             origin: self.f32_buf(&f32s(&axes(&|k| grid.origin[k]))),
@@ -241,14 +255,7 @@ impl<R: Runtime> Gpu<R> {
             lo64: self.f64_buf(&sp.min),
             hi64: self.f64_buf(&sp.max),
             period64: self.f64_buf(&axes(&|k| sp.max[k] - sp.min[k])),
-            rho0: self.f32_buf(&per_fluid(&|f| f.rho0)),
-            stiffness: self.f32_buf(&per_fluid(&|f| f.stiffness())),
-            gamma: self.f32_buf(&per_fluid(&|f| f.gamma)),
-            c0: self.f32_buf(&per_fluid(&|f| f.c0)),
-            delta_h_c0: self.f32_buf(&per_fluid(&|f| dd.map_or(0.0, |d| d.delta * h * f.c0))),
-            gravity: self.f32_buf(&f32s(&model.physics.gravity)),
-            external: self.f32_buf(&f32s(&model.physics.external_acceleration())),
-            rheology,
+            named,
             cells: sp.cell_count(),
         });
     }
@@ -262,6 +269,8 @@ impl<R: Runtime> Gpu<R> {
         let core = model.particles.core;
         let f = &model.particles.fields;
         self.n = f.len();
+        self.real_names = f.real.iter().map(|r| r.name).collect();
+        self.int_names = f.int.iter().map(|i| i.name).collect();
         self.real = f
             .real
             .iter()
@@ -539,47 +548,24 @@ impl<R: Runtime> Gpu<R> {
         }
     }
 
-    fn eos(&self, model_core: &lahar_sim::particles::Core) {
-        let c = model_core;
-        let k = self.consts();
+    fn eos(&self) {
         eos::eos::launch::<f32, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            self.field(c.rho).arg(),
-            self.int[c.fluid.0].arg(),
-            self.int[c.kind.0].arg(),
-            k.rho0.arg(),
-            k.stiffness.arg(),
-            k.gamma.arg(),
-            k.c0.arg(),
-            self.field(c.p).arg(),
-            self.field(c.c).arg(),
+            eos::State::<f32>::bind(self),
+            eos::Pressure::<f32>::bind(self),
         );
     }
 
     fn wall<const D: usize>(&self, model: &Model<D>) {
-        let c = model.particles.core;
-        let k = self.consts();
         wall::wall::launch::<f32, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            wall::ParticlesLaunch::new(
-                self.x32.arg(),
-                self.field(c.v).arg(),
-                self.field(c.a).arg(),
-                self.int[c.kind.0].arg(),
-                self.int[c.fluid.0].arg(),
-                self.field(c.p).arg(),
-                self.field(c.rho).arg(),
-                self.field(c.v_mirror).arg(),
-                k.rho0.arg(),
-                k.stiffness.arg(),
-                k.gamma.arg(),
-            ),
+            wall::Particles::<f32>::bind(self),
             self.grid(&self.cell_start),
-            k.external.arg(),
+            self.named("external"),
             model.h() as f32,
             model.kernel.w_norm as f32,
             u32::from(model.physics.clamp_wall_pressure),
@@ -588,89 +574,38 @@ impl<R: Runtime> Gpu<R> {
     }
 
     fn viscosity<const D: usize>(&self, model: &Model<D>) {
-        let c = model.particles.core;
-        let k = self.consts();
-        let r = &k.rheology;
-        let gd = model
-            .particles
-            .shear_rate
-            .map_or(&self.shear_scratch, |id| self.field(id));
         viscosity::viscosity::launch::<f32, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            viscosity::StateLaunch::new(
-                self.x32.arg(),
-                self.field(c.v).arg(),
-                self.field(c.v_mirror).arg(),
-                self.field(c.rho).arg(),
-                self.field(c.m).arg(),
-                self.field(c.t).arg(),
-                self.int[c.kind.0].arg(),
-                self.int[c.fluid.0].arg(),
-            ),
+            viscosity::State::<f32>::bind(self),
             self.grid(&self.cell_start),
-            viscosity::RheologyLaunch::new(
-                r[0].arg(),
-                r[1].arg(),
-                r[2].arg(),
-                r[3].arg(),
-                r[4].arg(),
-                r[5].arg(),
-                r[6].arg(),
-                r[7].arg(),
-                r[8].arg(),
-                r[9].arg(),
-                r[10].arg(),
-                r[11].arg(),
-                r[12].arg(),
-            ),
+            viscosity::Rheology::<f32>::bind(self),
             model.h() as f32,
             model.kernel.f_norm as f32,
             std::f32::consts::LN_10,
             f32::MAX,
-            self.field(c.mu).arg(),
-            gd.arg(),
+            viscosity::Viscous::<f32>::bind(self),
             D as u32,
         );
     }
 
     fn force<const D: usize>(&self, model: &Model<D>) {
-        let c = model.particles.core;
-        let k = self.consts();
         let dd = model.physics.density_diffusion;
         force::force::launch::<f32, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            force::StateLaunch::new(
-                self.x32.arg(),
-                self.field(c.v).arg(),
-                self.field(c.v_mirror).arg(),
-                self.field(c.rho).arg(),
-                self.field(c.p).arg(),
-                self.field(c.m).arg(),
-                self.field(c.mu).arg(),
-                self.field(c.c).arg(),
-                self.int[c.kind.0].arg(),
-                self.int[c.fluid.0].arg(),
-            ),
+            force::State::<f32>::bind(self),
             self.grid(&self.cell_start),
-            force::TermsLaunch::new(
-                k.delta_h_c0.arg(),
-                k.rho0.arg(),
-                k.c0.arg(),
-                k.gravity.arg(),
-                k.external.arg(),
-            ),
+            force::Terms::<f32>::bind(self),
             model.h() as f32,
             model.kernel.f_norm as f32,
             model.physics.artificial_viscosity.unwrap_or(0.0) as f32,
             u32::from(dd.is_some()),
             u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
             u32::from(model.physics.artificial_viscosity.is_some()),
-            self.field(c.a).arg(),
-            self.field(c.drho).arg(),
+            force::Rates::<f32>::bind(self),
             D as u32,
         );
     }
@@ -730,6 +665,30 @@ impl<R: Runtime> Gpu<R> {
     }
 }
 
+impl<R: Runtime> Named<R> for Gpu<R> {
+    /// A particle field by its registry name, `position32` (the f32 positions), the shear
+    /// rate's scratch where no fluid registers it, or a per-fluid table.
+    fn named(&self, name: &str) -> ArrayArg<R> {
+        let buf = if name == "position32" {
+            Some(&self.x32)
+        } else if let Some(i) = self.real_names.iter().position(|n| *n == name) {
+            Some(&self.real[i].buf)
+        } else if let Some(i) = self.int_names.iter().position(|n| *n == name) {
+            Some(&self.int[i])
+        } else if name == "shear_rate" {
+            Some(&self.shear_scratch)
+        } else {
+            self.consts()
+                .named
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, b)| b)
+        };
+        buf.unwrap_or_else(|| panic!("no device array named `{name}`"))
+            .arg()
+    }
+}
+
 impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
     fn name(&self) -> &'static str {
         self.name
@@ -761,20 +720,16 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         self.upload(model);
     }
 
-    fn evaluate(&mut self, model: &mut Model<D>) {
-        let c = model.particles.core;
+    fn run_pass(&mut self, model: &mut Model<D>, pass: &Pass) {
         let start = Instant::now();
-        self.eos(&c);
-        self.timed("eos", start);
-        let start = Instant::now();
-        self.wall(model);
-        self.timed("wall", start);
-        let start = Instant::now();
-        self.viscosity(model);
-        self.timed("viscosity", start);
-        let start = Instant::now();
-        self.force(model);
-        self.timed("force", start);
+        match *pass {
+            EOS => self.eos(),
+            WALL => self.wall(model),
+            VISCOSITY => self.viscosity(model),
+            FORCE => self.force(model),
+            _ => panic!("the GPU backend runs no pass `{}` on its own", pass.name),
+        }
+        self.timed(pass.name, start);
     }
 
     fn dt_limits(&self, model: &Model<D>) -> DtLimits {
@@ -788,12 +743,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
                     &self.client,
                     Self::blocks(self.n),
                     Self::dim(),
-                    self.field(c.v).arg(),
-                    self.field(c.a).arg(),
-                    self.field(c.rho).arg(),
-                    self.field(c.mu).arg(),
-                    self.field(c.c).arg(),
-                    self.int[c.kind.0].arg(),
+                    step::Limited::<f32>::bind(self),
                     coefficients[which] as f32,
                     model.h() as f32,
                     f32::MAX,
@@ -820,14 +770,6 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
                 }
             }),
         }
-    }
-
-    fn refresh_derived(&mut self, model: &mut Model<D>) {
-        let c = model.particles.core;
-        self.eos(&c);
-        self.wall(model);
-        self.viscosity(model);
-        self.download(model);
     }
 
     fn save_state(&mut self, model: &mut Model<D>) {
@@ -865,8 +807,6 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         if points.is_empty() {
             return Vec::new();
         }
-        let c = model.particles.core;
-        let k = self.consts();
         let flat: Vec<f32> = points.iter().flatten().map(|&x| x as f32).collect();
         let pts = self.f32_buf(&flat);
         let sums = self.empty(points.len() * (2 + D), 4);
@@ -874,17 +814,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             &self.client,
             Self::blocks(points.len()),
             Self::dim(),
-            probes::FluidLaunch::new(
-                self.x32.arg(),
-                self.field(c.v).arg(),
-                self.field(c.rho).arg(),
-                self.field(c.m).arg(),
-                self.int[c.kind.0].arg(),
-                self.int[c.fluid.0].arg(),
-                k.rho0.arg(),
-                k.stiffness.arg(),
-                k.gamma.arg(),
-            ),
+            probes::Fluid::<f32>::bind(self),
             self.grid(&self.cell_start),
             pts.arg(),
             model.h() as f32,
@@ -920,7 +850,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             self.field(c.rho).arg(),
             self.int[c.kind.0].arg(),
             self.int[c.fluid.0].arg(),
-            self.consts().rho0.arg(),
+            self.named("rho0"),
             model.physics.max_density_deviation as f32,
             f64::MAX,
             f32::MAX,

@@ -2,6 +2,7 @@
 //! and the kernels, which launch the lahar-physics formulas unchanged.
 
 pub mod backend;
+pub mod bind;
 pub mod device;
 pub mod kernels;
 pub mod materials;

@@ -8,14 +8,11 @@ use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
+use lahar_sim::passes::declare::{EOS, FORCE, Pass, VISCOSITY, WALL};
 
 mod common;
 
-use common::shipped;
-
-fn f32s(v: &[f64]) -> Vec<f32> {
-    v.iter().map(|&x| x as f32).collect()
-}
+use common::{lavapipe, shipped};
 
 /// Densities 3 % either side of rho0, varying from particle to particle.
 fn perturbed<const D: usize>(case: &Case) -> Model<D> {
@@ -35,52 +32,22 @@ fn perturbed<const D: usize>(case: &Case) -> Model<D> {
 
 #[test]
 fn eos_kernel_matches_the_cpu_pass() {
-    let mut model = perturbed::<2>(&shipped("dam_break_2d"));
-    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let model = perturbed::<2>(&shipped("dam_break_2d"));
+    let (cpu, gpu) = after_pass(&model, &EOS);
     let c = model.particles.core;
     let n = model.particles.len();
-    let f = &model.particles.fields;
-    let per_fluid = |g: fn(&lahar_sim::materials::Fluid) -> f64| -> Vec<f32> {
-        model.fluids.iter().map(|m| g(m) as f32).collect()
-    };
-    let rho = client.create_from_slice(f32::as_bytes(&f32s(f.scalar(c.rho))));
-    let fluid = client.create_from_slice(u32::as_bytes(f.ints(c.fluid)));
-    let kind = client.create_from_slice(u32::as_bytes(f.ints(c.kind)));
-    let nf = model.fluids.len();
-    let rho0 = client.create_from_slice(f32::as_bytes(&per_fluid(|m| m.rho0)));
-    let b = client.create_from_slice(f32::as_bytes(&per_fluid(|m| m.stiffness())));
-    let gamma = client.create_from_slice(f32::as_bytes(&per_fluid(|m| m.gamma)));
-    let c0 = client.create_from_slice(f32::as_bytes(&per_fluid(|m| m.c0)));
-    let p = client.empty(n * 4);
-    let cs = client.empty(n * 4);
-    // SAFETY: every handle holds the number of f32/u32 elements given beside it.
-    unsafe {
-        lahar_gpu::kernels::eos::eos::launch::<f32, WgpuRuntime>(
-            &client,
-            CubeCount::Static(n.div_ceil(256) as u32, 1, 1),
-            CubeDim::new_1d(256),
-            ArrayArg::from_raw_parts(rho, n),
-            ArrayArg::from_raw_parts(fluid, n),
-            ArrayArg::from_raw_parts(kind, n),
-            ArrayArg::from_raw_parts(rho0, nf),
-            ArrayArg::from_raw_parts(b, nf),
-            ArrayArg::from_raw_parts(gamma, nf),
-            ArrayArg::from_raw_parts(c0, nf),
-            ArrayArg::from_raw_parts(p.clone(), n),
-            ArrayArg::from_raw_parts(cs.clone(), n),
-        )
-    };
-    let p_gpu = f32::from_bytes(&client.read_one(p).unwrap()).to_vec();
-    let cs_gpu = f32::from_bytes(&client.read_one(cs).unwrap()).to_vec();
-    lahar_sim::passes::eos::run(&mut model);
-    let f = &model.particles.fields;
+    let (p_gpu, cs_gpu) = (
+        gpu.particles.fields.scalar(c.p),
+        gpu.particles.fields.scalar(c.c),
+    );
+    let f = &cpu.particles.fields;
     let stiffness = model.fluids[0].stiffness();
     let kind = f.ints(c.kind);
     for i in 0..n {
         // f32 carries (rho/rho0)^7 to about 1e-7 relative; P = B (x^7 - 1) keeps that error
         // in units of B, and c(rho) is of order c0.
         if kind[i] == Kind::FLUID {
-            let dp = (p_gpu[i] as f64 - f.scalar(c.p)[i]).abs();
+            let dp = (p_gpu[i] - f.scalar(c.p)[i]).abs();
             assert!(
                 dp < 2e-6 * stiffness,
                 "particle {i}: p {} vs {}",
@@ -88,7 +55,7 @@ fn eos_kernel_matches_the_cpu_pass() {
                 f.scalar(c.p)[i]
             );
         }
-        let dc = (cs_gpu[i] as f64 - f.scalar(c.c)[i]).abs();
+        let dc = (cs_gpu[i] - f.scalar(c.c)[i]).abs();
         assert!(
             dc < 1e-6 * model.fluids[0].c0,
             "particle {i}: c {} vs {}",
@@ -109,29 +76,24 @@ fn lavapipe_is_listed_as_a_software_adapter() {
     );
 }
 
-/// Uploads `v` as f32.
-fn upload(
-    client: &cubecl::client::ComputeClient<WgpuRuntime>,
-    v: &[f64],
-) -> (cubecl::server::Handle, usize) {
-    (client.create_from_slice(f32::as_bytes(&f32s(v))), v.len())
-}
-
-fn upload_u32(
-    client: &cubecl::client::ComputeClient<WgpuRuntime>,
-    v: &[u32],
-) -> (cubecl::server::Handle, usize) {
-    (client.create_from_slice(u32::as_bytes(v)), v.len())
-}
-
-fn arg(h: &(cubecl::server::Handle, usize)) -> ArrayArg<WgpuRuntime> {
-    // SAFETY: each handle was created from a slice of exactly that many 4-byte elements.
-    unsafe { ArrayArg::from_raw_parts(h.0.clone(), h.1) }
+/// The fields after `pass` has run on the same input state on the CPU and on lavapipe, each
+/// backend binding what the pass declares.
+fn after_pass<const D: usize>(model: &Model<D>, pass: &Pass) -> (Model<D>, Model<D>) {
+    let mut on_cpu = model.clone();
+    let mut cpu = Cpu::default();
+    cpu.restore_neighbours(&mut on_cpu);
+    cpu.run_pass(&mut on_cpu, pass);
+    let mut on_gpu = model.clone();
+    let mut gpu = lavapipe();
+    Backend::<D>::restore_neighbours(&mut gpu, &mut on_gpu);
+    gpu.run_pass(&mut on_gpu, pass);
+    gpu.sync_host(&mut on_gpu);
+    (on_cpu, on_gpu)
 }
 
 /// A moving, compressed state of a shipped case with the CPU's derived fields (pressure,
-/// wall extrapolation, viscosity) computed, and the CPU's accelerations and density rates.
-fn cpu_state<const D: usize>(case: &Case) -> (Model<D>, Vec<f64>, Vec<f64>, Cpu) {
+/// wall extrapolation, viscosity) computed.
+fn cpu_state<const D: usize>(case: &Case) -> (Model<D>, Cpu) {
     let mut model = perturbed::<D>(case);
     let mut cpu = Cpu::default();
     cpu.update_neighbours(&mut model);
@@ -146,129 +108,27 @@ fn cpu_state<const D: usize>(case: &Case) -> (Model<D>, Vec<f64>, Vec<f64>, Cpu)
         *v = std::array::from_fn(|k| 0.3 * ((i * (k + 2)) as f64 * 0.71).sin());
     }
     cpu.evaluate(&mut model);
-    let f = &model.particles.fields;
-    (
-        model.clone(),
-        f.real[c.a.0].data.clone(),
-        f.scalar(c.drho).to_vec(),
-        cpu,
-    )
-}
-
-/// The model's cell grid and the CPU sort's cell ranges, on the device.
-fn grid_of<const D: usize>(
-    client: &cubecl::client::ComputeClient<WgpuRuntime>,
-    model: &Model<D>,
-    cell_start: &[u32],
-) -> lahar_gpu::kernels::cells::GridLaunch<f32, WgpuRuntime> {
-    let client = client.clone();
-    let grid = model.space.grid();
-    let per_axis = |g: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..D).map(g).collect() };
-    let origin = upload(&client, &per_axis(&|k| grid.origin[k]));
-    let cell = upload(&client, &per_axis(&|k| grid.cell[k]));
-    let dims = upload_u32(&client, &grid.dims.map(|d| d as u32));
-    let periodic = upload_u32(&client, &model.space.periodic.map(u32::from));
-    let period = upload(
-        &client,
-        &per_axis(&|k| model.space.max[k] - model.space.min[k]),
-    );
-    let starts = upload_u32(&client, cell_start);
-    lahar_gpu::kernels::cells::GridLaunch::new(
-        arg(&origin),
-        arg(&cell),
-        arg(&dims),
-        arg(&periodic),
-        arg(&period),
-        arg(&starts),
-    )
+    (model, cpu)
 }
 
 fn force_parity<const D: usize>(name: &str) {
-    let (model, acc_cpu, drho_cpu, cpu) = cpu_state::<D>(&shipped(name));
-    let cell_start = &cpu.neighbours.cell_start;
-    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let (model, _) = cpu_state::<D>(&shipped(name));
+    let (cpu, gpu) = after_pass(&model, &FORCE);
     let c = model.particles.core;
-    let f = &model.particles.fields;
     let n = model.particles.len();
-    let x = upload(&client, &f.real[c.x.0].data);
-    let v = upload(&client, &f.real[c.v.0].data);
-    let vm = upload(&client, &f.real[c.v_mirror.0].data);
-    let rho = upload(&client, f.scalar(c.rho));
-    let p = upload(&client, f.scalar(c.p));
-    let m = upload(&client, f.scalar(c.m));
-    let mu = upload(&client, f.scalar(c.mu));
-    let cs = upload(&client, f.scalar(c.c));
-    let kind = upload_u32(&client, f.ints(c.kind));
-    let fluid = upload_u32(&client, f.ints(c.fluid));
-    let phys = &model.physics;
-    let dd = phys.density_diffusion;
-    let h = model.h();
-    let dhc = upload(
-        &client,
-        &model
-            .fluids
-            .iter()
-            .map(|fl| dd.map_or(0.0, |d| d.delta * h * fl.c0))
-            .collect::<Vec<_>>(),
-    );
-    let rho0 = upload(
-        &client,
-        &model.fluids.iter().map(|fl| fl.rho0).collect::<Vec<_>>(),
-    );
-    let c0 = upload(
-        &client,
-        &model.fluids.iter().map(|fl| fl.c0).collect::<Vec<_>>(),
-    );
-    let gravity = upload(&client, &phys.gravity);
-    let external = upload(&client, &phys.external_acceleration());
-    let acc = (client.empty(n * D * 4), n * D);
-    let drho = (client.empty(n * 4), n);
-    use lahar_gpu::kernels::force::{StateLaunch, TermsLaunch, force};
-    force::launch::<f32, WgpuRuntime>(
-        &client,
-        CubeCount::Static(n.div_ceil(64) as u32, 1, 1),
-        CubeDim::new_1d(64),
-        StateLaunch::new(
-            arg(&x),
-            arg(&v),
-            arg(&vm),
-            arg(&rho),
-            arg(&p),
-            arg(&m),
-            arg(&mu),
-            arg(&cs),
-            arg(&kind),
-            arg(&fluid),
-        ),
-        grid_of(&client, &model, cell_start),
-        TermsLaunch::new(
-            arg(&dhc),
-            arg(&rho0),
-            arg(&c0),
-            arg(&gravity),
-            arg(&external),
-        ),
-        h as f32,
-        model.kernel.f_norm as f32,
-        phys.artificial_viscosity.unwrap_or(0.0) as f32,
-        u32::from(dd.is_some()),
-        u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
-        u32::from(phys.artificial_viscosity.is_some()),
-        arg(&acc),
-        arg(&drho),
-        D as u32,
-    );
-    let acc_gpu = f32::from_bytes(&client.read_one(acc.0).unwrap()).to_vec();
-    let drho_gpu = f32::from_bytes(&client.read_one(drho.0).unwrap()).to_vec();
+    let f = &cpu.particles.fields;
+    let (acc_cpu, drho_cpu) = (&f.real[c.a.0].data, f.scalar(c.drho));
+    let g = &gpu.particles.fields;
+    let (acc_gpu, drho_gpu) = (&g.real[c.a.0].data, g.scalar(c.drho));
     let kinds = f.ints(c.kind);
     let scale_a = acc_cpu.iter().fold(0.0f64, |s, a| s.max(a.abs()));
     let scale_d = drho_cpu.iter().fold(0.0f64, |s, a| s.max(a.abs()));
     let (mut worst_a, mut worst_d) = (0.0f64, 0.0f64);
     for i in (0..n).filter(|&i| kinds[i] == Kind::FLUID) {
         for k in 0..D {
-            worst_a = worst_a.max((acc_gpu[i * D + k] as f64 - acc_cpu[i * D + k]).abs());
+            worst_a = worst_a.max((acc_gpu[i * D + k] - acc_cpu[i * D + k]).abs());
         }
-        worst_d = worst_d.max((drho_gpu[i] as f64 - drho_cpu[i]).abs());
+        worst_d = worst_d.max((drho_gpu[i] - drho_cpu[i]).abs());
     }
     eprintln!(
         "{name}: max |da| = {:.3e} of {scale_a:.3e}, max |drho| = {:.3e} of {scale_d:.3e}",
@@ -295,55 +155,13 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
 }
 
 fn wall_parity<const D: usize>(name: &str) {
-    let (model, _, _, cpu) = cpu_state::<D>(&shipped(name));
-    let cell_start = &cpu.neighbours.cell_start;
-    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let (model, cpu_backend) = cpu_state::<D>(&shipped(name));
+    let (cpu, gpu) = after_pass(&model, &WALL);
     let c = model.particles.core;
-    let f = &model.particles.fields;
     let n = model.particles.len();
-    let per_fluid = |g: fn(&lahar_sim::materials::Fluid) -> f64| -> Vec<f64> {
-        model.fluids.iter().map(g).collect()
-    };
-    let x = upload(&client, &f.real[c.x.0].data);
-    let v = upload(&client, &f.real[c.v.0].data);
-    let a = upload(&client, &f.real[c.a.0].data);
-    let p_out = upload(&client, f.scalar(c.p));
-    let rho_out = upload(&client, f.scalar(c.rho));
-    let kind = upload_u32(&client, f.ints(c.kind));
-    let fluid = upload_u32(&client, f.ints(c.fluid));
-    let rho0 = upload(&client, &per_fluid(|m| m.rho0));
-    let b = upload(&client, &per_fluid(|m| m.stiffness()));
-    let gamma = upload(&client, &per_fluid(|m| m.gamma));
-    let external = upload(&client, &model.physics.external_acceleration());
-    let vm_out = (client.empty(n * D * 4), n * D);
-    use lahar_gpu::kernels::wall::{ParticlesLaunch, wall};
-    wall::launch::<f32, WgpuRuntime>(
-        &client,
-        CubeCount::Static(n.div_ceil(64) as u32, 1, 1),
-        CubeDim::new_1d(64),
-        ParticlesLaunch::new(
-            arg(&x),
-            arg(&v),
-            arg(&a),
-            arg(&kind),
-            arg(&fluid),
-            arg(&p_out),
-            arg(&rho_out),
-            arg(&vm_out),
-            arg(&rho0),
-            arg(&b),
-            arg(&gamma),
-        ),
-        grid_of(&client, &model, cell_start),
-        arg(&external),
-        model.h() as f32,
-        model.kernel.w_norm as f32,
-        u32::from(model.physics.clamp_wall_pressure),
-        D as u32,
-    );
-    let p_gpu = f32::from_bytes(&client.read_one(p_out.0).unwrap()).to_vec();
-    let rho_gpu = f32::from_bytes(&client.read_one(rho_out.0).unwrap()).to_vec();
-    let vm_gpu = f32::from_bytes(&client.read_one(vm_out.0).unwrap()).to_vec();
+    let f = &cpu.particles.fields;
+    let g = &gpu.particles.fields;
+    let (p_gpu, rho_gpu, vm_gpu) = (g.scalar(c.p), g.scalar(c.rho), &g.real[c.v_mirror.0].data);
     let kinds = f.ints(c.kind);
     // A wall whose only fluid neighbours sit at the very edge of the support (r = 2h to
     // rounding, as on a lattice with h = 1.5 dp) has a Shepard weight near 1e-60 in f64 and
@@ -351,7 +169,8 @@ fn wall_parity<const D: usize>(name: &str) {
     let x = &f.real[c.x.0].data;
     let full = 1.0 / model.dp.powi(D as i32);
     let weight = |w: usize| -> f64 {
-        cpu.neighbours
+        cpu_backend
+            .neighbours
             .of(w)
             .iter()
             .map(|&b| {
@@ -377,10 +196,10 @@ fn wall_parity<const D: usize>(name: &str) {
     let scale_v = max_abs(vm_cpu, &walls, D);
     let (mut worst_p, mut worst_rho, mut worst_v) = (0.0f64, 0.0f64, 0.0f64);
     for &w in &walls {
-        worst_p = worst_p.max((p_gpu[w] as f64 - p_cpu[w]).abs());
-        worst_rho = worst_rho.max((rho_gpu[w] as f64 / rho_cpu[w] - 1.0).abs());
+        worst_p = worst_p.max((p_gpu[w] - p_cpu[w]).abs());
+        worst_rho = worst_rho.max((rho_gpu[w] / rho_cpu[w] - 1.0).abs());
         for k in 0..D {
-            worst_v = worst_v.max((vm_gpu[w * D + k] as f64 - vm_cpu[w * D + k]).abs());
+            worst_v = worst_v.max((vm_gpu[w * D + k] - vm_cpu[w * D + k]).abs());
         }
     }
     eprintln!(
@@ -461,89 +280,25 @@ fn device_positions_keep_nanometre_steps_and_wrap_into_the_period() {
 }
 
 fn viscosity_parity<const D: usize>(case: &Case) {
-    use lahar_gpu::kernels::viscosity::{RheologyLaunch, StateLaunch, viscosity};
     let name = case.path.display().to_string();
-    let (model, _, _, cpu) = cpu_state::<D>(case);
-    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let (model, _) = cpu_state::<D>(case);
+    let (cpu, gpu) = after_pass(&model, &VISCOSITY);
     let c = model.particles.core;
-    let f = &model.particles.fields;
     let n = model.particles.len();
-    let t = lahar_gpu::materials::RheologyTables::of(&model.fluids);
-    let up = |v: &[f32]| (client.create_from_slice(f32::as_bytes(v)), v.len());
-    let up_u = |v: &[u32]| (client.create_from_slice(u32::as_bytes(v)), v.len());
-    let r = [
-        up_u(&t.law),
-        up(&t.c0),
-        up(&t.c1),
-        up(&t.c2),
-        up_u(&t.table_start),
-        up_u(&t.table_len),
-        up(&t.table_t),
-        up(&t.table_p),
-        up_u(&t.regularisation),
-        up(&t.time),
-        up(&t.min_shear_rate),
-        up(&t.max_viscosity),
-        up_u(&t.needs_shear_rate),
-    ];
-    let x = upload(&client, &f.real[c.x.0].data);
-    let v = upload(&client, &f.real[c.v.0].data);
-    let vm = upload(&client, &f.real[c.v_mirror.0].data);
-    let rho = upload(&client, f.scalar(c.rho));
-    let m = upload(&client, f.scalar(c.m));
-    let temp = upload(&client, f.scalar(c.t));
-    let kind = upload_u32(&client, f.ints(c.kind));
-    let fluid = upload_u32(&client, f.ints(c.fluid));
-    let mu = (client.empty(n * 4), n);
-    let gd = (client.empty(n * 4), n);
-    viscosity::launch::<f32, WgpuRuntime>(
-        &client,
-        CubeCount::Static(n.div_ceil(64) as u32, 1, 1),
-        CubeDim::new_1d(64),
-        StateLaunch::new(
-            arg(&x),
-            arg(&v),
-            arg(&vm),
-            arg(&rho),
-            arg(&m),
-            arg(&temp),
-            arg(&kind),
-            arg(&fluid),
-        ),
-        grid_of(&client, &model, &cpu.neighbours.cell_start),
-        RheologyLaunch::new(
-            arg(&r[0]),
-            arg(&r[1]),
-            arg(&r[2]),
-            arg(&r[3]),
-            arg(&r[4]),
-            arg(&r[5]),
-            arg(&r[6]),
-            arg(&r[7]),
-            arg(&r[8]),
-            arg(&r[9]),
-            arg(&r[10]),
-            arg(&r[11]),
-            arg(&r[12]),
-        ),
-        model.h() as f32,
-        model.kernel.f_norm as f32,
-        std::f32::consts::LN_10,
-        f32::MAX,
-        arg(&mu),
-        arg(&gd),
-        D as u32,
+    let f = &cpu.particles.fields;
+    let shear = model.particles.shear_rate.expect("non-Newtonian case");
+    let (gd_gpu, mu_gpu) = (
+        gpu.particles.fields.scalar(shear),
+        gpu.particles.fields.scalar(c.mu),
     );
-    let mu_gpu = f32::from_bytes(&client.read_one(mu.0).unwrap()).to_vec();
-    let gd_gpu = f32::from_bytes(&client.read_one(gd.0).unwrap()).to_vec();
-    let gd_cpu = f.scalar(model.particles.shear_rate.expect("non-Newtonian case"));
+    let gd_cpu = f.scalar(shear);
     let mu_cpu = f.scalar(c.mu);
     let kinds = f.ints(c.kind);
     let scale = gd_cpu.iter().fold(0.0f64, |s, g| s.max(*g));
     let (mut worst_gd, mut worst_mu) = (0.0f64, 0.0f64);
     for i in (0..n).filter(|&i| kinds[i] == Kind::FLUID) {
-        worst_gd = worst_gd.max((gd_gpu[i] as f64 - gd_cpu[i]).abs());
-        worst_mu = worst_mu.max((mu_gpu[i] as f64 / mu_cpu[i] - 1.0).abs());
+        worst_gd = worst_gd.max((gd_gpu[i] - gd_cpu[i]).abs());
+        worst_mu = worst_mu.max((mu_gpu[i] / mu_cpu[i] - 1.0).abs());
     }
     eprintln!(
         "{name}: max |d gd| = {worst_gd:.3e} of {scale:.3e}, max |d mu / mu| = {worst_mu:.3e}"
@@ -583,4 +338,53 @@ fn viscosity_kernel_matches_the_cpu_pass_in_2d_and_3d() {
         )
         .replace("rho0 = 1.0\n", "rho0 = 1.0\ntemperature = 293.15\n");
     viscosity_parity::<2>(&Case::parse(&hb.path, source).unwrap());
+}
+
+/// Each kernel binds exactly the particle fields its pass declares (besides per-fluid
+/// constant tables), so a declaration cannot drift from what the device reads and writes.
+#[test]
+fn every_kernel_binds_what_its_pass_declares() {
+    use lahar_gpu::kernels::{eos, force, probes, step, viscosity, wall};
+    use lahar_sim::passes::declare::{DT, SAMPLE};
+    use std::collections::BTreeSet;
+    let mut registry = lahar_sim::particles::Particles::new(3);
+    registry.enable_shear_rate();
+    let is_field = |n: &str| {
+        registry.fields.real.iter().any(|f| f.name == n)
+            || registry.fields.int.iter().any(|f| f.name == n)
+    };
+    let fields = |names: &[&[&'static str]]| -> BTreeSet<&'static str> {
+        names
+            .iter()
+            .flat_map(|n| n.iter().copied())
+            .map(|n| if n == "position32" { "position" } else { n })
+            .filter(|n| is_field(n))
+            .collect()
+    };
+    let declared =
+        |p: &Pass| -> BTreeSet<&'static str> { p.reads.iter().chain(p.writes).copied().collect() };
+    let cases: [(&Pass, BTreeSet<&str>); 6] = [
+        (
+            &EOS,
+            fields(&[eos::State::<f32>::NAMES, eos::Pressure::<f32>::NAMES]),
+        ),
+        (&WALL, fields(&[wall::Particles::<f32>::NAMES])),
+        (
+            &VISCOSITY,
+            fields(&[
+                viscosity::State::<f32>::NAMES,
+                viscosity::Viscous::<f32>::NAMES,
+            ]),
+        ),
+        (
+            &FORCE,
+            fields(&[force::State::<f32>::NAMES, force::Rates::<f32>::NAMES]),
+        ),
+        // The reduction's key, the id, is bound beside the limit's inputs.
+        (&DT, fields(&[step::Limited::<f32>::NAMES, &["id"]])),
+        (&SAMPLE, fields(&[probes::Fluid::<f32>::NAMES])),
+    ];
+    for (pass, bound) in cases {
+        assert_eq!(bound, declared(pass), "pass {}", pass.name);
+    }
 }

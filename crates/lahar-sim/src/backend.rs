@@ -5,6 +5,7 @@ use crate::diagnostics::{self, Summary};
 use crate::model::Model;
 use crate::neighbours::{self, NeighbourList};
 use crate::particles::Kind;
+use crate::passes::declare::{EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
 use crate::passes::gather::Walker;
 use crate::passes::{self, timestep::DtLimits};
 use crate::probes::Sample;
@@ -24,13 +25,24 @@ pub trait Backend<const D: usize> {
     fn update_neighbours(&mut self, model: &mut Model<D>) -> usize;
     /// Rebuilds the lists exactly as last built, from the positions saved then (restart).
     fn restore_neighbours(&mut self, model: &mut Model<D>);
-    /// One force evaluation at the current state: EOS → wall → viscosity → force.
-    fn evaluate(&mut self, model: &mut Model<D>);
+    /// Runs one pass of `passes::declare` at the current state.
+    fn run_pass(&mut self, model: &mut Model<D>, pass: &Pass);
+    /// One force evaluation at the current state: the passes of `EVALUATION` in order.
+    fn evaluate(&mut self, model: &mut Model<D>) {
+        for pass in &EVALUATION {
+            self.run_pass(model, pass);
+        }
+    }
     fn dt_limits(&self, model: &Model<D>) -> DtLimits;
     /// Recomputes the derived fields of the current state that output shows (fluid pressure,
     /// wall pressure and density, effective viscosity, shear rate) without computing rates,
     /// and brings the host fields up to date.
-    fn refresh_derived(&mut self, model: &mut Model<D>);
+    fn refresh_derived(&mut self, model: &mut Model<D>) {
+        for pass in &EVALUATION[..3] {
+            self.run_pass(model, pass);
+        }
+        self.sync_host(model);
+    }
     fn save_state(&mut self, model: &mut Model<D>);
     fn restore_state(&mut self, model: &mut Model<D>);
     fn predictor(&mut self, model: &mut Model<D>, dt: f64);
@@ -171,14 +183,11 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     fn restore_neighbours(&mut self, model: &mut Model<D>) {
         (**self).restore_neighbours(model)
     }
-    fn evaluate(&mut self, model: &mut Model<D>) {
-        (**self).evaluate(model)
+    fn run_pass(&mut self, model: &mut Model<D>, pass: &Pass) {
+        (**self).run_pass(model, pass)
     }
     fn dt_limits(&self, model: &Model<D>) -> DtLimits {
         (**self).dt_limits(model)
-    }
-    fn refresh_derived(&mut self, model: &mut Model<D>) {
-        (**self).refresh_derived(model)
     }
     fn save_state(&mut self, model: &mut Model<D>) {
         (**self).save_state(model)
@@ -315,22 +324,19 @@ impl<const D: usize> Backend<D> for Cpu {
         self.neighbours = host_lists(model);
     }
 
-    fn evaluate(&mut self, model: &mut Model<D>) {
-        let (t, nl) = (&mut self.timings, &self.neighbours);
-        t.time("eos", || passes::eos::run(model));
-        t.time("wall", || passes::wall::run(model, nl));
-        t.time("viscosity", || passes::viscosity::run(model, nl));
-        t.time("force", || passes::force::run(model, nl));
+    fn run_pass(&mut self, model: &mut Model<D>, pass: &Pass) {
+        let nl = &self.neighbours;
+        self.timings.time(pass.name, || match *pass {
+            EOS => passes::eos::run(model),
+            WALL => passes::wall::run(model, nl),
+            VISCOSITY => passes::viscosity::run(model, nl),
+            FORCE => passes::force::run(model, nl),
+            _ => panic!("the CPU backend runs no pass `{}` on its own", pass.name),
+        });
     }
 
     fn dt_limits(&self, model: &Model<D>) -> DtLimits {
         passes::timestep::run(model)
-    }
-
-    fn refresh_derived(&mut self, model: &mut Model<D>) {
-        passes::eos::run(model);
-        passes::wall::run(model, &self.neighbours);
-        passes::viscosity::run(model, &self.neighbours);
     }
 
     fn save_state(&mut self, model: &mut Model<D>) {

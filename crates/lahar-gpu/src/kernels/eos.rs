@@ -1,32 +1,43 @@
 //! Equation-of-state pass: pressure and sound speed of each fluid particle from its density
 //! and its fluid's constants (PHYSICS.md §2).
 
+use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
 use lahar_physics::eos::{cole_pressure, sound_speed};
 
-/// Fluid constants, one entry per fluid id in each array.
+bound! {
+    /// The density and each fluid's constants (one entry per fluid id).
+    pub struct State<F> => StateLaunch {
+        rho: F = "density",
+        fluid: u32 = "fluid",
+        kind: u32 = "kind",
+        rho0: F = "rho0",
+        stiffness: F = "stiffness",
+        gamma: F = "gamma",
+        c0: F = "c0",
+    }
+}
+
+bound! {
+    pub struct Pressure<F> => PressureLaunch {
+        p: F = "pressure",
+        cs: F = "sound_speed",
+    }
+}
+
 #[cube(launch)]
-pub fn eos<F: Real>(
-    rho: &Array<F>,
-    fluid: &Array<u32>,
-    kind: &Array<u32>,
-    rho0: &Array<F>,
-    stiffness: &Array<F>,
-    gamma: &Array<F>,
-    c0: &Array<F>,
-    p: &mut Array<F>,
-    cs: &mut Array<F>,
-) {
+pub fn eos<F: Real>(s: &State<F>, out: &mut Pressure<F>) {
     let i = ABSOLUTE_POS;
-    if i < rho.len() {
-        let m = fluid[i] as usize;
-        if kind[i] == FLUID {
-            p[i] = cole_pressure::<F>(rho[i], rho0[m], stiffness[m], gamma[m]);
-            cs[i] = sound_speed::<F>(rho[i], rho0[m], c0[m], gamma[m]);
+    if i < s.rho.len() {
+        let m = s.fluid[i] as usize;
+        if s.kind[i] == FLUID {
+            out.p[i] = cole_pressure::<F>(s.rho[i], s.rho0[m], s.stiffness[m], s.gamma[m]);
+            out.cs[i] = sound_speed::<F>(s.rho[i], s.rho0[m], s.c0[m], s.gamma[m]);
         } else {
-            cs[i] = c0[m];
+            // A wall particle takes its fluid's reference sound speed.
+            out.cs[i] = s.c0[m];
         }
     }
 }

@@ -3,6 +3,7 @@
 //! lists' order.
 
 use super::cells::{Gather, Grid, load, store, walk};
+use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
@@ -12,30 +13,40 @@ use lahar_physics::interaction::force::{
 use lahar_physics::interaction::lends_mirror_velocity;
 use lahar_physics::vector::V3;
 
-/// Per-particle state the force pass reads.
-#[derive(CubeLaunch, CubeType)]
-pub struct State<F: Float> {
-    pub x: Array<F>,
-    pub v: Array<F>,
-    pub v_mirror: Array<F>,
-    pub rho: Array<F>,
-    pub p: Array<F>,
-    pub m: Array<F>,
-    pub mu: Array<F>,
-    pub cs: Array<F>,
-    pub kind: Array<u32>,
-    pub fluid: Array<u32>,
+bound! {
+    /// Per-particle state the force pass reads.
+    pub struct State<F> => StateLaunch {
+        x: F = "position32",
+        v: F = "velocity",
+        v_mirror: F = "wall_velocity",
+        rho: F = "density",
+        p: F = "pressure",
+        m: F = "mass",
+        mu: F = "viscosity",
+        cs: F = "sound_speed",
+        kind: u32 = "kind",
+        fluid: u32 = "fluid",
+    }
 }
 
-/// The physics terms' constants: per-fluid arrays (`delta h c0`, `rho0`, `c0`) and vectors of
-/// length `dim` (gravity, gravity plus body force).
-#[derive(CubeLaunch, CubeType)]
-pub struct Terms<F: Float> {
-    pub delta_h_c0: Array<F>,
-    pub rho0: Array<F>,
-    pub c0: Array<F>,
-    pub gravity: Array<F>,
-    pub external: Array<F>,
+bound! {
+    /// The physics terms' constants: per-fluid arrays (`delta h c0`, `rho0`, `c0`) and
+    /// vectors of length `dim` (gravity, gravity plus body force).
+    pub struct Terms<F> => TermsLaunch {
+        delta_h_c0: F = "delta_h_c0",
+        rho0: F = "rho0",
+        c0: F = "c0",
+        gravity: F = "gravity",
+        external: F = "external",
+    }
+}
+
+bound! {
+    /// What the force pass writes.
+    pub struct Rates<F> => RatesLaunch {
+        acc: F = "acceleration",
+        drho: F = "density_rate",
+    }
 }
 
 /// The home particle and its fluid's constants.
@@ -97,8 +108,7 @@ pub fn force<F: Real>(
     diffusion: u32,
     hydrostatic: u32,
     artificial: u32,
-    acc: &mut Array<F>,
-    drho: &mut Array<F>,
+    out: &mut Rates<F>,
     #[comptime] dim: u32,
 ) {
     let a = ABSOLUTE_POS;
@@ -131,7 +141,7 @@ pub fn force<F: Real>(
             grid,
             dim,
         );
-        store::<F>(acc, a, acceleration::<F>(&sums, dim), dim);
-        drho[a] = density_rate::<F>(&sums);
+        store::<F>(&mut out.acc, a, acceleration::<F>(&sums, dim), dim);
+        out.drho[a] = density_rate::<F>(&sums);
     }
 }

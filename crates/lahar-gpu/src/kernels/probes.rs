@@ -2,24 +2,26 @@
 //! at each point (PHYSICS.md §7). The host divides them as `Sample::from_sums` does.
 
 use super::cells::{Gather, Grid, load, walk};
+use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::eos::Eos;
 use lahar_physics::interaction::sample::{SampleSums, sample_pair, sample_sums};
 use lahar_physics::vector::V3;
 
-/// What sampling reads of the particles and their fluids.
-#[derive(CubeLaunch, CubeType)]
-pub struct Fluid<F: Float> {
-    pub x: Array<F>,
-    pub v: Array<F>,
-    pub rho: Array<F>,
-    pub m: Array<F>,
-    pub kind: Array<u32>,
-    pub fluid: Array<u32>,
-    pub rho0: Array<F>,
-    pub stiffness: Array<F>,
-    pub gamma: Array<F>,
+bound! {
+    /// What sampling reads of the particles and their fluids.
+    pub struct Fluid<F> => FluidLaunch {
+        x: F = "position32",
+        v: F = "velocity",
+        rho: F = "density",
+        m: F = "mass",
+        kind: u32 = "kind",
+        fluid: u32 = "fluid",
+        rho0: F = "rho0",
+        stiffness: F = "stiffness",
+        gamma: F = "gamma",
+    }
 }
 
 /// The kernel's constants.

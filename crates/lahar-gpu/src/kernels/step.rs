@@ -2,6 +2,7 @@
 //! instability check, and whether the lists must be rebuilt.
 
 use super::cells::component;
+use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
@@ -18,17 +19,23 @@ fn norm2<F: Float>(a: &Array<F>, i: usize, #[comptime] dim: u32) -> F {
     s
 }
 
+bound! {
+    /// What the dt limits read of each particle.
+    pub struct Limited<F> => LimitedLaunch {
+        v: F = "velocity",
+        a: F = "acceleration",
+        rho: F = "density",
+        mu: F = "viscosity",
+        cs: F = "sound_speed",
+        kind: u32 = "kind",
+    }
+}
+
 /// Limit `which` (a code of `lahar_physics::timestep`) of each fluid particle (`big`
 /// elsewhere), with its coefficient.
 #[cube(launch)]
-#[allow(clippy::too_many_arguments)]
 pub fn limit<F: Real>(
-    v: &Array<F>,
-    a: &Array<F>,
-    rho: &Array<F>,
-    mu: &Array<F>,
-    cs: &Array<F>,
-    kind: &Array<u32>,
+    s: &Limited<F>,
     coefficient: F,
     h: F,
     big: F,
@@ -37,15 +44,15 @@ pub fn limit<F: Real>(
     #[comptime] dim: u32,
 ) {
     let i = ABSOLUTE_POS;
-    if i < kind.len() {
+    if i < s.kind.len() {
         let mut dt = big;
-        if kind[i] == FLUID {
+        if s.kind[i] == FLUID {
             let p = LimitInputs::<F> {
-                accel2: norm2::<F>(a, i, dim),
-                speed2: norm2::<F>(v, i, dim),
-                c: cs[i],
-                rho: rho[i],
-                mu: mu[i],
+                accel2: norm2::<F>(&s.a, i, dim),
+                speed2: norm2::<F>(&s.v, i, dim),
+                c: s.cs[i],
+                rho: s.rho[i],
+                mu: s.mu[i],
             };
             dt = particle_limit::<F>(which, &p, coefficient, h, big);
         }

@@ -9,6 +9,7 @@
 //! `LAW_TABLE`: `table_len` points from `table_start` in `table_t`, `table_p`).
 
 use super::cells::{Gather, Grid, load, walk};
+use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::{FLUID, LAW_EXPONENTIAL, LAW_TABLE, LAW_VFT, PAPANASTASIOU};
@@ -21,23 +22,24 @@ use lahar_physics::rheology::{
 };
 use lahar_physics::vector::V3;
 
-#[derive(CubeLaunch, CubeType)]
-pub struct Rheology<F: Float> {
-    pub law: Array<u32>,
-    pub c0: Array<F>,
-    pub c1: Array<F>,
-    pub c2: Array<F>,
-    pub table_start: Array<u32>,
-    pub table_len: Array<u32>,
-    pub table_t: Array<F>,
-    pub table_p: Array<F>,
-    /// Per fluid: `PAPANASTASIOU` or `BI_VISCOSITY`.
-    pub regularisation: Array<u32>,
-    pub time: Array<F>,
-    pub min_shear_rate: Array<F>,
-    pub max_viscosity: Array<F>,
-    /// Per fluid: 1 when the viscosity depends on the shear rate.
-    pub needs_shear_rate: Array<u32>,
+bound! {
+    pub struct Rheology<F> => RheologyLaunch {
+        law: u32 = "rheology_law",
+        c0: F = "rheology_c0",
+        c1: F = "rheology_c1",
+        c2: F = "rheology_c2",
+        table_start: u32 = "rheology_table_start",
+        table_len: u32 = "rheology_table_len",
+        table_t: F = "rheology_table_t",
+        table_p: F = "rheology_table_p",
+        /// Per fluid: `PAPANASTASIOU` or `BI_VISCOSITY`.
+        regularisation: u32 = "regularisation",
+        time: F = "regularisation_time",
+        min_shear_rate: F = "min_shear_rate",
+        max_viscosity: F = "max_viscosity",
+        /// Per fluid: 1 when the viscosity depends on the shear rate.
+        needs_shear_rate: u32 = "needs_shear_rate",
+    }
 }
 
 /// Parameter `j` (= 3 f + i) at temperature `t`.
@@ -72,17 +74,26 @@ fn parameter<F: Real>(r: &Rheology<F>, j: usize, t: F, ln10: F, big: F) -> F {
     p
 }
 
-/// What the viscosity pass reads of each particle.
-#[derive(CubeLaunch, CubeType)]
-pub struct State<F: Float> {
-    pub x: Array<F>,
-    pub v: Array<F>,
-    pub v_mirror: Array<F>,
-    pub rho: Array<F>,
-    pub m: Array<F>,
-    pub t: Array<F>,
-    pub kind: Array<u32>,
-    pub fluid: Array<u32>,
+bound! {
+    /// What the viscosity pass reads of each particle.
+    pub struct State<F> => StateLaunch {
+        x: F = "position32",
+        v: F = "velocity",
+        v_mirror: F = "wall_velocity",
+        rho: F = "density",
+        m: F = "mass",
+        t: F = "temperature",
+        kind: u32 = "kind",
+        fluid: u32 = "fluid",
+    }
+}
+
+bound! {
+    /// What the viscosity pass writes.
+    pub struct Viscous<F> => ViscousLaunch {
+        mu: F = "viscosity",
+        gd: F = "shear_rate",
+    }
 }
 
 /// The home particle's velocity and the kernel's constants.
@@ -138,8 +149,7 @@ pub fn viscosity<F: Real>(
     f_norm: F,
     ln10: F,
     big: F,
-    mu: &mut Array<F>,
-    gd_out: &mut Array<F>,
+    out: &mut Viscous<F>,
     #[comptime] dim: u32,
 ) {
     let a = ABSOLUTE_POS;
@@ -164,14 +174,14 @@ pub fn viscosity<F: Real>(
                 dim,
             );
             gd = shear_rate_of::<F>(&velocity_gradient::<F>(&sums, dim), dim);
-            gd_out[a] = gd;
+            out.gd[a] = gd;
         }
         let t = s.t[a];
         let k = parameter::<F>(r, 3 * fa, t, ln10, big);
         let n = parameter::<F>(r, 3 * fa + 1, t, ln10, big);
         let tau0 = parameter::<F>(r, 3 * fa + 2, t, ln10, big);
         if r.regularisation[fa] == PAPANASTASIOU {
-            mu[a] = papanastasiou_viscosity::<F>(
+            out.mu[a] = papanastasiou_viscosity::<F>(
                 k,
                 n,
                 tau0,
@@ -181,7 +191,8 @@ pub fn viscosity<F: Real>(
                 r.max_viscosity[fa],
             );
         } else {
-            mu[a] = bi_viscosity::<F>(k, n, tau0, gd, r.min_shear_rate[fa], r.max_viscosity[fa]);
+            out.mu[a] =
+                bi_viscosity::<F>(k, n, tau0, gd, r.min_shear_rate[fa], r.max_viscosity[fa]);
         }
     }
 }

@@ -4,6 +4,7 @@
 //! order.
 
 use super::cells::{Gather, Grid, load, store, walk};
+use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::WALL;
@@ -13,22 +14,23 @@ use lahar_physics::interaction::wall::{
 };
 use lahar_physics::vector::{V3, sub};
 
-/// What the wall pass reads and writes: the particles, whose walls' `p`, `rho` and
-/// `v_mirror` it writes from the fluid particles' `p` and `rho` in the same arrays, and the
-/// per-fluid EOS constants.
-#[derive(CubeLaunch, CubeType)]
-pub struct Particles<F: Float> {
-    pub x: Array<F>,
-    pub v: Array<F>,
-    pub a: Array<F>,
-    pub kind: Array<u32>,
-    pub fluid: Array<u32>,
-    pub p: Array<F>,
-    pub rho: Array<F>,
-    pub v_mirror: Array<F>,
-    pub rho0: Array<F>,
-    pub stiffness: Array<F>,
-    pub gamma: Array<F>,
+bound! {
+    /// What the wall pass reads and writes: the particles, whose walls' `p`, `rho` and
+    /// `v_mirror` it writes from the fluid particles' `p` and `rho` in the same arrays, and
+    /// the per-fluid EOS constants.
+    pub struct Particles<F> => ParticlesLaunch {
+        x: F = "position32",
+        v: F = "velocity",
+        a: F = "acceleration",
+        kind: u32 = "kind",
+        fluid: u32 = "fluid",
+        p: F = "pressure",
+        rho: F = "density",
+        v_mirror: F = "wall_velocity",
+        rho0: F = "rho0",
+        stiffness: F = "stiffness",
+        gamma: F = "gamma",
+    }
 }
 
 /// The wall particle's `g - a_w` and the kernel's constants.

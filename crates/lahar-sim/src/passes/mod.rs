@@ -2,8 +2,9 @@
 //! equation of state → wall (Adami extrapolation) → viscosity (effective viscosity of
 //! each particle) → force (continuity, momentum) → dt reduce,
 //! then the integrator stages. Each pass is one rayon loop here and one kernel on a GPU, and
-//! calls the `lahar-physics` formulas.
+//! calls the `lahar-physics` formulas; `declare` states what each reads and writes.
 
+pub mod declare;
 pub mod eos;
 pub mod force;
 pub mod gather;

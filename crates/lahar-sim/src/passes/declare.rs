@@ -1,0 +1,113 @@
+//! The passes as declarations: what each reads and writes of the particle fields (by their
+//! registry names) and its shape. The GPU backend binds every kernel's buffers by these
+//! names (a test holds each kernel's bindings to its pass), and a distributed backend will
+//! exchange exactly the halos of what a gather reads.
+
+/// How a pass visits the particles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// Each particle (or point) sums over its neighbours: needs the neighbours' `reads`.
+    Gather,
+    /// Each particle on its own.
+    PerParticle,
+    /// A minimum or sum over all particles.
+    Reduction,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Pass {
+    pub name: &'static str,
+    pub shape: Shape,
+    pub reads: &'static [&'static str],
+    pub writes: &'static [&'static str],
+}
+
+impl Pass {
+    /// Whether the pass reads or writes the field `name`.
+    pub fn touches(&self, name: &str) -> bool {
+        self.reads.contains(&name) || self.writes.contains(&name)
+    }
+}
+
+pub const EOS: Pass = Pass {
+    name: "eos",
+    shape: Shape::PerParticle,
+    reads: &["density", "kind", "fluid"],
+    writes: &["pressure", "sound_speed"],
+};
+
+/// Walls read their fluid neighbours' pressure and density and write their own.
+pub const WALL: Pass = Pass {
+    name: "wall",
+    shape: Shape::Gather,
+    reads: &[
+        "position",
+        "velocity",
+        "acceleration",
+        "kind",
+        "fluid",
+        "pressure",
+        "density",
+    ],
+    writes: &["pressure", "density", "wall_velocity"],
+};
+
+pub const VISCOSITY: Pass = Pass {
+    name: "viscosity",
+    shape: Shape::Gather,
+    reads: &[
+        "position",
+        "velocity",
+        "wall_velocity",
+        "density",
+        "mass",
+        "temperature",
+        "kind",
+        "fluid",
+    ],
+    writes: &["viscosity", "shear_rate"],
+};
+
+pub const FORCE: Pass = Pass {
+    name: "force",
+    shape: Shape::Gather,
+    reads: &[
+        "position",
+        "velocity",
+        "wall_velocity",
+        "density",
+        "pressure",
+        "mass",
+        "viscosity",
+        "sound_speed",
+        "kind",
+        "fluid",
+    ],
+    writes: &["acceleration", "density_rate"],
+};
+
+pub const DT: Pass = Pass {
+    name: "dt",
+    shape: Shape::Reduction,
+    reads: &[
+        "velocity",
+        "acceleration",
+        "density",
+        "viscosity",
+        "sound_speed",
+        "kind",
+        "id",
+    ],
+    writes: &[],
+};
+
+/// Probes and gauges: a gather at points.
+pub const SAMPLE: Pass = Pass {
+    name: "sample",
+    shape: Shape::Gather,
+    reads: &["position", "velocity", "density", "mass", "kind", "fluid"],
+    writes: &[],
+};
+
+/// One force evaluation, in order.
+pub const EVALUATION: [Pass; 4] = [EOS, WALL, VISCOSITY, FORCE];
