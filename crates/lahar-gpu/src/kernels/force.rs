@@ -10,7 +10,7 @@ use lahar_physics::codes::FLUID;
 use lahar_physics::interaction::force::{
     ForceConsts, ForcePoint, ForceSums, acceleration, density_rate, force_pair, force_sums,
 };
-use lahar_physics::interaction::lends_mirror_velocity;
+use lahar_physics::interaction::{in_support, lends_mirror_velocity};
 use lahar_physics::vector::V3;
 
 bound! {
@@ -89,8 +89,11 @@ impl<F: Real> Gather<F> for State<F> {
         r2: F,
         #[comptime] dim: u32,
     ) {
-        let pb = point::<F>(this, b, dim);
-        force_pair::<F>(sums, &home.point, &pb, r, r2, &home.consts, dim);
+        // Cut before loading: most candidates of the 3^D cells lie beyond the support.
+        if in_support::<F>(r2, home.consts.support2) {
+            let pb = point::<F>(this, b, dim);
+            force_pair::<F>(sums, &home.point, &pb, r, r2, &home.consts, dim);
+        }
     }
 }
 

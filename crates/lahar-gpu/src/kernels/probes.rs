@@ -5,6 +5,7 @@ use super::cells::{Gather, Grid, load, walk};
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
+use lahar_physics::codes::FLUID;
 use lahar_physics::eos::Eos;
 use lahar_physics::interaction::sample::{SampleSums, sample_pair, sample_sums};
 use lahar_physics::vector::V3;
@@ -44,24 +45,27 @@ impl<F: Real> Gather<F> for Fluid<F> {
         r2: F,
         #[comptime] dim: u32,
     ) {
-        let f = this.fluid[b] as usize;
-        let eos = Eos::<F> {
-            rho0: this.rho0[f],
-            stiffness: this.stiffness[f],
-            gamma: this.gamma[f],
-        };
-        sample_pair::<F>(
-            sums,
-            this.kind[b],
-            this.m[b],
-            this.rho[b],
-            load::<F>(&this.v, b, dim),
-            &eos,
-            r2,
-            home.h,
-            home.w_norm,
-            dim,
-        );
+        // Fluid particles only, checked before loading their values.
+        if this.kind[b] == FLUID {
+            let f = this.fluid[b] as usize;
+            let eos = Eos::<F> {
+                rho0: this.rho0[f],
+                stiffness: this.stiffness[f],
+                gamma: this.gamma[f],
+            };
+            sample_pair::<F>(
+                sums,
+                this.kind[b],
+                this.m[b],
+                this.rho[b],
+                load::<F>(&this.v, b, dim),
+                &eos,
+                r2,
+                home.h,
+                home.w_norm,
+                dim,
+            );
+        }
     }
 }
 

@@ -16,7 +16,7 @@ use lahar_physics::codes::{FLUID, LAW_EXPONENTIAL, LAW_TABLE, LAW_VFT, PAPANASTA
 use lahar_physics::interaction::gradient::{
     GradientSums, gradient_pair, gradient_sums, shear_rate_of, velocity_gradient,
 };
-use lahar_physics::interaction::lends_mirror_velocity;
+use lahar_physics::interaction::{in_support, lends_mirror_velocity};
 use lahar_physics::rheology::{
     bi_viscosity, exponential_law, papanastasiou_viscosity, table_segment, vft_law,
 };
@@ -118,22 +118,25 @@ impl<F: Real> Gather<F> for State<F> {
         r2: F,
         #[comptime] dim: u32,
     ) {
-        let mut v_b = load::<F>(&this.v, b, dim);
-        if lends_mirror_velocity(this.kind[b]) {
-            v_b = load::<F>(&this.v_mirror, b, dim);
+        // Cut before loading: most candidates of the 3^D cells lie beyond the support.
+        if in_support::<F>(r2, home.support2) {
+            let mut v_b = load::<F>(&this.v, b, dim);
+            if lends_mirror_velocity(this.kind[b]) {
+                v_b = load::<F>(&this.v_mirror, b, dim);
+            }
+            gradient_pair::<F>(
+                sums,
+                home.v,
+                v_b,
+                this.m[b] / this.rho[b],
+                r,
+                r2,
+                home.support2,
+                home.h,
+                home.f_norm,
+                dim,
+            );
         }
-        gradient_pair::<F>(
-            sums,
-            home.v,
-            v_b,
-            this.m[b] / this.rho[b],
-            r,
-            r2,
-            home.support2,
-            home.h,
-            home.f_norm,
-            dim,
-        );
     }
 }
 

@@ -7,7 +7,7 @@ use super::cells::{Gather, Grid, load, store, walk};
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
-use lahar_physics::codes::WALL;
+use lahar_physics::codes::{FLUID, WALL};
 use lahar_physics::eos::cole_density;
 use lahar_physics::interaction::wall::{
     WallSums, wall_mirror_velocity, wall_pair, wall_pressure, wall_sums,
@@ -54,19 +54,22 @@ impl<F: Real> Gather<F> for Particles<F> {
         r2: F,
         #[comptime] dim: u32,
     ) {
-        wall_pair::<F>(
-            sums,
-            this.kind[b],
-            this.p[b],
-            this.rho[b],
-            load::<F>(&this.v, b, dim),
-            r,
-            r2,
-            home.accel,
-            home.h,
-            home.w_norm,
-            dim,
-        );
+        // Fluid neighbours only, checked before loading their values.
+        if this.kind[b] == FLUID {
+            wall_pair::<F>(
+                sums,
+                this.kind[b],
+                this.p[b],
+                this.rho[b],
+                load::<F>(&this.v, b, dim),
+                r,
+                r2,
+                home.accel,
+                home.h,
+                home.w_norm,
+                dim,
+            );
+        }
     }
 }
 

@@ -9,6 +9,7 @@ use crate::passes::gather::{HostParticles, Walker, force_consts};
 use lahar_physics::interaction::force::{
     ForceConsts, ForceSums, acceleration, density_rate, force_pair, force_sums,
 };
+use lahar_physics::interaction::in_support;
 use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
@@ -24,17 +25,13 @@ fn sums_of<const D: usize>(
 ) -> ForceSums<f64> {
     let home = particles.force_point(a);
     let mut s = force_sums(external);
-    walker.listed(nl, a, |b, r, r2| {
-        force_pair(
-            &mut s,
-            &home,
-            &particles.force_point(b),
-            r,
-            r2,
-            consts,
-            D as u32,
-        )
-    });
+    for (b, r, r2) in walker.listed(nl, a) {
+        // Cut before loading: a listed particle beyond the support costs no loads.
+        if in_support(r2, consts.support2) {
+            let pb = particles.force_point(b);
+            force_pair(&mut s, &home, &pb, r, r2, consts, D as u32)
+        }
+    }
     s
 }
 

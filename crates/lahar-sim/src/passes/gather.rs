@@ -28,17 +28,23 @@ impl<'a, const D: usize> Walker<'a, D> {
     }
 
     #[inline(always)]
-    fn visit(&self, at: &Vector<D>, b: usize, pair: &mut impl FnMut(usize, V3<f64>, f64)) {
+    fn candidate(&self, at: &Vector<D>, b: usize) -> (usize, V3<f64>, f64) {
         let r = self.space.delta(at, &self.x[b]);
-        pair(b, V3::of(&r), dot(&r, &r));
+        (b, V3::of(&r), dot(&r, &r))
     }
 
-    /// Particle `a`'s listed neighbours, in the lists' canonical order.
+    /// Particle `a`'s listed neighbours, in the lists' canonical order. An iterator rather
+    /// than a callback, so that the interaction's body is compiled into the pass's loop.
     #[inline(always)]
-    pub fn listed(&self, nl: &NeighbourList, a: usize, mut pair: impl FnMut(usize, V3<f64>, f64)) {
-        for &b in nl.of(a) {
-            self.visit(&self.x[a], b as usize, &mut pair);
-        }
+    pub fn listed(
+        &self,
+        nl: &'a NeighbourList,
+        a: usize,
+    ) -> impl Iterator<Item = (usize, V3<f64>, f64)> + '_ {
+        let at = self.x[a];
+        nl.of(a)
+            .iter()
+            .map(move |&b| self.candidate(&at, b as usize))
     }
 
     /// The particles of the 3^D cells around `point` (cell ranges `cell_start` of the
@@ -52,7 +58,8 @@ impl<'a, const D: usize> Walker<'a, D> {
         let space = self.space;
         space.for_each_adjacent_cell(&space.cell_coords(point), |cell| {
             for b in cell_start[cell] as usize..cell_start[cell + 1] as usize {
-                self.visit(point, b, &mut pair);
+                let (b, r, r2) = self.candidate(point, b);
+                pair(b, r, r2);
             }
         });
     }

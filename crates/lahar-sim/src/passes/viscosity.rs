@@ -9,6 +9,7 @@ use crate::passes::gather::{HostParticles, Walker};
 use lahar_physics::interaction::gradient::{
     M3, gradient_pair, gradient_sums, shear_rate_of, velocity_gradient,
 };
+use lahar_physics::interaction::in_support;
 use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
@@ -25,7 +26,11 @@ fn gradient_of<const D: usize>(
     let support2 = 4.0 * k.h * k.h;
     let v_a = V3::of(&particles.v[a]);
     let mut s = gradient_sums();
-    walker.listed(nl, a, |b, r, r2| {
+    for (b, r, r2) in walker.listed(nl, a) {
+        if !in_support(r2, support2) {
+            // Cut before loading (and dividing): beyond the support a particle adds nothing.
+            continue;
+        }
         gradient_pair(
             &mut s,
             v_a,
@@ -37,8 +42,8 @@ fn gradient_of<const D: usize>(
             k.h,
             k.f_norm,
             D as u32,
-        )
-    });
+        );
+    }
     velocity_gradient(&s, D as u32)
 }
 

@@ -36,7 +36,7 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
             }
             let accel = sub(g, V3::of(&a[w]), D as u32);
             let mut s = wall_sums();
-            walker.listed(nl, w, |b, r, r2| {
+            for (b, r, r2) in walker.listed(nl, w) {
                 wall_pair(
                     &mut s,
                     kind[b],
@@ -49,8 +49,8 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                     k.h,
                     k.w_norm,
                     D as u32,
-                )
-            });
+                );
+            }
             *p_w = wall_pressure(&s, clamp);
             let mat = &m.fluids[fluid[w] as usize];
             *rho_w = cole_density(*p_w, mat.rho0, mat.stiffness(), mat.gamma);
