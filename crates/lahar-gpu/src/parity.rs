@@ -40,8 +40,8 @@ fn steady_profile<const D: usize>(model: &mut Model<D>) {
 /// The bars. The device rounds every field to f32 (relative 6e-8) and sums pair terms in
 /// f32, and the acoustic noise of a weakly compressible flow amplifies such differences step
 /// by step. Measured on lavapipe for [`CASES`]: dam break 2-D after 300 steps (13 sorts on
-/// the device) |dx| 9.1e-6 dp, |dv| 3.9e-6 of the peak speed, |drho| 2.3e-7 rho0, elapsed
-/// time 1.2e-7; 3-D after 60 steps 1.7e-6 dp, 8.9e-6, 1.7e-7, 9.8e-8; Bingham Poiseuille
+/// the device) |dx| 1.0e-5 dp, |dv| 5.3e-6 of the peak speed, |drho| 2.4e-7 rho0, elapsed
+/// time 1.3e-7; 3-D after 60 steps 1.6e-6 dp, 7.8e-6, 1.8e-7, 6.7e-8; Bingham Poiseuille
 /// from the steady profile, 2-D after 200 steps 1.1e-9 dp, 4.1e-7, 7.4e-9, 4.0e-8, narrow
 /// 3-D after 100 steps 3.6e-10 dp, 3.1e-7, 1.4e-9, 4.0e-8. The bars sit about ten times above
 /// the largest of these, and far below what a wrong term, a lost neighbour or a mis-sorted
