@@ -1,0 +1,144 @@
+//! The launches of the passes and the integrator stages, their buffers bound by name.
+
+use super::*;
+
+impl<R: Runtime> Gpu<R> {
+    /// `to = from` on the device, every particle (same shape and element size).
+    pub(super) fn copy(&self, from: RealId, to: RealId) {
+        let (src, dst) = (&self.real[from.0], &self.real[to.0]);
+        let len = src.buf.len;
+        if src.wide {
+            integrate::copy::launch::<f64, R>(
+                &self.client,
+                Self::blocks(len),
+                Self::dim(),
+                src.buf.arg(),
+                dst.buf.arg(),
+            );
+        } else {
+            integrate::copy::launch::<u32, R>(
+                &self.client,
+                Self::blocks(len),
+                Self::dim(),
+                src.buf.arg(),
+                dst.buf.arg(),
+            );
+        }
+    }
+
+    pub(super) fn eos(&self) {
+        eos::eos::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            eos::State::<f32>::bind(self),
+            eos::Pressure::<f32>::bind(self),
+        );
+    }
+
+    pub(super) fn wall<const D: usize>(&self, model: &Model<D>) {
+        wall::wall::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            wall::Particles::<f32>::bind(self),
+            self.grid(&self.cell_start),
+            self.named("external"),
+            model.h() as f32,
+            model.kernel.w_norm as f32,
+            u32::from(model.physics.clamp_wall_pressure),
+            D as u32,
+        );
+    }
+
+    pub(super) fn viscosity<const D: usize>(&self, model: &Model<D>) {
+        viscosity::viscosity::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            viscosity::State::<f32>::bind(self),
+            self.grid(&self.cell_start),
+            viscosity::Rheology::<f32>::bind(self),
+            model.h() as f32,
+            model.kernel.f_norm as f32,
+            std::f32::consts::LN_10,
+            f32::MAX,
+            viscosity::Viscous::<f32>::bind(self),
+            D as u32,
+        );
+    }
+
+    pub(super) fn force<const D: usize>(&self, model: &Model<D>) {
+        let dd = model.physics.density_diffusion;
+        force::force::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            force::State::<f32>::bind(self),
+            self.grid(&self.cell_start),
+            force::Terms::<f32>::bind(self),
+            model.h() as f32,
+            model.kernel.f_norm as f32,
+            model.physics.artificial_viscosity.unwrap_or(0.0) as f32,
+            u32::from(dd.is_some()),
+            u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
+            u32::from(model.physics.artificial_viscosity.is_some()),
+            force::Rates::<f32>::bind(self),
+            D as u32,
+        );
+    }
+
+    /// `field = saved + step * rate` for each integrated pair, fluid particles only.
+    pub(super) fn advance_pairs<const D: usize>(&self, model: &Model<D>, step: f64) {
+        let c = model.particles.core;
+        for pair in &model.particles.integrated {
+            integrate::advance::launch::<f32, R>(
+                &self.client,
+                Self::blocks(self.n),
+                Self::dim(),
+                self.field(pair.field).arg(),
+                self.field(pair.saved).arg(),
+                self.field(pair.rate).arg(),
+                self.int[c.kind.0].arg(),
+                step as f32,
+                self.real[pair.field.0].comps as u32,
+            );
+        }
+    }
+
+    pub(super) fn advance_positions<const D: usize>(&self, model: &Model<D>, step: f64) {
+        let c = model.particles.core;
+        let k = self.consts();
+        integrate::advance_positions::launch::<f64, f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            self.field(c.x).arg(),
+            self.x32.arg(),
+            self.field(c.x_n).arg(),
+            self.field(c.v_n).arg(),
+            self.field(c.v).arg(),
+            self.int[c.kind.0].arg(),
+            integrate::AxesLaunch::new(k.lo64.arg(), k.period64.arg(), k.periodic.arg()),
+            step,
+            D as u32,
+        );
+    }
+
+    pub(super) fn copy_state<const D: usize>(&self, model: &Model<D>, to_saved: bool) {
+        let c = model.particles.core;
+        for pair in &model.particles.integrated {
+            if to_saved {
+                self.copy(pair.field, pair.saved);
+            } else {
+                self.copy(pair.saved, pair.field);
+            }
+        }
+        if to_saved {
+            self.copy(c.x, c.x_n);
+        } else {
+            // x = x^n (+ 0 v), which also refreshes the f32 copy.
+            self.advance_positions(model, 0.0);
+        }
+    }
+}
