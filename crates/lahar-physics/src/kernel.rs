@@ -33,6 +33,11 @@ impl KernelConsts {
     pub fn support(&self) -> f64 {
         2.0 * self.h
     }
+
+    /// The support squared, computed as `4 h h` (the pair cut-offs compare `r^2` with it).
+    pub fn support2(&self) -> f64 {
+        4.0 * self.h * self.h
+    }
 }
 
 /// `W(q)`, `q = r/h`.

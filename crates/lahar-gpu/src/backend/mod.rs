@@ -24,6 +24,7 @@ use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
 use lahar_sim::passes::declare::{EOS, FORCE, Pass, VISCOSITY, WALL};
+use lahar_sim::passes::gather::force_consts;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
 use lahar_sim::probes::Sample;
 use lahar_sim::vector::Vector;
@@ -217,8 +218,6 @@ impl<R: Runtime> Gpu<R> {
         let per_fluid = |g: &dyn Fn(&lahar_sim::materials::Fluid) -> f64| -> Vec<f32> {
             model.fluids.iter().map(|f| g(f) as f32).collect()
         };
-        let h = model.h();
-        let dd = model.physics.density_diffusion;
         let t = RheologyTables::of(&model.fluids);
         let named = vec![
             ("rheology_law", self.u32_buf(&t.law)),
@@ -240,7 +239,11 @@ impl<R: Runtime> Gpu<R> {
             ("c0", self.f32_buf(&per_fluid(&|f| f.c0))),
             (
                 "delta_h_c0",
-                self.f32_buf(&per_fluid(&|f| dd.map_or(0.0, |d| d.delta * h * f.c0))),
+                self.f32_buf(&f32s(
+                    &(0..model.fluids.len())
+                        .map(|f| force_consts(model, f).delta_h_c0)
+                        .collect::<Vec<_>>(),
+                )),
             ),
             ("gravity", self.f32_buf(&f32s(&model.physics.gravity))),
             (

@@ -131,7 +131,7 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
     ForceConsts {
         h,
         f_norm: model.kernel.f_norm,
-        support2: 4.0 * h * h,
+        support2: model.kernel.support2(),
         h2: h * h,
         diffusion: u32::from(diffusion.is_some()),
         hydrostatic: u32::from(diffusion.is_some_and(|d| d.hydrostatic_correction)),

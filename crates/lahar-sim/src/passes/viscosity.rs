@@ -23,7 +23,7 @@ fn gradient_of<const D: usize>(
     a: usize,
 ) -> M3<f64> {
     let k = model.kernel;
-    let support2 = 4.0 * k.h * k.h;
+    let support2 = k.support2();
     let v_a = V3::of(&particles.v[a]);
     let mut s = gradient_sums();
     for (b, r, r2) in walker.listed(nl, a) {
