@@ -61,7 +61,6 @@ impl<R: Runtime> Gpu<R> {
             viscosity::Rheology::<f32>::bind(self),
             model.h() as f32,
             model.kernel.f_norm as f32,
-            model.kernel.support2() as f32,
             std::f32::consts::LN_10,
             f32::MAX,
             viscosity::Viscous::<f32>::bind(self),
@@ -70,7 +69,7 @@ impl<R: Runtime> Gpu<R> {
     }
 
     pub(super) fn force<const D: usize>(&self, model: &Model<D>) {
-        let k = force_consts(model, 0);
+        let dd = model.physics.density_diffusion;
         force::force::launch::<f32, R>(
             &self.client,
             Self::blocks(self.n),
@@ -78,14 +77,12 @@ impl<R: Runtime> Gpu<R> {
             force::State::<f32>::bind(self),
             self.grid(&self.cell_start),
             force::Terms::<f32>::bind(self),
-            k.h as f32,
-            k.f_norm as f32,
-            k.support2 as f32,
-            k.h2 as f32,
-            k.alpha_h as f32,
-            k.diffusion,
-            k.hydrostatic,
-            k.artificial,
+            model.h() as f32,
+            model.kernel.f_norm as f32,
+            model.physics.artificial_viscosity.unwrap_or(0.0) as f32,
+            u32::from(dd.is_some()),
+            u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
+            u32::from(model.physics.artificial_viscosity.is_some()),
             force::Rates::<f32>::bind(self),
             D as u32,
         );

@@ -97,8 +97,8 @@ impl<F: Real> Gather<F> for State<F> {
     }
 }
 
-/// The scalars of `ForceConsts` as the host makes them (`lahar_sim::passes::gather::
-/// force_consts`); the per-fluid ones come from `terms`.
+/// `diffusion`, `hydrostatic` and `artificial` are 0 or 1; `alpha` is the artificial
+/// viscosity's alpha.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn force<F: Real>(
@@ -107,9 +107,7 @@ pub fn force<F: Real>(
     terms: &Terms<F>,
     h: F,
     f_norm: F,
-    support2: F,
-    h2: F,
-    alpha_h: F,
+    alpha: F,
     diffusion: u32,
     hydrostatic: u32,
     artificial: u32,
@@ -124,15 +122,15 @@ pub fn force<F: Real>(
             consts: ForceConsts::<F> {
                 h,
                 f_norm,
-                support2,
-                h2,
+                support2: F::new(4.0) * h * h,
+                h2: h * h,
                 diffusion,
                 hydrostatic,
                 delta_h_c0: terms.delta_h_c0[fa],
                 rho0: terms.rho0[fa],
                 c0: terms.c0[fa],
                 artificial,
-                alpha_h,
+                alpha_h: alpha * h,
                 gravity: load::<F>(&terms.gravity, 0usize, dim),
             },
         };

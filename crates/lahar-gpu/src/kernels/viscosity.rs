@@ -150,7 +150,6 @@ pub fn viscosity<F: Real>(
     r: &Rheology<F>,
     h: F,
     f_norm: F,
-    support2: F,
     ln10: F,
     big: F,
     out: &mut Viscous<F>,
@@ -163,7 +162,7 @@ pub fn viscosity<F: Real>(
         if r.needs_shear_rate[fa] == 1u32 {
             let home = Home::<F> {
                 v: load::<F>(&s.v, a, dim),
-                support2,
+                support2: F::new(4.0) * h * h,
                 h,
                 f_norm,
             };
