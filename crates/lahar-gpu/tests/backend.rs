@@ -154,7 +154,7 @@ fn an_unstable_run_stops_with_a_diagnostic_on_the_device() {
         }
         None
     };
-    let (cpu, _) = outcome(Box::<lahar_sim::backend::Cpu>::default()).expect("CPU stops");
+    let (cpu, _) = outcome(Box::<lahar_sim::backend::Cpu<2>>::default()).expect("CPU stops");
     let (gpu, finite) = outcome(Box::new(lavapipe())).expect("the device run stops");
     eprintln!(
         "CPU: step {} particle {} {}; device: step {} particle {} {} (largest term {} {:.3e})",

@@ -93,7 +93,7 @@ fn after_pass<const D: usize>(model: &Model<D>, pass: &Pass) -> (Model<D>, Model
 
 /// A moving, compressed state of a shipped case with the CPU's derived fields (pressure,
 /// wall extrapolation, viscosity) computed.
-fn cpu_state<const D: usize>(case: &Case) -> (Model<D>, Cpu) {
+fn cpu_state<const D: usize>(case: &Case) -> (Model<D>, Cpu<D>) {
     let mut model = perturbed::<D>(case);
     let mut cpu = Cpu::default();
     cpu.update_neighbours(&mut model);
@@ -111,8 +111,8 @@ fn cpu_state<const D: usize>(case: &Case) -> (Model<D>, Cpu) {
     (model, cpu)
 }
 
-fn force_parity<const D: usize>(name: &str) {
-    let (model, _) = cpu_state::<D>(&shipped(name));
+fn force_parity<const D: usize>(name: &str, case: &Case) {
+    let (model, _) = cpu_state::<D>(case);
     let (cpu, gpu) = after_pass(&model, &FORCE);
     let c = model.particles.core;
     let n = model.particles.len();
@@ -149,9 +149,10 @@ fn force_parity<const D: usize>(name: &str) {
 
 #[test]
 fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
-    force_parity::<2>("dam_break_2d");
-    force_parity::<2>("poiseuille_bingham_2d");
-    force_parity::<3>("hydrostatic_3d");
+    for name in ["dam_break_2d", "poiseuille_bingham_2d"] {
+        force_parity::<2>(name, &shipped(name));
+    }
+    force_parity::<3>("hydrostatic_3d", &shipped("hydrostatic_3d"));
 }
 
 fn wall_parity<const D: usize>(name: &str) {

@@ -7,12 +7,16 @@ use crate::neighbours::{self, NeighbourList};
 use crate::particles::Kind;
 use crate::passes::declare::{EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
 use crate::passes::gather::Walker;
-use crate::passes::{self, timestep::DtLimits};
+use crate::passes::{
+    self,
+    timestep::{DtLimits, Limit},
+};
 use crate::probes::Sample;
 use crate::vector::{Vector, dot, is_finite};
 use lahar_physics::eos::Eos;
 use lahar_physics::interaction::force::ForceSums;
 use lahar_physics::interaction::sample::{sample_pair, sample_sums};
+use lahar_physics::timestep::LIMITS;
 use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
@@ -27,11 +31,22 @@ pub trait Backend<const D: usize> {
     fn restore_neighbours(&mut self, model: &mut Model<D>);
     /// Runs one pass of `passes::declare` at the current state.
     fn run_pass(&mut self, model: &mut Model<D>, pass: &Pass);
-    /// One force evaluation at the current state: the passes of `EVALUATION` in order.
+    /// The passes of one force evaluation, in order: those of `EVALUATION`, then those the
+    /// backend was given beyond them.
+    fn evaluation(&self) -> Vec<Pass> {
+        EVALUATION.to_vec()
+    }
+    /// One force evaluation at the current state: the passes of [`Backend::evaluation`].
     fn evaluate(&mut self, model: &mut Model<D>) {
-        for pass in &EVALUATION {
-            self.run_pass(model, pass);
+        for pass in self.evaluation() {
+            self.run_pass(model, &pass);
         }
+    }
+    /// The names of the dt limits this backend reduces, in the order of [`DtLimits`]: those
+    /// of `LIMITS`, then those of its further passes.
+    fn limit_names(&self) -> Vec<&'static str> {
+        let further = self.evaluation().into_iter().flat_map(|p| p.limits.iter());
+        LIMITS.iter().chain(further).copied().collect()
     }
     fn dt_limits(&self, model: &Model<D>) -> DtLimits;
     /// Recomputes the derived fields of the current state that output shows (fluid pressure,
@@ -186,6 +201,12 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     fn run_pass(&mut self, model: &mut Model<D>, pass: &Pass) {
         (**self).run_pass(model, pass)
     }
+    fn evaluation(&self) -> Vec<Pass> {
+        (**self).evaluation()
+    }
+    fn limit_names(&self) -> Vec<&'static str> {
+        (**self).limit_names()
+    }
     fn dt_limits(&self, model: &Model<D>) -> DtLimits {
         (**self).dt_limits(model)
     }
@@ -292,14 +313,36 @@ fn needs_rebuild<const D: usize>(model: &Model<D>) -> bool {
     })
 }
 
+/// A pass beyond those of `passes::declare`, as the CPU runs it: a model-registered term
+/// (its fields in the registry, its triple in `Particles::integrated`) joins a CPU backend
+/// through [`Cpu::with`] and runs after the built-in passes of each evaluation.
+pub trait CpuPass<const D: usize>: Send + Sync {
+    fn declaration(&self) -> Pass;
+    fn run(&self, model: &mut Model<D>, lists: &NeighbourList);
+    /// The dt limits it sets at the current state, in the order its declaration names them.
+    fn limits(&self, _model: &Model<D>) -> Vec<Limit> {
+        Vec::new()
+    }
+}
+
 #[derive(Default)]
-pub struct Cpu {
+pub struct Cpu<const D: usize> {
     pub neighbours: NeighbourList,
     pub timings: PassTimings,
     pub sorts: usize,
+    /// Passes run after those of `EVALUATION`, in order.
+    pub further: Vec<Box<dyn CpuPass<D>>>,
 }
 
-impl<const D: usize> Backend<D> for Cpu {
+impl<const D: usize> Cpu<D> {
+    /// This backend, also running `pass` at each evaluation.
+    pub fn with(mut self, pass: impl CpuPass<D> + 'static) -> Self {
+        self.further.push(Box::new(pass));
+        self
+    }
+}
+
+impl<const D: usize> Backend<D> for Cpu<D> {
     fn name(&self) -> &'static str {
         "cpu"
     }
@@ -331,12 +374,26 @@ impl<const D: usize> Backend<D> for Cpu {
             WALL => passes::wall::run(model, nl),
             VISCOSITY => passes::viscosity::run(model, nl),
             FORCE => passes::force::run(model, nl),
-            _ => panic!("the CPU backend runs no pass `{}` on its own", pass.name),
+            _ => match self.further.iter().find(|p| p.declaration() == *pass) {
+                Some(further) => further.run(model, nl),
+                None => panic!("the CPU backend runs no pass `{}`", pass.name),
+            },
         });
     }
 
+    fn evaluation(&self) -> Vec<Pass> {
+        let further = self.further.iter().map(|p| p.declaration());
+        EVALUATION.into_iter().chain(further).collect()
+    }
+
     fn dt_limits(&self, model: &Model<D>) -> DtLimits {
-        passes::timestep::run(model)
+        let mut limits = passes::timestep::run(model);
+        for pass in &self.further {
+            for (name, limit) in pass.declaration().limits.iter().zip(pass.limits(model)) {
+                limits.push(name, limit);
+            }
+        }
+        limits
     }
 
     fn save_state(&mut self, model: &mut Model<D>) {

@@ -102,6 +102,11 @@ impl Fields {
         }
     }
 
+    /// The real field registered as `name`.
+    pub fn real_named(&self, name: &str) -> Option<RealId> {
+        self.real.iter().position(|f| f.name == name).map(RealId)
+    }
+
     pub fn scalar(&self, id: RealId) -> &[f64] {
         &self.real[id.0].data
     }

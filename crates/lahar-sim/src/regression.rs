@@ -160,7 +160,7 @@ fn series_dim<const D: usize>(case: &Case, dir: &Path) -> Result<Series, String>
     Ok(Series { columns, rows })
 }
 
-fn row<const D: usize>(run: &Run<D, Cpu>) -> Vec<f64> {
+fn row<const D: usize>(run: &Run<D, Cpu<D>>) -> Vec<f64> {
     let sim = &run.sim;
     let m = &sim.model;
     let s = sim.backend.summary(m);
@@ -173,7 +173,7 @@ fn row<const D: usize>(run: &Run<D, Cpu>) -> Vec<f64> {
     let mut out = vec![
         sim.step as f64,
         sim.time,
-        sim.last.map_or(0.0, |l| l.dt),
+        sim.last.as_ref().map_or(0.0, |l| l.dt),
         s.kinetic_energy,
         s.volume,
         s.fluid_particles as f64,

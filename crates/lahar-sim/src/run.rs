@@ -9,7 +9,6 @@ use crate::output::csv::CsvSeries;
 use crate::output::vtu;
 use crate::probes::{Gauge, Probe};
 use crate::simulation::{Failure, Simulation, StepInfo};
-use lahar_physics::timestep::LIMITS;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -226,7 +225,11 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             collection,
             probes_csv: (!self.probes.is_empty()).then(|| series("probes.csv", probe_header, 0)),
             gauges_csv: (!self.gauges.is_empty()).then(|| series("gauges.csv", gauge_header, 1)),
-            diag_csv: series("diagnostics.csv", diagnostics_header(), 2),
+            diag_csv: series(
+                "diagnostics.csv",
+                diagnostics_header(&self.sim.backend.limit_names()),
+                2,
+            ),
         }
     }
 
@@ -337,7 +340,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                 }
             }
             // dt, limit, limit_particle and each limit: empty before the first step.
-            None => row.push_str(&",".repeat(3 + LIMITS.len())),
+            None => row.push_str(&",".repeat(3 + self.sim.backend.limit_names().len())),
         }
         row.push_str(&format!(
             ",{:.9e},{},{},{:.9e}",
@@ -424,8 +427,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
 }
 
 /// The columns of `diagnostics.csv`: one `dt_<name>` per dt limit.
-fn diagnostics_header() -> String {
-    let limits: String = LIMITS.iter().map(|n| format!(",dt_{n}")).collect();
+fn diagnostics_header(limit_names: &[&str]) -> String {
+    let limits: String = limit_names.iter().map(|n| format!(",dt_{n}")).collect();
     format!("t,step,dt,limit,limit_particle{limits},kinetic_energy,fluid_particles,removed,volume")
 }
 

@@ -9,7 +9,7 @@ use crate::vector::Vector;
 use std::fmt;
 
 /// What one step did.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct StepInfo {
     pub dt: f64,
     pub limits: DtLimits,
@@ -140,7 +140,7 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
             limits,
             removed,
         };
-        self.last = Some(info);
+        self.last = Some(info.clone());
         Ok(info)
     }
 

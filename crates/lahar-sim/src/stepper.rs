@@ -36,7 +36,7 @@ pub enum Until {
 }
 
 /// What a step did.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Stepped {
     pub dt: f64,
     /// The limits at state n, which chose `dt` unless it was given.

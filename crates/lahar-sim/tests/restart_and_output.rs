@@ -21,7 +21,7 @@ fn coarse_dam_break() -> lahar_sim::case::Case {
 }
 
 /// A fresh 2-D run of `case` writing into `dir`.
-fn start(case: &lahar_sim::case::Case, dir: &std::path::Path) -> Run<2, Cpu> {
+fn start(case: &lahar_sim::case::Case, dir: &std::path::Path) -> Run<2, Cpu<2>> {
     Run::create(
         case,
         case::build::<2>(case).unwrap(),

@@ -8,9 +8,12 @@
 //! the CPU (see `kernels::integrate`), with an f32 copy for the pair kernels.
 
 use crate::bind::Named;
+mod further;
 mod launches;
 mod reductions;
 mod resort;
+
+pub use further::{GpuPass, Launch};
 
 use crate::kernels::{cells, eos, force, integrate, probes, reduce, sort, step, viscosity, wall};
 use crate::materials::RheologyTables;
@@ -23,7 +26,7 @@ use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
-use lahar_sim::passes::declare::{EOS, FORCE, Pass, VISCOSITY, WALL};
+use lahar_sim::passes::declare::{EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
 use lahar_sim::passes::gather::force_consts;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
 use lahar_sim::probes::Sample;
@@ -105,6 +108,8 @@ pub struct Gpu<R: Runtime> {
     pub device_sorts: usize,
     pub host_sorts: usize,
     timings: PassTimings,
+    /// Passes run after those of `EVALUATION`, in order.
+    further: Vec<Box<dyn GpuPass<R>>>,
 }
 
 fn f32s(v: &[f64]) -> Vec<f32> {
@@ -134,6 +139,7 @@ impl<R: Runtime> Gpu<R> {
             device_sorts: 0,
             host_sorts: 0,
             timings: PassTimings::default(),
+            further: Vec::new(),
         }
     }
 
@@ -400,49 +406,28 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             WALL => self.wall(model),
             VISCOSITY => self.viscosity(model),
             FORCE => self.force(model),
-            _ => panic!("the GPU backend runs no pass `{}` on its own", pass.name),
+            _ => match self.further.iter().find(|p| p.declaration() == *pass) {
+                Some(further) => further.run(self, &Launch::of(model)),
+                None => panic!("the GPU backend runs no pass `{}`", pass.name),
+            },
         }
         self.timed(pass.name, start);
     }
 
     fn dt_limits(&self, model: &Model<D>) -> DtLimits {
-        let c = model.particles.core;
-        let ids = &self.int[c.id.0];
-        let coefficients = model.physics.dt.of_limits();
-        let reduced: Vec<Buf> = (0..LIMITS.len())
-            .flat_map(|which| {
-                let out = self.empty(self.n, 4);
-                step::limit::launch::<f32, R>(
-                    &self.client,
-                    Self::blocks(self.n),
-                    Self::dim(),
-                    step::Limited::<f32>::bind(self),
-                    coefficients[which] as f32,
-                    model.h() as f32,
-                    f32::MAX,
-                    out.arg(),
-                    which as u32,
-                    D as u32,
-                );
-                let (v, key) = self.min_with_key::<f32>(out, ids.clone(), f32::MAX, 4);
-                [v, key]
-            })
-            .collect();
-        // One read for every minimum (f32 bits) and its id.
-        let words = self.read::<u32>(&reduced.iter().collect::<Vec<_>>());
-        DtLimits {
-            limits: std::array::from_fn(|j| {
-                let dt = f32::from_bits(words[2 * j][0]);
-                Limit {
-                    dt: if dt == f32::MAX {
-                        f64::INFINITY
-                    } else {
-                        dt as f64
-                    },
-                    id: words[2 * j + 1][0],
-                }
-            }),
+        let mut limits = DtLimits::of_core(self.core_limits(model));
+        let at = Launch::of(model);
+        for pass in &self.further {
+            for (name, limit) in pass.declaration().limits.iter().zip(pass.limits(self, &at)) {
+                limits.push(name, limit);
+            }
         }
+        limits
+    }
+
+    fn evaluation(&self) -> Vec<Pass> {
+        let further = self.further.iter().map(|p| p.declaration());
+        EVALUATION.into_iter().chain(further).collect()
     }
 
     fn save_state(&mut self, model: &mut Model<D>) {

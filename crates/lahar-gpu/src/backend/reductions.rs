@@ -1,4 +1,5 @@
-//! Reductions on the device: the minimum with its key, and whether every flag is set.
+//! Reductions on the device: the minimum with its key, whether every flag is set, and the
+//! dt limits.
 
 use super::*;
 
@@ -43,5 +44,34 @@ impl<R: Runtime> Gpu<R> {
         let keys = flags.clone();
         let (v, _) = self.min_with_key::<u32>(flags, keys, 1, 4);
         self.read::<u32>(&[&v])[0][0] == 1
+    }
+
+    /// Each limit of `LIMITS`, one launch and one reduction each, read back together.
+    pub(super) fn core_limits<const D: usize>(&self, model: &Model<D>) -> [Limit; LIMITS.len()] {
+        let c = model.particles.core;
+        let ids = &self.int[c.id.0];
+        let coefficients = model.physics.dt.of_limits();
+        let reduced: Vec<Buf> = (0..LIMITS.len())
+            .flat_map(|which| {
+                let out = self.empty(self.n, 4);
+                step::limit::launch::<f32, R>(
+                    &self.client,
+                    Self::blocks(self.n),
+                    Self::dim(),
+                    step::Limited::<f32>::bind(self),
+                    coefficients[which] as f32,
+                    model.h() as f32,
+                    f32::MAX,
+                    out.arg(),
+                    which as u32,
+                    D as u32,
+                );
+                let (v, key) = self.min_with_key::<f32>(out, ids.clone(), f32::MAX, 4);
+                [v, key]
+            })
+            .collect();
+        // One read for every minimum (f32 bits) and its id.
+        let words = self.read::<u32>(&reduced.iter().collect::<Vec<_>>());
+        std::array::from_fn(|j| further::device_limit(words[2 * j][0], words[2 * j + 1][0]))
     }
 }

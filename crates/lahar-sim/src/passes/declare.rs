@@ -3,6 +3,8 @@
 //! names (a test holds each kernel's bindings to its pass), and a distributed backend will
 //! exchange exactly the halos of what a gather reads.
 
+use lahar_physics::timestep::LIMITS;
+
 /// How a pass visits the particles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Shape {
@@ -20,6 +22,8 @@ pub struct Pass {
     pub shape: Shape,
     pub reads: &'static [&'static str],
     pub writes: &'static [&'static str],
+    /// The dt limits it sets, by name (each joins the named list of `DtLimits`).
+    pub limits: &'static [&'static str],
 }
 
 impl Pass {
@@ -34,6 +38,7 @@ pub const EOS: Pass = Pass {
     shape: Shape::PerParticle,
     reads: &["density", "kind", "fluid"],
     writes: &["pressure", "sound_speed"],
+    limits: &[],
 };
 
 /// Walls read their fluid neighbours' pressure and density and write their own.
@@ -50,6 +55,7 @@ pub const WALL: Pass = Pass {
         "density",
     ],
     writes: &["pressure", "density", "wall_velocity"],
+    limits: &[],
 };
 
 pub const VISCOSITY: Pass = Pass {
@@ -66,6 +72,7 @@ pub const VISCOSITY: Pass = Pass {
         "fluid",
     ],
     writes: &["viscosity", "shear_rate"],
+    limits: &[],
 };
 
 pub const FORCE: Pass = Pass {
@@ -84,6 +91,7 @@ pub const FORCE: Pass = Pass {
         "fluid",
     ],
     writes: &["acceleration", "density_rate"],
+    limits: &[],
 };
 
 pub const DT: Pass = Pass {
@@ -99,6 +107,7 @@ pub const DT: Pass = Pass {
         "id",
     ],
     writes: &[],
+    limits: &LIMITS,
 };
 
 /// Probes and gauges: a gather at points.
@@ -107,6 +116,7 @@ pub const SAMPLE: Pass = Pass {
     shape: Shape::Gather,
     reads: &["position", "velocity", "density", "mass", "kind", "fluid"],
     writes: &[],
+    limits: &[],
 };
 
 /// One force evaluation, in order.

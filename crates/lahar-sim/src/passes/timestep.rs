@@ -23,7 +23,7 @@ impl Limit {
         id: u32::MAX,
     };
 
-    fn min(self, o: Limit) -> Limit {
+    pub fn min(self, o: Limit) -> Limit {
         if o.dt < self.dt || (o.dt == self.dt && o.id < self.id) {
             o
         } else {
@@ -32,20 +32,36 @@ impl Limit {
     }
 }
 
-/// Every limit, in the order of `LIMITS`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Every limit with its name: those of `LIMITS` first, in that order, then those of any
+/// further pass a backend runs (a model-registered limit joins here by name).
+#[derive(Clone, Debug, PartialEq)]
 pub struct DtLimits {
-    pub limits: [Limit; LIMITS.len()],
+    pub limits: Vec<(&'static str, Limit)>,
 }
 
 impl DtLimits {
-    pub const NONE: DtLimits = DtLimits {
-        limits: [Limit::NONE; LIMITS.len()],
-    };
+    /// No bound yet on any of `names`.
+    pub fn none(names: &[&'static str]) -> DtLimits {
+        DtLimits {
+            limits: names.iter().map(|&n| (n, Limit::NONE)).collect(),
+        }
+    }
+
+    /// The limits of `LIMITS`, in that order.
+    pub fn of_core(limits: [Limit; LIMITS.len()]) -> DtLimits {
+        DtLimits {
+            limits: LIMITS.iter().copied().zip(limits).collect(),
+        }
+    }
+
+    /// Adds a limit that a further pass sets.
+    pub fn push(&mut self, name: &'static str, limit: Limit) {
+        self.limits.push((name, limit));
+    }
 
     /// Each limit with its name.
     pub fn all(&self) -> impl Iterator<Item = (&'static str, Limit)> + '_ {
-        LIMITS.iter().copied().zip(self.limits.iter().copied())
+        self.limits.iter().copied()
     }
 
     /// The smallest limit (the first of equal ones): the step's dt and the term that sets it.
@@ -58,12 +74,13 @@ impl DtLimits {
     pub fn dt(&self) -> f64 {
         self.limiting().1.dt
     }
+}
 
-    fn merge(self, o: DtLimits) -> DtLimits {
-        DtLimits {
-            limits: std::array::from_fn(|j| self.limits[j].min(o.limits[j])),
-        }
-    }
+/// The minimum over particles of each limit of `LIMITS`.
+type CoreLimits = [Limit; LIMITS.len()];
+
+fn merge(a: CoreLimits, b: CoreLimits) -> CoreLimits {
+    std::array::from_fn(|j| a[j].min(b[j]))
 }
 
 pub fn run<const D: usize>(model: &Model<D>) -> DtLimits {
@@ -74,10 +91,10 @@ pub fn run<const D: usize>(model: &Model<D>) -> DtLimits {
     let (kind, id) = (f.ints(c.kind), f.ints(c.id));
     let h = model.kernel.h;
     let co = model.physics.dt.of_limits();
-    let partial: Vec<DtLimits> = (0..f.len().div_ceil(CHUNK))
+    let partial: Vec<CoreLimits> = (0..f.len().div_ceil(CHUNK))
         .into_par_iter()
         .map(|chunk| {
-            let mut l = DtLimits::NONE;
+            let mut l = [Limit::NONE; LIMITS.len()];
             for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(f.len()) {
                 if kind[i] != Kind::FLUID {
                     continue;
@@ -89,16 +106,14 @@ pub fn run<const D: usize>(model: &Model<D>) -> DtLimits {
                     rho: rho[i],
                     mu: mu[i],
                 };
-                let here = DtLimits {
-                    limits: std::array::from_fn(|j| Limit {
-                        dt: particle_limit(j as u32, &p, co[j], h, f64::INFINITY),
-                        id: id[i],
-                    }),
-                };
-                l = l.merge(here);
+                let here = std::array::from_fn(|j| Limit {
+                    dt: particle_limit(j as u32, &p, co[j], h, f64::INFINITY),
+                    id: id[i],
+                });
+                l = merge(l, here);
             }
             l
         })
         .collect();
-    partial.into_iter().fold(DtLimits::NONE, DtLimits::merge)
+    DtLimits::of_core(partial.into_iter().fold([Limit::NONE; LIMITS.len()], merge))
 }

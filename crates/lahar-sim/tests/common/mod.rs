@@ -33,12 +33,12 @@ pub fn setup<const D: usize>(case: &Case) -> Setup<D> {
     case::build::<D>(case).unwrap_or_else(|e| panic!("{e}"))
 }
 
-pub fn quiet<const D: usize>(case: &Case) -> Run<D, Cpu> {
+pub fn quiet<const D: usize>(case: &Case) -> Run<D, Cpu<D>> {
     Run::quiet(setup::<D>(case), Cpu::default())
 }
 
 /// Steps a run `n` times, panicking with the diagnostic on failure.
-pub fn steps<const D: usize>(run: &mut Run<D, Cpu>, n: usize) {
+pub fn steps<const D: usize>(run: &mut Run<D, Cpu<D>>, n: usize) {
     for _ in 0..n {
         run.sim.step().unwrap_or_else(|e| panic!("{e}"));
     }
