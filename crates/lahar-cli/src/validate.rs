@@ -4,7 +4,7 @@
 use crate::CliResult;
 use crate::progress::Progress;
 use crate::resolve;
-use lahar_sim::validation::{self, Control, Report, hydrostatic, poiseuille, spheric};
+use lahar_validate::{Control, Report, hydrostatic, poiseuille, spheric};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -70,7 +70,7 @@ pub fn run(args: &Args) -> CliResult {
                     .into(),
             );
         }
-        case = validation::with_replaced(&case, "dp", dp)?;
+        case = lahar_validate::with_replaced(&case, "dp", dp)?;
     }
     let dir = args.out.clone().unwrap_or_else(|| {
         let suffix = args.dp.map(|d| format!("_dp{d}")).unwrap_or_default();

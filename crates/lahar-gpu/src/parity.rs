@@ -7,7 +7,7 @@ use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
 use lahar_sim::simulation::Simulation;
-use lahar_sim::validation::poiseuille::{self, Analytic};
+use lahar_validate::poiseuille::{self, Analytic};
 use std::fmt;
 
 /// The shipped cases and sizes parity is checked on: (case, dp, steps). The Poiseuille

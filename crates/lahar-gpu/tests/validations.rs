@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use lahar_sim::validation::{Control, hydrostatic, poiseuille, with_replaced};
+use lahar_validate::{Control, hydrostatic, poiseuille, with_replaced};
 use std::sync::atomic::AtomicBool;
 
 #[test]

@@ -21,5 +21,4 @@ pub mod run;
 pub mod simulation;
 pub mod space;
 pub mod stepper;
-pub mod validation;
 pub mod vector;

@@ -7,8 +7,6 @@ use common::*;
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
 use lahar_sim::simulation::Failure;
-use lahar_sim::validation::{Control, poiseuille};
-use std::sync::atomic::AtomicBool;
 
 #[test]
 fn every_shipped_case_builds_and_runs_a_few_steps() {
@@ -80,34 +78,6 @@ fn still_water_keeps_its_hydrostatic_pressure() {
         assert!(err < 0.03, "layer at z = {:.3}: error {err:.4}", zs / n);
     }
     assert_eq!(run.sim.removed, 0);
-}
-
-#[test]
-fn poiseuille_flow_matches_the_analytic_profile() {
-    // 20 particles across (the shipped case), to the end time: within 1 % (L2) of the
-    // analytic profile (the validation measures 0.66 %, falling to 0.31 % at 40 across).
-    let case = shipped("poiseuille_2d");
-    let dir = temp_dir("poiseuille");
-    let p = poiseuille::profile_at::<2>(
-        &case,
-        &dir,
-        &Control::cpu(&AtomicBool::new(false)),
-        |_, _| {},
-    )
-    .unwrap();
-    let (errors, peak) = (p.errors, p.analytic.peak());
-    assert!(errors.l2 < 0.01, "L2 error {:.4}", errors.l2);
-    assert!(errors.linf < 0.02, "Linf error {:.4}", errors.linf);
-    assert!(
-        p.steadiness < poiseuille::STEADY_TOLERANCE,
-        "not steady: {}",
-        p.steadiness
-    );
-    let fastest = p.points.iter().map(|q| q.1).fold(0.0, f64::max);
-    assert!(
-        (fastest / peak - 1.0).abs() < 0.03,
-        "peak {fastest:e} vs {peak:e}"
-    );
 }
 
 #[test]

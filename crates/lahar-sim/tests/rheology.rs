@@ -1,6 +1,5 @@
 //! Non-Newtonian rheology in the solver: the velocity gradient and shear rate of the
-//! viscosity pass, the temperature laws of the materials table, and a coarse Bingham
-//! Poiseuille flow against its analytic plug and peak.
+//! viscosity pass and the temperature laws of the materials table.
 
 mod common;
 
@@ -10,9 +9,6 @@ use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::materials::Parameter;
 use lahar_sim::particles::Kind;
 use lahar_sim::passes::viscosity::velocity_gradient_of;
-use lahar_sim::validation::Control;
-use lahar_sim::validation::poiseuille::{self, Analytic};
-use std::sync::atomic::AtomicBool;
 
 /// Prescribes `v = A x` on every particle of a still-water tank and compares the corrected
 /// gradient of the particles whose kernel support lies inside the fluid with `A`.
@@ -180,56 +176,4 @@ fn a_temperature_dependent_newtonian_viscosity_follows_each_particle_temperature
         model.particles.shear_rate.is_none(),
         "a Newtonian fluid needs no shear rate"
     );
-}
-
-#[test]
-fn a_coarse_bingham_poiseuille_flow_has_the_analytic_plug_and_peak() {
-    // 16 particles/m in 2-D, the shipped case run to its 7 s: the validation measures
-    // L2 = 2.5 % and a peak 2 % high at this resolution.
-    let case = shipped("poiseuille_bingham_2d");
-    let dir = temp_dir("bingham");
-    let p = poiseuille::profile_at::<2>(
-        &case,
-        &dir,
-        &Control::cpu(&AtomicBool::new(false)),
-        |_, _| {},
-    )
-    .unwrap();
-    let a: Analytic = p.analytic;
-    assert!((a.plug() - 0.2).abs() < 1e-12 && (a.peak() - 0.0225).abs() < 1e-12);
-    let fastest = p.points.iter().map(|q| q.1).fold(0.0, f64::max);
-    assert!(
-        (fastest / a.peak() - 1.0).abs() < 0.04,
-        "peak {fastest} vs {}",
-        a.peak()
-    );
-    assert!(p.errors.l2 < 0.04, "L2 {}", p.errors.l2);
-    // The plug: particles sheared at less than a tenth of the analytic wall shear rate
-    // (0.15 1/s), i.e. with a viscosity above K + tau0 / 0.015, reaching dp/2 beyond the
-    // outermost of them. The kernel (2h = 3 dp) smears the yield surface over about dp.
-    let dp = 1.0 / 16.0;
-    let unsheared = 0.1 + 0.01 / (0.1 * a.shear_rate(0.5));
-    let half = p
-        .points
-        .iter()
-        .filter(|q| q.2 >= unsheared)
-        .map(|q| (q.0 - 0.5).abs())
-        .fold(0.0, f64::max)
-        + 0.5 * dp;
-    assert!(
-        (half - a.plug()).abs() <= dp,
-        "plug half-width {half} vs {}",
-        a.plug()
-    );
-}
-
-#[test]
-fn a_shorter_period_moves_the_domain_and_the_shapes_on_it() {
-    let case = shipped("poiseuille_bingham_2d");
-    let narrow = lahar_sim::validation::with_period(&case, 0, 0.75).unwrap();
-    let model = setup::<2>(&narrow).model;
-    assert_eq!(model.space.max[0], 0.75);
-    // 12 x 16 fluid particles and 3 wall layers of 12 under each plate.
-    assert_eq!(model.particles.count_kind(Kind::FLUID), 192);
-    assert_eq!(model.particles.count_kind(Kind::WALL), 72);
 }

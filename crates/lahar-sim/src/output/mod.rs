@@ -5,5 +5,4 @@
 pub mod atomic;
 pub mod checkpoint;
 pub mod csv;
-pub mod plot;
 pub mod vtu;

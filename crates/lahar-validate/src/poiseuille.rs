@@ -12,11 +12,11 @@
 //! [`STEADY_FRACTION`] of it (the last second of the paper's 7 s).
 
 use super::{Control, Report, ValidationResult, run_to_end, with_period, with_replaced};
-use crate::case::{self, Case};
-use crate::materials::Rheology;
-use crate::model::Model;
-use crate::output::plot::{self, Panel, Series, Style};
-use crate::particles::Kind;
+use crate::plot::{self, Panel, Series, Style};
+use lahar_sim::case::{self, Case};
+use lahar_sim::materials::Rheology;
+use lahar_sim::model::Model;
+use lahar_sim::particles::Kind;
 use std::path::Path;
 
 /// Largest relative change of the kinetic energy over the last [`STEADY_FRACTION`] of a

@@ -2,12 +2,13 @@
 //! numbers (a [`Report`]) and PNG figures.
 
 pub mod hydrostatic;
+pub mod plot;
 pub mod poiseuille;
 pub mod spheric;
 
-use crate::backend::{self, Backend, Backends, CpuBackends};
-use crate::case::{self, Case};
-use crate::run::{Ended, Run, RunError};
+use lahar_sim::backend::{self, Backend, Backends, CpuBackends};
+use lahar_sim::case::{self, Case};
+use lahar_sim::run::{Ended, Run, RunError};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;

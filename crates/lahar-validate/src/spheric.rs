@@ -5,8 +5,8 @@
 //! in time and value.
 
 use super::{Control, Report, ValidationResult, run_to_end};
-use crate::case::Case;
-use crate::output::plot::{self, Panel, Series, Style};
+use crate::plot::{self, Panel, Series, Style};
+use lahar_sim::case::Case;
 use std::path::Path;
 
 pub const REFERENCE_FILE: &str = "spheric_test2_marin_exp.csv";

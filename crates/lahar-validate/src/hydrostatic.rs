@@ -2,9 +2,9 @@
 //! against `rho g (H - z)`, the particles that left or crossed a wall, and the volume drift.
 
 use super::{Control, Report, ValidationResult, run_to_end};
-use crate::case::Case;
-use crate::output::plot::{self, Panel, Series, Style};
-use crate::particles::Kind;
+use crate::plot::{self, Panel, Series, Style};
+use lahar_sim::case::Case;
+use lahar_sim::particles::Kind;
 use std::path::Path;
 
 /// The bar: layer-mean pressure within this fraction of `rho g H` for `z < H - 2h`.
@@ -16,7 +16,7 @@ pub fn validate<const D: usize>(
     ctl: &Control,
     on_step: impl FnMut(f64, f64),
 ) -> ValidationResult {
-    let initial = crate::case::build::<D>(case)?;
+    let initial = lahar_sim::case::build::<D>(case)?;
     let m0 = &initial.model;
     let c = m0.particles.core;
     let (x0, kind0) = (
@@ -29,7 +29,7 @@ pub fn validate<const D: usize>(
         .map(|i| x0[i][up])
         .fold(f64::MIN, f64::max)
         + 0.5 * m0.dp;
-    let volume0 = crate::diagnostics::summary(m0).volume;
+    let volume0 = lahar_sim::diagnostics::summary(m0).volume;
     let run = run_to_end::<D>(case, dir, None, ctl, on_step)?;
     let m = &run.sim.model;
     let (fluid, g) = (&m.fluids[0], m.physics.gravity[up].abs());
@@ -61,7 +61,7 @@ pub fn validate<const D: usize>(
             (ps / *n as f64 - fluid.rho0 * g * (height - zs / *n as f64)).abs() / scale
         })
         .fold(0.0, f64::max);
-    let volume = crate::diagnostics::summary(m).volume;
+    let volume = lahar_sim::diagnostics::summary(m).volume;
     let mut r = Report::new(&case.name());
     r.value("p_err_max", format!("{layer_error:.4}"));
     r.value("p_err_particle_max", format!("{worst_particle:.4}"));
