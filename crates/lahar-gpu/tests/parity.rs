@@ -153,6 +153,19 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
         force_parity::<2>(name, &shipped(name));
     }
     force_parity::<3>("hydrostatic_3d", &shipped("hydrostatic_3d"));
+    // Oil in a tank whose walls were built as water's: each wall shows the oil its density.
+    let water_tank = shipped("hydrostatic_2d");
+    let oil = water_tank
+        .source
+        .replacen(
+            "[artificial_viscosity]",
+            "[[fluid]]\nname = \"oil\"\nrho0 = 800.0\nkinematic_viscosity = 1.0e-6\n\n[artificial_viscosity]",
+            1,
+        )
+        .replace("fluid = \"water\"", "fluid = \"oil\"");
+    let oil = Case::parse(&water_tank.path, oil).unwrap();
+    assert_eq!(oil.file.fluids[1].name, "oil");
+    force_parity::<2>("oil in water walls", &oil);
 }
 
 fn wall_parity<const D: usize>(name: &str) {

@@ -79,6 +79,71 @@ impl<const D: usize> Region<D> {
     pub fn contains(&self, x: &Vector<D>) -> bool {
         self.depth(x) > 0.0
     }
+
+    /// The surface of the region that `x` (inside it) lies nearest, as a [`face`] code: a
+    /// box's faces by axis and side, a ball's one surface, a cylinder's side and ends.
+    pub fn face(&self, x: &Vector<D>) -> u32 {
+        match self {
+            Region::Box { min, max } => {
+                let sides = (0..D).flat_map(|k| [(k, 0, x[k] - min[k]), (k, 1, max[k] - x[k])]);
+                let (k, side, _) =
+                    sides.fold(
+                        (0, 0, f64::INFINITY),
+                        |best, s| {
+                            if s.2 < best.2 { s } else { best }
+                        },
+                    );
+                face::of_box(k, side)
+            }
+            Region::Ball { .. } => face::ROUND,
+            Region::Cylinder {
+                center,
+                radius,
+                axis,
+                half_length,
+            } => {
+                let radial = (0..D)
+                    .filter(|k| k != axis)
+                    .map(|k| (x[k] - center[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                let along = x[*axis] - center[*axis];
+                if radius - radial <= half_length - along.abs() {
+                    face::ROUND
+                } else if along < 0.0 {
+                    face::LOW_END
+                } else {
+                    face::HIGH_END
+                }
+            }
+        }
+    }
+}
+
+/// The `face` codes of wall particles: which surface of its piece a particle lies nearest.
+/// Boxes and tanks: `1 + 2 axis + side` (side 0 the low one), so x- 1, x+ 2, y- 3, y+ 4,
+/// z- 5, z+ 6. Disks and spheres: 1. Cylinders: 1 the round side, 2 and 3 the low and high
+/// ends. Fluid particles have none (0).
+pub mod face {
+    pub const NONE: u32 = 0;
+    pub const ROUND: u32 = 1;
+    pub const LOW_END: u32 = 2;
+    pub const HIGH_END: u32 = 3;
+
+    pub fn of_box(axis: usize, side: u32) -> u32 {
+        1 + 2 * axis as u32 + side
+    }
+}
+
+/// The face of a tank that a wall particle at `x` (outside the inner box `[min, max]`)
+/// belongs to: the axis along which it lies furthest out (the first of equal ones at a
+/// corner), on that side.
+pub fn tank_face<const D: usize>(min: &Vector<D>, max: &Vector<D>, x: &Vector<D>) -> u32 {
+    let sides = (0..D).flat_map(|k| [(k, 0, min[k] - x[k]), (k, 1, x[k] - max[k])]);
+    let (k, side, _) = sides.fold((0, 0, f64::NEG_INFINITY), |best, s| {
+        if s.2 > best.2 { s } else { best }
+    });
+    face::of_box(k, side)
 }
 
 /// Number of lattice points along each axis of a box.

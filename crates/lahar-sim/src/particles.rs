@@ -44,6 +44,10 @@ pub struct Core {
     pub kind: IntId,
     pub fluid: IntId,
     pub body: IntId,
+    /// The `[[geometry]]` entry a particle was made by.
+    pub piece: IntId,
+    /// Which surface of its piece a wall particle lies nearest (`geometry::face`).
+    pub face: IntId,
 }
 
 /// A field integrated in time: its storage, its rate, and where state n is kept.
@@ -88,6 +92,8 @@ impl Particles {
             kind: f.add_int("kind", Role::State),
             fluid: f.add_int("fluid", Role::State),
             body: f.add_int("body", Role::State),
+            piece: f.add_int("piece", Role::State),
+            face: f.add_int("face", Role::State),
         };
         let integrated = vec![
             Integrated {

@@ -219,3 +219,120 @@ fn a_gauge_reads_the_water_level() {
     let level = g.level(&z, &[0.45, 0.9, 1.0, 0.8, 0.3, 0.0]);
     assert!((level - 0.36).abs() < 1e-12, "{level}");
 }
+
+#[test]
+fn wall_particles_carry_their_piece_and_face_through_the_sorts() {
+    use lahar_sim::geometry::face;
+    // dam_break_2d: a tank walled at x-, x+ and y- (piece 0), an obstacle on its floor
+    // (piece 1), the water column (piece 2).
+    let case = shipped("dam_break_2d");
+    let mut run = quiet::<2>(&case);
+    let dp = run.sim.model.dp;
+    let (top, width) = (0.16, 3.22);
+    let of = |m: &lahar_sim::model::Model<2>| {
+        let (c, f) = (m.particles.core, &m.particles.fields);
+        let mut v: Vec<(u32, u32, u32, u32, [f64; 2])> = (0..m.particles.len())
+            .map(|i| {
+                let id = f.ints(c.id)[i];
+                (
+                    id,
+                    f.ints(c.kind)[i],
+                    f.ints(c.piece)[i],
+                    f.ints(c.face)[i],
+                    f.vector::<2>(c.x)[i],
+                )
+            })
+            .collect();
+        v.sort_by_key(|p| p.0);
+        v
+    };
+    let start = of(&run.sim.model);
+    let mut count = [[0usize; 5]; 3];
+    for &(_, kind, piece, f, x) in &start {
+        count[piece as usize][f as usize] += 1;
+        match (piece, f) {
+            (2, _) => assert!(kind == Kind::FLUID && f == face::NONE),
+            (0, 1) => assert!(x[0] < 0.0, "x- face at {x:?}"),
+            (0, 2) => assert!(x[0] > width, "x+ face at {x:?}"),
+            (0, 3) => assert!(x[1] < 0.0 && -x[1] >= (-x[0]).max(x[0] - width), "{x:?}"),
+            (1, 4) => assert!(x[1] > top - 0.5 * dp - (x[0] - 0.66).min(0.82 - x[0])),
+            (1, 1..=3) => {}
+            other => panic!("particle at {x:?}: piece and face {other:?}"),
+        }
+        if piece < 2 {
+            assert_eq!(kind, Kind::WALL);
+        }
+    }
+    // The floor under the tank's inner box: 3 layers of 3.22 / dp.
+    let floor = start
+        .iter()
+        .filter(|p| p.2 == 0 && p.3 == 3 && p.4[0] > 0.0 && p.4[0] < width)
+        .count();
+    assert_eq!(floor, 3 * (width / dp).round() as usize);
+    assert!(
+        count[0][1] > 0 && count[0][2] > 0 && count[1][4] > 0,
+        "{count:?}"
+    );
+    steps(&mut run, 120);
+    assert!(run.sim.backend.sorts > 1);
+    let after = of(&run.sim.model);
+    for (a, b) in start.iter().zip(&after) {
+        assert_eq!((a.0, a.2, a.3), (b.0, b.2, b.3));
+    }
+}
+
+/// hydrostatic_2d with oil (rho0 800) in the tank, and with water listed first as well, so
+/// that the walls are built with water's constants.
+fn oil_tanks() -> (Case, Case) {
+    let oil = shipped_with(
+        "hydrostatic_2d",
+        &[
+            (
+                "name = \"water\"\nrho0 = 1000.0",
+                "name = \"oil\"\nrho0 = 800.0",
+            ),
+            ("fluid = \"water\"", "fluid = \"oil\""),
+        ],
+    );
+    let mut src = oil.source.clone();
+    src = src.replacen(
+        "[[fluid]]",
+        "[[fluid]]\nname = \"water\"\nrho0 = 1000.0\nkinematic_viscosity = 1.0e-6\n\n[[fluid]]",
+        1,
+    );
+    let both = Case::parse(&oil.path, src).unwrap();
+    (oil, both)
+}
+
+#[test]
+fn walls_show_each_fluid_its_own_density() {
+    // The walls of the second case are water's; the oil must see them as in the first.
+    let (oil, both) = oil_tanks();
+    let mut runs = [quiet::<2>(&oil), quiet::<2>(&both)];
+    assert_eq!(runs[1].sim.model.fluids.len(), 2);
+    for run in &mut runs {
+        steps(run, 200);
+    }
+    let fluid_state = |run: &lahar_sim::run::Run<2, lahar_sim::backend::Cpu<2>>| {
+        let m = &run.sim.model;
+        let (c, f) = (m.particles.core, &m.particles.fields);
+        let mut v: Vec<(u32, [f64; 2], f64)> = (0..m.particles.len())
+            .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
+            .map(|i| (f.ints(c.id)[i], f.vector::<2>(c.x)[i], f.scalar(c.rho)[i]))
+            .collect();
+        v.sort_by_key(|p| p.0);
+        v
+    };
+    let (a, b) = (fluid_state(&runs[0]), fluid_state(&runs[1]));
+    assert_eq!(a.len(), b.len());
+    let dp = runs[0].sim.model.dp;
+    let (mut dx, mut drho) = (0.0f64, 0.0f64);
+    for (p, q) in a.iter().zip(&b) {
+        assert_eq!(p.0, q.0);
+        dx = dx.max((p.1[0] - q.1[0]).hypot(p.1[1] - q.1[1]) / dp);
+        drho = drho.max((p.2 - q.2).abs() / 800.0);
+    }
+    eprintln!("after 200 steps: max |dx| {dx:.2e} dp, max |drho| {drho:.2e} rho0");
+    // The wall's mass in oil, m_w 800/1000, rounds differently from 800 dp^2: nothing else.
+    assert!(dx < 1e-9 && drho < 1e-12, "dx {dx:e} dp, drho {drho:e}");
+}

@@ -26,16 +26,20 @@ bound! {
         cs: F = "sound_speed",
         kind: u32 = "kind",
         fluid: u32 = "fluid",
+        rho0_of: F = "rho0",
     }
 }
 
 bound! {
     /// The physics terms' constants: per-fluid arrays (`delta h c0`, `rho0`, `c0`) and
-    /// vectors of length `dim` (gravity, gravity plus body force).
+    /// vectors of length `dim` (gravity, gravity plus body force); the EOS constants for the
+/// walls of a case with several fluids.
     pub struct Terms<F> => TermsLaunch {
         delta_h_c0: F = "delta_h_c0",
         rho0: F = "rho0",
         c0: F = "c0",
+        stiffness: F = "stiffness",
+        gamma: F = "gamma",
         gravity: F = "gravity",
         external: F = "external",
     }
@@ -56,12 +60,22 @@ pub struct Home<F: Float> {
     pub consts: ForceConsts<F>,
 }
 
+/// Particle `i`; its fluid's `rho0` only where `several_fluids` is 1.
 #[cube]
-fn point<F: Float>(s: &State<F>, i: usize, #[comptime] dim: u32) -> ForcePoint<F> {
+fn point<F: Float>(
+    s: &State<F>,
+    i: usize,
+    several_fluids: u32,
+    #[comptime] dim: u32,
+) -> ForcePoint<F> {
     let v = load::<F>(&s.v, i, dim);
     let mut v_viscous = v;
     if lends_mirror_velocity(s.kind[i]) {
         v_viscous = load::<F>(&s.v_mirror, i, dim);
+    }
+    let mut rho0 = F::new(0.0);
+    if several_fluids == 1u32 {
+        rho0 = s.rho0_of[s.fluid[i] as usize];
     }
     ForcePoint::<F> {
         v,
@@ -73,6 +87,7 @@ fn point<F: Float>(s: &State<F>, i: usize, #[comptime] dim: u32) -> ForcePoint<F
         c: s.cs[i],
         kind: s.kind[i],
         fluid: s.fluid[i],
+        rho0,
     }
 }
 
@@ -91,14 +106,14 @@ impl<F: Real> Gather<F> for State<F> {
     ) {
         // Cut before loading: most candidates of the 3^D cells lie beyond the support.
         if in_support::<F>(r2, home.consts.support2) {
-            let pb = point::<F>(this, b, dim);
+            let pb = point::<F>(this, b, home.consts.several_fluids, dim);
             force_pair::<F>(sums, &home.point, &pb, r, r2, &home.consts, dim);
         }
     }
 }
 
-/// `diffusion`, `hydrostatic` and `artificial` are 0 or 1; `alpha` is the artificial
-/// viscosity's alpha.
+/// `diffusion`, `hydrostatic`, `artificial` and `several_fluids` are 0 or 1; `alpha` is
+/// the artificial viscosity's alpha.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn force<F: Real>(
@@ -111,6 +126,7 @@ pub fn force<F: Real>(
     diffusion: u32,
     hydrostatic: u32,
     artificial: u32,
+    several_fluids: u32,
     out: &mut Rates<F>,
     #[comptime] dim: u32,
 ) {
@@ -118,7 +134,7 @@ pub fn force<F: Real>(
     if a < s.rho.len() && s.kind[a] == FLUID {
         let fa = s.fluid[a] as usize;
         let home = Home::<F> {
-            point: point::<F>(s, a, dim),
+            point: point::<F>(s, a, several_fluids, dim),
             consts: ForceConsts::<F> {
                 h,
                 f_norm,
@@ -132,6 +148,9 @@ pub fn force<F: Real>(
                 artificial,
                 alpha_h: alpha * h,
                 gravity: load::<F>(&terms.gravity, 0usize, dim),
+                several_fluids,
+                stiffness: terms.stiffness[fa],
+                gamma: terms.gamma[fa],
             },
         };
         let mut sums = force_sums::<F>(load::<F>(&terms.external, 0usize, dim));

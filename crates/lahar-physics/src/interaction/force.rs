@@ -4,6 +4,7 @@
 //! instability can be traced to the term that produced it.
 
 use super::{SAME_FLUID, WALL_NEIGHBOUR, in_support, relation};
+use crate::eos::cole_density;
 use crate::kernel::wendland_f;
 use crate::math::Real;
 use crate::pair;
@@ -23,6 +24,9 @@ pub struct ForcePoint<F: Float> {
     pub c: F,
     pub kind: u32,
     pub fluid: u32,
+    /// `rho0` of the particle's fluid (of the fluid a wall was built with), loaded only
+    /// where walls serve several fluids (else unused).
+    pub rho0: F,
 }
 
 /// The constants of the interaction for a particle of one fluid. Flags are 0 or 1.
@@ -45,6 +49,12 @@ pub struct ForceConsts<F: Float> {
     pub alpha_h: F,
     /// Gravity alone: hydrostatic equilibrium follows it, a body force drives flow instead.
     pub gravity: V3<F>,
+    /// 1 where the case has several fluids: a wall then shows each fluid particle its
+    /// pressure at that fluid's density ([`wall_seen_by`]).
+    pub several_fluids: u32,
+    /// The stiffness `B` and exponent `gamma` of the particle's fluid.
+    pub stiffness: F,
+    pub gamma: F,
 }
 
 /// The terms of one particle's rates, summed over its neighbours.
@@ -73,6 +83,22 @@ pub fn force_sums<F: Float>(external: V3<F>) -> ForceSums<F> {
     }
 }
 
+/// The density and mass a wall particle `b` shows a fluid particle of another fluid than
+/// the one it was built with: its pressure at that fluid's density (the EOS of the particle
+/// it interacts with, inverted) and the mass of its volume in that fluid. Its own values
+/// otherwise, so that a single fluid sees its walls as built.
+#[cube]
+#[inline(always)]
+pub fn wall_seen_by<F: Real>(a: &ForcePoint<F>, b: &ForcePoint<F>, k: &ForceConsts<F>) -> (F, F) {
+    let mut rho = b.rho;
+    let mut m = b.m;
+    if k.several_fluids == 1u32 && b.fluid != a.fluid {
+        rho = cole_density::<F>(b.p, k.rho0, k.stiffness, k.gamma);
+        m = b.m * (k.rho0 / b.rho0);
+    }
+    (rho, m)
+}
+
 /// Neighbour `b`'s contribution to fluid particle `a`'s sums.
 #[cube]
 #[inline(always)]
@@ -88,9 +114,16 @@ pub fn force_pair<F: Real>(
     if in_support::<F>(r2, k.support2) {
         let fab = wendland_f::<F>(F::sqrt_of(r2) / k.h, k.f_norm);
         let rel = relation(a.fluid, b.kind, b.fluid);
+        let mut rho_b = b.rho;
+        let mut m_b = b.m;
+        if rel == WALL_NEIGHBOUR {
+            let seen = wall_seen_by::<F>(a, b, k);
+            rho_b = seen.0;
+            m_b = seen.1;
+        }
         let v_ab = sub::<F>(a.v, b.v, dim);
         let v_dot_r = dot::<F>(v_ab, r, dim);
-        s.continuity += pair::continuity::<F>(b.m, v_dot_r, fab);
+        s.continuity += pair::continuity::<F>(m_b, v_dot_r, fab);
         if k.diffusion == 1u32 && rel == SAME_FLUID {
             let mut hydro = F::new(0.0);
             if k.hydrostatic == 1u32 {
@@ -105,7 +138,7 @@ pub fn force_pair<F: Real>(
         }
         add_scaled::<F>(
             &mut s.pressure,
-            pair::pressure::<F>(b.m, a.p, a.rho, b.p, b.rho, fab),
+            pair::pressure::<F>(m_b, a.p, a.rho, b.p, rho_b, fab),
             r,
             dim,
         );
@@ -118,7 +151,7 @@ pub fn force_pair<F: Real>(
         }
         add_scaled::<F>(
             &mut s.viscous,
-            pair::morris_viscosity::<F>(b.m, a.mu, mu_b, a.rho, b.rho, fab),
+            pair::morris_viscosity::<F>(m_b, a.mu, mu_b, a.rho, rho_b, fab),
             sub::<F>(a.v, b.v_viscous, dim),
             dim,
         );
@@ -126,8 +159,8 @@ pub fn force_pair<F: Real>(
             let coef = pair::artificial_viscosity::<F>(
                 k.alpha_h,
                 F::new(0.5) * (a.c + c_b),
-                F::new(0.5) * (a.rho + b.rho),
-                b.m,
+                F::new(0.5) * (a.rho + rho_b),
+                m_b,
                 v_dot_r,
                 r2,
                 k.h2,

@@ -422,7 +422,7 @@ fn particles<const D: usize>(
     particles.fields.resize(total);
     let c = particles.core;
     let mut i = 0;
-    for p in pieces {
+    for (piece, p) in pieces.iter().enumerate() {
         let top = p
             .points
             .iter()
@@ -450,6 +450,8 @@ fn particles<const D: usize>(
             fl.ints_mut(c.id)[i] = i as u32;
             fl.ints_mut(c.kind)[i] = p.kind;
             fl.ints_mut(c.fluid)[i] = p.fluid;
+            fl.ints_mut(c.piece)[i] = piece as u32;
+            fl.ints_mut(c.face)[i] = p.surface.face(x);
             i += 1;
         }
     }

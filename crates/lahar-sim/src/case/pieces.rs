@@ -6,7 +6,7 @@ use super::Case;
 use super::context::{AXES, Ctx, axis_index};
 use super::error::CaseError;
 use super::schema::Shape;
-use crate::geometry::{Region, fill, tank_outer, tank_walls};
+use crate::geometry::{Region, face, fill, tank_face, tank_outer, tank_walls};
 use crate::particles::Kind;
 use crate::vector::{Vector, dot, norm};
 use std::collections::HashMap;
@@ -20,6 +20,27 @@ pub(super) struct Piece<const D: usize> {
     pub(super) solid: Vec<Region<D>>,
     /// A fluid piece's region: it replaces fluid of earlier pieces there.
     pub(super) fills: Option<Region<D>>,
+    pub(super) surface: Surface<D>,
+}
+
+/// The surfaces a wall piece's particles belong to (their `face`).
+pub(super) enum Surface<const D: usize> {
+    /// Fluid: no face.
+    None,
+    /// The nearest surface of a solid region.
+    Of(Region<D>),
+    /// The face of a tank's inner box that a wall layer lies outside of.
+    Tank { min: Vector<D>, max: Vector<D> },
+}
+
+impl<const D: usize> Surface<D> {
+    pub(super) fn face(&self, x: &Vector<D>) -> u32 {
+        match self {
+            Surface::None => face::NONE,
+            Surface::Of(region) => region.face(x),
+            Surface::Tank { min, max } => tank_face(min, max, x),
+        }
+    }
 }
 
 impl<const D: usize> Piece<D> {
@@ -31,6 +52,7 @@ impl<const D: usize> Piece<D> {
             points: fill(&region, dp, None),
             solid: vec![],
             fills: Some(region),
+            surface: Surface::None,
         }
     }
 
@@ -40,8 +62,9 @@ impl<const D: usize> Piece<D> {
             kind: Kind::WALL,
             fluid: 0,
             points: fill(&region, dp, thickness),
-            solid: vec![region],
+            solid: vec![region.clone()],
             fills: None,
+            surface: Surface::Of(region),
         }
     }
 }
@@ -263,6 +286,7 @@ fn tank<const D: usize>(
         points,
         solid,
         fills: None,
+        surface: Surface::Tank { min: lo, max: hi },
     })
 }
 

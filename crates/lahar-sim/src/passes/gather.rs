@@ -3,6 +3,7 @@
 //! the cells around a point), and the host loaders that read a particle's values into the
 //! interaction's types.
 
+use crate::materials::Fluid;
 use crate::model::Model;
 use crate::neighbours::NeighbourList;
 use crate::space::Space;
@@ -77,6 +78,9 @@ pub struct HostParticles<'a, const D: usize> {
     pub c: &'a [f64],
     pub kind: &'a [u32],
     pub fluid: &'a [u32],
+    pub fluids: &'a [Fluid],
+    /// Whether the case has several fluids (walls then show each its own density).
+    pub several_fluids: bool,
 }
 
 impl<'a, const D: usize> HostParticles<'a, D> {
@@ -93,6 +97,8 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             c: f.scalar(c.c),
             kind: f.ints(c.kind),
             fluid: f.ints(c.fluid),
+            fluids: &model.fluids,
+            several_fluids: model.fluids.len() > 1,
         }
     }
 
@@ -118,6 +124,11 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             c: self.c[i],
             kind: self.kind[i],
             fluid: self.fluid[i],
+            rho0: if self.several_fluids {
+                self.fluids[self.fluid[i] as usize].rho0
+            } else {
+                0.0
+            },
         }
     }
 }
@@ -141,5 +152,8 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         artificial: u32::from(phys.artificial_viscosity.is_some()),
         alpha_h: phys.artificial_viscosity.map_or(0.0, |alpha| alpha * h),
         gravity: V3::of(&phys.gravity),
+        several_fluids: u32::from(model.fluids.len() > 1),
+        stiffness: mat.stiffness(),
+        gamma: mat.gamma,
     }
 }
