@@ -14,8 +14,49 @@ pub trait Named<R: Runtime> {
 /// Declares a kernel buffer struct bound by name:
 /// `bound! { pub struct State<F> => StateLaunch { v: F = "velocity", kind: u32 = "kind" } }`
 /// gives `State<F>` (the kernel argument), `State::<F>::NAMES` and `State::<F>::bind(gpu)`.
+/// `F` binds f32 arrays; a struct `<P, F>` or `<P>` binds f64 arrays (the positions) as `P`.
 #[macro_export]
 macro_rules! bound {
+    ($(#[$meta:meta])* pub struct $name:ident<P> => $launch:ident {
+        $($(#[$fmeta:meta])* $field:ident : $ty:ty = $key:literal),* $(,)?
+    }) => {
+        $(#[$meta])*
+        #[derive(CubeLaunch, CubeType)]
+        pub struct $name<P: Float> {
+            $($(#[$fmeta])* pub $field: Array<$ty>),*
+        }
+
+        impl<P: Float> $name<P> {
+            /// The names of the arrays it binds, in field order.
+            pub const NAMES: &'static [&'static str] = &[$($key),*];
+
+            pub fn bind<R: Runtime>(
+                source: &impl $crate::bind::Named<R>,
+            ) -> $launch<f64, R> {
+                $launch::new($(source.named($key)),*)
+            }
+        }
+    };
+    ($(#[$meta:meta])* pub struct $name:ident<P, F> => $launch:ident {
+        $($(#[$fmeta:meta])* $field:ident : $ty:ty = $key:literal),* $(,)?
+    }) => {
+        $(#[$meta])*
+        #[derive(CubeLaunch, CubeType)]
+        pub struct $name<P: Float, F: Float> {
+            $($(#[$fmeta])* pub $field: Array<$ty>),*
+        }
+
+        impl<P: Float, F: Float> $name<P, F> {
+            /// The names of the arrays it binds, in field order.
+            pub const NAMES: &'static [&'static str] = &[$($key),*];
+
+            pub fn bind<R: Runtime>(
+                source: &impl $crate::bind::Named<R>,
+            ) -> $launch<f64, f32, R> {
+                $launch::new($(source.named($key)),*)
+            }
+        }
+    };
     ($(#[$meta:meta])* pub struct $name:ident<F> => $launch:ident {
         $($(#[$fmeta:meta])* $field:ident : $ty:ty = $key:literal),* $(,)?
     }) => {

@@ -358,8 +358,8 @@ fn viscosity_kernel_matches_the_cpu_pass_in_2d_and_3d() {
 /// constant tables), so a declaration cannot drift from what the device reads and writes.
 #[test]
 fn every_kernel_binds_what_its_pass_declares() {
-    use lahar_gpu::kernels::{eos, force, probes, step, viscosity, wall};
-    use lahar_sim::passes::declare::{DT, SAMPLE};
+    use lahar_gpu::kernels::{eos, force, probes, reduce, step, viscosity, wall};
+    use lahar_sim::passes::declare::{DT, LISTS_CHECK, SAMPLE, STABILITY, SUMMARY};
     use std::collections::BTreeSet;
     let mut registry = lahar_sim::particles::Particles::new(3);
     registry.enable_shear_rate();
@@ -377,7 +377,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     };
     let declared =
         |p: &Pass| -> BTreeSet<&'static str> { p.reads.iter().chain(p.writes).copied().collect() };
-    let cases: [(&Pass, BTreeSet<&str>); 6] = [
+    let cases: [(&Pass, BTreeSet<&str>); 9] = [
         (
             &EOS,
             fields(&[eos::State::<f32>::NAMES, eos::Pressure::<f32>::NAMES]),
@@ -397,6 +397,9 @@ fn every_kernel_binds_what_its_pass_declares() {
         // The reduction's key, the id, is bound beside the limit's inputs.
         (&DT, fields(&[step::Limited::<f32>::NAMES, &["id"]])),
         (&SAMPLE, fields(&[probes::Fluid::<f32>::NAMES])),
+        (&STABILITY, fields(&[step::Checked::<f64, f32>::NAMES])),
+        (&LISTS_CHECK, fields(&[step::Moved::<f64>::NAMES])),
+        (&SUMMARY, fields(&[reduce::Summed::<f32>::NAMES])),
     ];
     for (pass, bound) in cases {
         assert_eq!(bound, declared(pass), "pass {}", pass.name);

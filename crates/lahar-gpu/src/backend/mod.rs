@@ -497,18 +497,12 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
     }
 
     fn find_unstable(&mut self, model: &mut Model<D>) -> Option<(usize, String)> {
-        let c = model.particles.core;
         let ok = self.empty(self.n, 4);
         step::stable::launch::<f64, f32, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            self.field(c.x).arg(),
-            self.field(c.v).arg(),
-            self.field(c.rho).arg(),
-            self.int[c.kind.0].arg(),
-            self.int[c.fluid.0].arg(),
-            self.named("rho0"),
+            step::Checked::<f64, f32>::bind(self),
             model.physics.max_density_deviation as f32,
             f64::MAX,
             f32::MAX,
@@ -549,18 +543,14 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
     }
 
     /// Summed on the device in f64, in stages of fixed shape.
-    fn summary(&self, model: &Model<D>) -> Summary {
-        let c = model.particles.core;
+    fn summary(&self, _model: &Model<D>) -> Summary {
         let mut threads = self.n.div_ceil(REDUCE_SPAN).max(1);
         let mut partial = self.empty(6 * threads, 8);
         reduce::summary_stage::launch::<f32, f64, R>(
             &self.client,
             Self::blocks(threads),
             Self::dim(),
-            self.field(c.v).arg(),
-            self.field(c.m).arg(),
-            self.field(c.rho).arg(),
-            self.int[c.kind.0].arg(),
+            reduce::Summed::<f32>::bind(self),
             threads as u32,
             partial.arg(),
             D as u32,

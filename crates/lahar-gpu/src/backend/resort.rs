@@ -4,16 +4,13 @@ use super::*;
 
 impl<R: Runtime> Gpu<R> {
     pub(super) fn lists_valid<const D: usize>(&self, model: &Model<D>) -> bool {
-        let c = model.particles.core;
         let k = self.consts();
         let ok = self.empty(self.n, 4);
         step::lists_valid::launch::<f64, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            self.field(c.x).arg(),
-            self.field(c.x_built).arg(),
-            self.int[c.kind.0].arg(),
+            step::Moved::<f64>::bind(self),
             k.lo64.arg(),
             k.hi64.arg(),
             k.periodic.arg(),

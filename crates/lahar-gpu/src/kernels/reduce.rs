@@ -3,6 +3,7 @@
 //! The minimum of (value, key) pairs, ties to the smaller key, is one and the same whatever
 //! the grouping, so the result does not depend on the device or the launch shape.
 
+use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::codes::FLUID;
 
@@ -39,16 +40,22 @@ pub fn min_stage<V: Numeric + CubeElement>(
     }
 }
 
+bound! {
+    /// What the global diagnostics read.
+    pub struct Summed<F> => SummedLaunch {
+        v: F = "velocity",
+        m: F = "mass",
+        rho: F = "density",
+        kind: u32 = "kind",
+    }
+}
+
 /// First stage of the global diagnostics (PHYSICS.md §7 output): thread `t` of `threads` sums,
 /// in f64, over fluid particles `t, t + threads, ...` the kinetic energy `m v^2 / 2`, the
 /// count, the volume `m / rho` and the momentum `m v` (three slots), into `out[6 t ..]`.
 #[cube(launch)]
-#[allow(clippy::too_many_arguments)]
 pub fn summary_stage<F: Float, P: Float>(
-    v: &Array<F>,
-    m: &Array<F>,
-    rho: &Array<F>,
-    kind: &Array<u32>,
+    s: &Summed<F>,
     threads: u32,
     out: &mut Array<P>,
     #[comptime] dim: u32,
@@ -63,22 +70,22 @@ pub fn summary_stage<F: Float, P: Float>(
         let mut p2 = P::new(0.0);
         let mut i = t;
         loop {
-            if i >= kind.len() as u32 {
+            if i >= s.kind.len() as u32 {
                 break;
             }
             let iu = i as usize;
-            if kind[iu] == FLUID {
-                let mi = P::cast_from(m[iu]);
+            if s.kind[iu] == FLUID {
+                let mi = P::cast_from(s.m[iu]);
                 let base = iu * dim as usize;
-                let v0 = P::cast_from(v[base]);
-                let v1 = P::cast_from(v[base + 1]);
+                let v0 = P::cast_from(s.v[base]);
+                let v1 = P::cast_from(s.v[base + 1]);
                 let mut v2 = P::new(0.0);
                 if dim == 3 {
-                    v2 = P::cast_from(v[base + 2]);
+                    v2 = P::cast_from(s.v[base + 2]);
                 }
                 ke += P::new(0.5) * mi * (v0 * v0 + v1 * v1 + v2 * v2);
                 count += P::new(1.0);
-                volume += mi / P::cast_from(rho[iu]);
+                volume += mi / P::cast_from(s.rho[iu]);
                 p0 += mi * v0;
                 p1 += mi * v1;
                 p2 += mi * v2;

@@ -60,18 +60,24 @@ pub fn limit<F: Real>(
     }
 }
 
+bound! {
+    /// What the instability check reads.
+    pub struct Checked<P, F> => CheckedLaunch {
+        x: P = "position",
+        v: F = "velocity",
+        rho: F = "density",
+        kind: u32 = "kind",
+        fluid: u32 = "fluid",
+        rho0: F = "rho0",
+    }
+}
+
 /// 0 for a fluid particle whose position or velocity is not finite or whose density is
 /// outside `rho0 (1 ± max_dev)`, 1 elsewhere. NaN fails every ordered comparison, so a
 /// component is finite exactly when `|c| <= big` holds.
 #[cube(launch)]
-#[allow(clippy::too_many_arguments)]
 pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
-    x: &Array<P>,
-    v: &Array<F>,
-    rho: &Array<F>,
-    kind: &Array<u32>,
-    fluid: &Array<u32>,
-    rho0: &Array<F>,
+    s: &Checked<P, F>,
     max_dev: F,
     big_p: P,
     big: F,
@@ -79,17 +85,18 @@ pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
     #[comptime] dim: u32,
 ) {
     let i = ABSOLUTE_POS;
-    if i < kind.len() {
+    if i < s.kind.len() {
         let mut good = 1u32;
-        if kind[i] == FLUID {
+        if s.kind[i] == FLUID {
             for k in 0..dim {
                 let j = i * dim as usize + k as usize;
-                let finite = P::abs(x[j]) <= big_p && F::abs(v[j]) <= big;
+                let finite = P::abs(s.x[j]) <= big_p && F::abs(s.v[j]) <= big;
                 if !finite {
                     good = 0u32;
                 }
             }
-            let in_range = F::abs(rho[i] / rho0[fluid[i] as usize] - F::new(1.0)) <= max_dev;
+            let rho0 = s.rho0[s.fluid[i] as usize];
+            let in_range = F::abs(s.rho[i] / rho0 - F::new(1.0)) <= max_dev;
             if !in_range {
                 good = 0u32;
             }
@@ -98,14 +105,21 @@ pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
     }
 }
 
+bound! {
+    /// What the rebuild check reads: the positions now and at the last build.
+    pub struct Moved<P> => MovedLaunch {
+        x: P = "position",
+        built: P = "position_at_list_build",
+        kind: u32 = "kind",
+    }
+}
+
 /// 0 where a particle has moved more than `limit` since the lists were built (nearest image
 /// on periodic axes) or a fluid particle has left `[lo, hi]` on a non-periodic axis, else 1.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn lists_valid<P: Float + CubeElement>(
-    x: &Array<P>,
-    built: &Array<P>,
-    kind: &Array<u32>,
+    s: &Moved<P>,
     lo: &Array<P>,
     hi: &Array<P>,
     periodic: &Array<u32>,
@@ -114,13 +128,13 @@ pub fn lists_valid<P: Float + CubeElement>(
     #[comptime] dim: u32,
 ) {
     let i = ABSOLUTE_POS;
-    if i < kind.len() {
+    if i < s.kind.len() {
         let mut d2 = P::new(0.0);
         let mut inside = true;
         for k in 0..dim {
             let ku = k as usize;
             let j = i * dim as usize + ku;
-            let mut d = x[j] - built[j];
+            let mut d = s.x[j] - s.built[j];
             if periodic[ku] == 1u32 {
                 let period = hi[ku] - lo[ku];
                 if d > period * P::new(0.5) {
@@ -128,13 +142,13 @@ pub fn lists_valid<P: Float + CubeElement>(
                 } else if d < P::new(0.0) - period * P::new(0.5) {
                     d += period;
                 }
-            } else if x[j] < lo[ku] || x[j] > hi[ku] {
+            } else if s.x[j] < lo[ku] || s.x[j] > hi[ku] {
                 inside = false;
             }
             d2 += d * d;
         }
         let mut good = 1u32;
-        if d2 > limit2 || (kind[i] == FLUID && !inside) {
+        if d2 > limit2 || (s.kind[i] == FLUID && !inside) {
             good = 0u32;
         }
         ok[i] = good;

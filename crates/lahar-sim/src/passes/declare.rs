@@ -119,5 +119,33 @@ pub const SAMPLE: Pass = Pass {
     limits: &[],
 };
 
+/// Whether every fluid particle's state is finite and its density within range (after each
+/// step; the first failing particle is then found on the host).
+pub const STABILITY: Pass = Pass {
+    name: "stability",
+    shape: Shape::Reduction,
+    reads: &["position", "velocity", "density", "kind", "fluid"],
+    writes: &[],
+    limits: &[],
+};
+
+/// Whether the neighbour lists still hold: no particle past the skin, no fluid particle out.
+pub const LISTS_CHECK: Pass = Pass {
+    name: "lists_check",
+    shape: Shape::Reduction,
+    reads: &["position", "position_at_list_build", "kind"],
+    writes: &[],
+    limits: &[],
+};
+
+/// The global diagnostics (kinetic energy, count, volume, momentum).
+pub const SUMMARY: Pass = Pass {
+    name: "summary",
+    shape: Shape::Reduction,
+    reads: &["velocity", "mass", "density", "kind"],
+    writes: &[],
+    limits: &[],
+};
+
 /// One force evaluation, in order.
 pub const EVALUATION: [Pass; 4] = [EOS, WALL, VISCOSITY, FORCE];
