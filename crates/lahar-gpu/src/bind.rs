@@ -17,64 +17,36 @@ pub trait Named<R: Runtime> {
 /// `F` binds f32 arrays; a struct `<P, F>` or `<P>` binds f64 arrays (the positions) as `P`.
 #[macro_export]
 macro_rules! bound {
-    ($(#[$meta:meta])* pub struct $name:ident<P> => $launch:ident {
+    ($(#[$meta:meta])* pub struct $name:ident<$($g:ident),+> => $launch:ident {
         $($(#[$fmeta:meta])* $field:ident : $ty:ty = $key:literal),* $(,)?
     }) => {
         $(#[$meta])*
         #[derive(CubeLaunch, CubeType)]
-        pub struct $name<P: Float> {
+        pub struct $name<$($g: Float),+> {
             $($(#[$fmeta])* pub $field: Array<$ty>),*
         }
 
-        impl<P: Float> $name<P> {
+        impl<$($g: Float),+> $name<$($g),+> {
             /// The names of the arrays it binds, in field order.
             pub const NAMES: &'static [&'static str] = &[$($key),*];
 
             pub fn bind<R: Runtime>(
                 source: &impl $crate::bind::Named<R>,
-            ) -> $launch<f64, R> {
+            ) -> $launch<$($crate::bound_element!($g)),+, R> {
                 $launch::new($(source.named($key)),*)
             }
         }
     };
-    ($(#[$meta:meta])* pub struct $name:ident<P, F> => $launch:ident {
-        $($(#[$fmeta:meta])* $field:ident : $ty:ty = $key:literal),* $(,)?
-    }) => {
-        $(#[$meta])*
-        #[derive(CubeLaunch, CubeType)]
-        pub struct $name<P: Float, F: Float> {
-            $($(#[$fmeta])* pub $field: Array<$ty>),*
-        }
+}
 
-        impl<P: Float, F: Float> $name<P, F> {
-            /// The names of the arrays it binds, in field order.
-            pub const NAMES: &'static [&'static str] = &[$($key),*];
-
-            pub fn bind<R: Runtime>(
-                source: &impl $crate::bind::Named<R>,
-            ) -> $launch<f64, f32, R> {
-                $launch::new($(source.named($key)),*)
-            }
-        }
+/// The element type a [`bound!`] parameter binds: `F` f32, `P` f64.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! bound_element {
+    (F) => {
+        f32
     };
-    ($(#[$meta:meta])* pub struct $name:ident<F> => $launch:ident {
-        $($(#[$fmeta:meta])* $field:ident : $ty:ty = $key:literal),* $(,)?
-    }) => {
-        $(#[$meta])*
-        #[derive(CubeLaunch, CubeType)]
-        pub struct $name<F: Float> {
-            $($(#[$fmeta])* pub $field: Array<$ty>),*
-        }
-
-        impl<F: Float> $name<F> {
-            /// The names of the arrays it binds, in field order.
-            pub const NAMES: &'static [&'static str] = &[$($key),*];
-
-            pub fn bind<R: Runtime>(
-                source: &impl $crate::bind::Named<R>,
-            ) -> $launch<f32, R> {
-                $launch::new($(source.named($key)),*)
-            }
-        }
+    (P) => {
+        f64
     };
 }

@@ -66,12 +66,8 @@ impl<const D: usize> Region<D> {
                 axis,
                 half_length,
             } => {
-                let radial = (0..D)
-                    .filter(|k| k != axis)
-                    .map(|k| (x[k] - center[k]).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                (radius - radial).min(half_length - (x[*axis] - center[*axis]).abs())
+                let (side, end, _) = cylinder_depths((center, *radius, *axis, *half_length), x);
+                side.min(end)
             }
         }
     }
@@ -86,13 +82,8 @@ impl<const D: usize> Region<D> {
         match self {
             Region::Box { min, max } => {
                 let sides = (0..D).flat_map(|k| [(k, 0, x[k] - min[k]), (k, 1, max[k] - x[k])]);
-                let (k, side, _) =
-                    sides.fold(
-                        (0, 0, f64::INFINITY),
-                        |best, s| {
-                            if s.2 < best.2 { s } else { best }
-                        },
-                    );
+                // The first of equally near faces.
+                let (k, side, _) = sides.min_by(|a, b| a.2.total_cmp(&b.2)).expect("D > 0");
                 face::of_box(k, side)
             }
             Region::Ball { .. } => face::ROUND,
@@ -102,13 +93,8 @@ impl<const D: usize> Region<D> {
                 axis,
                 half_length,
             } => {
-                let radial = (0..D)
-                    .filter(|k| k != axis)
-                    .map(|k| (x[k] - center[k]).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                let along = x[*axis] - center[*axis];
-                if radius - radial <= half_length - along.abs() {
+                let (side, end, along) = cylinder_depths((center, *radius, *axis, *half_length), x);
+                if side <= end {
                     face::ROUND
                 } else if along < 0.0 {
                     face::LOW_END
@@ -118,6 +104,21 @@ impl<const D: usize> Region<D> {
             }
         }
     }
+}
+
+/// A cylinder's depths of `x` below its round side and below its nearer end, and the offset
+/// of `x` along the axis from the centre.
+fn cylinder_depths<const D: usize>(
+    (center, radius, axis, half_length): (&Vector<D>, f64, usize, f64),
+    x: &Vector<D>,
+) -> (f64, f64, f64) {
+    let radial = (0..D)
+        .filter(|&k| k != axis)
+        .map(|k| (x[k] - center[k]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let along = x[axis] - center[axis];
+    (radius - radial, half_length - along.abs(), along)
 }
 
 /// The `face` codes of wall particles: which surface of its piece a particle lies nearest.
@@ -140,9 +141,8 @@ pub mod face {
 /// corner), on that side.
 pub fn tank_face<const D: usize>(min: &Vector<D>, max: &Vector<D>, x: &Vector<D>) -> u32 {
     let sides = (0..D).flat_map(|k| [(k, 0, min[k] - x[k]), (k, 1, x[k] - max[k])]);
-    let (k, side, _) = sides.fold((0, 0, f64::NEG_INFINITY), |best, s| {
-        if s.2 > best.2 { s } else { best }
-    });
+    // The first of equally far: the least by reversed order.
+    let (k, side, _) = sides.min_by(|a, b| b.2.total_cmp(&a.2)).expect("D > 0");
     face::of_box(k, side)
 }
 

@@ -60,12 +60,12 @@ pub struct Home<F: Float> {
     pub consts: ForceConsts<F>,
 }
 
-/// Particle `i`; its fluid's `rho0` only where `several_fluids` is 1.
+/// Particle `i`; its fluid's `rho0` only where the case has several fluids.
 #[cube]
 fn point<F: Float>(
     s: &State<F>,
     i: usize,
-    several_fluids: u32,
+    #[comptime] several_fluids: bool,
     #[comptime] dim: u32,
 ) -> ForcePoint<F> {
     let v = load::<F>(&s.v, i, dim);
@@ -74,7 +74,7 @@ fn point<F: Float>(
         v_viscous = load::<F>(&s.v_mirror, i, dim);
     }
     let mut rho0 = F::new(0.0);
-    if several_fluids == 1u32 {
+    if several_fluids {
         rho0 = s.rho0_of[s.fluid[i] as usize];
     }
     ForcePoint::<F> {
@@ -112,8 +112,8 @@ impl<F: Real> Gather<F> for State<F> {
     }
 }
 
-/// `diffusion`, `hydrostatic`, `artificial` and `several_fluids` are 0 or 1; `alpha` is
-/// the artificial viscosity's alpha.
+/// `diffusion`, `hydrostatic` and `artificial` are 0 or 1; `alpha` is the artificial
+/// viscosity's alpha; `several_fluids` whether the case has more than one fluid.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn force<F: Real>(
@@ -126,8 +126,8 @@ pub fn force<F: Real>(
     diffusion: u32,
     hydrostatic: u32,
     artificial: u32,
-    several_fluids: u32,
     out: &mut Rates<F>,
+    #[comptime] several_fluids: bool,
     #[comptime] dim: u32,
 ) {
     let a = ABSOLUTE_POS;

@@ -49,9 +49,11 @@ pub struct ForceConsts<F: Float> {
     pub alpha_h: F,
     /// Gravity alone: hydrostatic equilibrium follows it, a body force drives flow instead.
     pub gravity: V3<F>,
-    /// 1 where the case has several fluids: a wall then shows each fluid particle its
-    /// pressure at that fluid's density ([`wall_seen_by`]).
-    pub several_fluids: u32,
+    /// Whether the case has several fluids: a wall then shows each fluid particle its
+    /// pressure at that fluid's density ([`wall_seen_by`]). Known when a kernel is compiled,
+    /// so that a single-fluid kernel carries none of it.
+    #[cube(comptime)]
+    pub several_fluids: bool,
     /// The stiffness `B` and exponent `gamma` of the particle's fluid.
     pub stiffness: F,
     pub gamma: F,
@@ -86,13 +88,13 @@ pub fn force_sums<F: Float>(external: V3<F>) -> ForceSums<F> {
 /// The density and mass a wall particle `b` shows a fluid particle of another fluid than
 /// the one it was built with: its pressure at that fluid's density (the EOS of the particle
 /// it interacts with, inverted) and the mass of its volume in that fluid. Its own values
-/// otherwise, so that a single fluid sees its walls as built.
+/// otherwise.
 #[cube]
 #[inline(always)]
 pub fn wall_seen_by<F: Real>(a: &ForcePoint<F>, b: &ForcePoint<F>, k: &ForceConsts<F>) -> (F, F) {
     let mut rho = b.rho;
     let mut m = b.m;
-    if k.several_fluids == 1u32 && b.fluid != a.fluid {
+    if b.fluid != a.fluid {
         rho = cole_density::<F>(b.p, k.rho0, k.stiffness, k.gamma);
         m = b.m * (k.rho0 / b.rho0);
     }
@@ -116,7 +118,7 @@ pub fn force_pair<F: Real>(
         let rel = relation(a.fluid, b.kind, b.fluid);
         let mut rho_b = b.rho;
         let mut m_b = b.m;
-        if rel == WALL_NEIGHBOUR {
+        if k.several_fluids && rel == WALL_NEIGHBOUR {
             let seen = wall_seen_by::<F>(a, b, k);
             rho_b = seen.0;
             m_b = seen.1;

@@ -13,9 +13,10 @@ use lahar_physics::interaction::in_support;
 use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
-/// The terms of fluid particle `a`'s rates at the current state.
+/// The terms of fluid particle `a`'s rates at the current state, in a case with `SEVERAL`
+/// fluids or one: a constant the loop is compiled for.
 #[inline(always)]
-fn sums_of<const D: usize>(
+fn sums_of<const D: usize, const SEVERAL: bool>(
     walker: &Walker<D>,
     particles: &HostParticles<D>,
     consts: &ForceConsts<f64>,
@@ -23,16 +24,37 @@ fn sums_of<const D: usize>(
     nl: &NeighbourList,
     a: usize,
 ) -> ForceSums<f64> {
-    let home = particles.force_point(a);
+    let consts = &ForceConsts {
+        several_fluids: SEVERAL,
+        ..*consts
+    };
+    let home = particles.force_point::<SEVERAL>(a);
     let mut s = force_sums(external);
     for (b, r, r2) in walker.listed(nl, a) {
         // Cut before loading: a listed particle beyond the support costs no loads.
         if in_support(r2, consts.support2) {
-            let pb = particles.force_point(b);
+            let pb = particles.force_point::<SEVERAL>(b);
             force_pair(&mut s, &home, &pb, r, r2, consts, D as u32)
         }
     }
     s
+}
+
+/// [`sums_of`] compiled for the case's one fluid or several.
+#[inline(always)]
+fn sums<const D: usize>(
+    walker: &Walker<D>,
+    particles: &HostParticles<D>,
+    consts: &ForceConsts<f64>,
+    external: V3<f64>,
+    nl: &NeighbourList,
+    a: usize,
+) -> ForceSums<f64> {
+    if consts.several_fluids {
+        sums_of::<D, true>(walker, particles, consts, external, nl, a)
+    } else {
+        sums_of::<D, false>(walker, particles, consts, external, nl, a)
+    }
 }
 
 /// The terms of fluid particle `a` at the current state (diagnostics).
@@ -44,7 +66,7 @@ pub fn particle_terms<const D: usize>(
     let particles = HostParticles::of(model);
     let consts = force_consts(model, particles.fluid[a] as usize);
     let external = V3::of(&model.physics.external_acceleration());
-    sums_of(&Walker::of(model), &particles, &consts, external, nl, a)
+    sums(&Walker::of(model), &particles, &consts, external, nl, a)
 }
 
 /// Writes `acceleration` and `density_rate` of every fluid particle.
@@ -65,7 +87,7 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
             .for_each(|(a, (acc, drho))| {
                 if particles.kind[a] == Kind::FLUID {
                     let k = &consts[particles.fluid[a] as usize];
-                    let s = sums_of(&walker, &particles, k, external, nl, a);
+                    let s = sums(&walker, &particles, k, external, nl, a);
                     acc.copy_from_slice(&acceleration(&s, D as u32).to::<D>());
                     *drho = density_rate(&s);
                 }

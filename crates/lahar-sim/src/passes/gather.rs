@@ -79,8 +79,6 @@ pub struct HostParticles<'a, const D: usize> {
     pub kind: &'a [u32],
     pub fluid: &'a [u32],
     pub fluids: &'a [Fluid],
-    /// Whether the case has several fluids (walls then show each its own density).
-    pub several_fluids: bool,
 }
 
 impl<'a, const D: usize> HostParticles<'a, D> {
@@ -98,7 +96,6 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             kind: f.ints(c.kind),
             fluid: f.ints(c.fluid),
             fluids: &model.fluids,
-            several_fluids: model.fluids.len() > 1,
         }
     }
 
@@ -112,8 +109,10 @@ impl<'a, const D: usize> HostParticles<'a, D> {
         }
     }
 
+    /// Particle `i` as the force interaction reads it; its fluid's `rho0` only where the
+    /// case has `SEVERAL` fluids (a constant, so that a single-fluid loop carries none of it).
     #[inline(always)]
-    pub fn force_point(&self, i: usize) -> ForcePoint<f64> {
+    pub fn force_point<const SEVERAL: bool>(&self, i: usize) -> ForcePoint<f64> {
         ForcePoint {
             v: V3::of(&self.v[i]),
             v_viscous: self.viscous_velocity(i),
@@ -124,7 +123,7 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             c: self.c[i],
             kind: self.kind[i],
             fluid: self.fluid[i],
-            rho0: if self.several_fluids {
+            rho0: if SEVERAL {
                 self.fluids[self.fluid[i] as usize].rho0
             } else {
                 0.0
@@ -152,7 +151,7 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         artificial: u32::from(phys.artificial_viscosity.is_some()),
         alpha_h: phys.artificial_viscosity.map_or(0.0, |alpha| alpha * h),
         gravity: V3::of(&phys.gravity),
-        several_fluids: u32::from(model.fluids.len() > 1),
+        several_fluids: model.fluids.len() > 1,
         stiffness: mat.stiffness(),
         gamma: mat.gamma,
     }
