@@ -3,15 +3,18 @@
 //! Between two builds no particle moves more than the lists' skin, far less than one cell
 //! (cells are at least the search radius wide), so every particle's new cell is one of the
 //! 3^D cells adjacent to its old one. Each new cell then counts its particles by walking the
-//! adjacent old cells, and each particle finds its rank inside its new cell as the number of
+//! adjacent old cells (the one neighbour walk of `cells`, from the cell's centre), and each particle finds its rank inside its new cell as the number of
 //! particles of that cell with a smaller id, again from the adjacent old cells. Counts, a scan
 //! and ranks give every particle its destination without atomics, so the order inside a cell
 //! is by id, as on the CPU. A particle that did jump further (only an unstable run does) is
 //! flagged, and the host sorts instead.
 
-use super::cells::{Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component};
+use super::cells::{
+    Gather, Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component, walk,
+};
 use cubecl::prelude::*;
 use lahar_physics::codes::FLUID;
+use lahar_physics::vector::V3;
 
 /// The coordinates of cell `index` (axis 0 fastest).
 #[cube]
@@ -84,48 +87,99 @@ pub fn assign_cells<F: Float>(
     }
 }
 
-/// The number of particles whose new cell is `c` and whose id is below `below`, found in the
-/// 3^D old cells around `c` (grid holds the old cell ranges).
+/// The particles on the move: each one's new cell and its id.
+#[derive(CubeLaunch, CubeType)]
+pub struct Moving {
+    pub new_cell: Array<u32>,
+    pub id: Array<u32>,
+}
+
+/// The new cell counted, and the id below which its members count.
+#[derive(CubeType)]
+pub struct MembersOf {
+    pub cell: u32,
+    pub below: u32,
+}
+
+#[derive(CubeType, CubeTypeMut)]
+pub struct Count {
+    pub n: u32,
+}
+
+#[cube]
+impl<F: Float> Gather<F> for Moving {
+    type Home = MembersOf;
+    type Sums = Count;
+    fn pair(
+        this: &Self,
+        home: &MembersOf,
+        sums: &mut Count,
+        b: usize,
+        _r: V3<F>,
+        _r2: F,
+        #[comptime] _dim: u32,
+    ) {
+        if this.new_cell[b] == home.cell && this.id[b] < home.below {
+            sums.n += 1u32;
+        }
+    }
+}
+
+/// The centre of cell `c`.
+#[cube]
+fn centre<F: Float>(c: u32, grid: &Grid<F>, #[comptime] dim: u32) -> V3<F> {
+    let (c0, c1, c2) = coords::<F>(c, grid, dim);
+    let half = F::new(0.5);
+    let mut z = F::new(0.0);
+    if dim == 3 {
+        z = grid.origin[2] + (F::cast_from(c2) + half) * grid.cell[2];
+    }
+    V3::<F> {
+        x: grid.origin[0] + (F::cast_from(c0) + half) * grid.cell[0],
+        y: grid.origin[1] + (F::cast_from(c1) + half) * grid.cell[1],
+        z,
+    }
+}
+
+/// The number of particles whose new cell is `c` and whose id is below `below`: the
+/// neighbour walk from the centre of `c` visits the 3^D old cells around it (grid holds the
+/// old cell ranges; the offsets it works out on the way go unused).
 #[cube]
 fn members_below<F: Float>(
     c: u32,
     below: u32,
-    new_cell: &Array<u32>,
-    id: &Array<u32>,
+    moving: &Moving,
+    x: &Array<F>,
     grid: &Grid<F>,
     #[comptime] dim: u32,
 ) -> u32 {
-    let total = cell_count::<F>(grid, dim);
-    let (c0, c1, c2) = coords::<F>(c, grid, dim);
-    let mut n = 0u32;
-    for code in 0..adjacent_count(dim) {
-        let old = adjacent_cell::<F>(code, c0, c1, c2, grid, dim);
-        if old != total {
-            let old = old as usize;
-            for j in grid.cell_start[old]..grid.cell_start[old + 1] {
-                let j = j as usize;
-                if new_cell[j] == c && id[j] < below {
-                    n += 1u32;
-                }
-            }
-        }
-    }
-    n
+    let home = MembersOf { cell: c, below };
+    let mut count = Count { n: 0u32 };
+    walk::<F, Moving>(
+        moving,
+        &home,
+        &mut count,
+        centre::<F>(c, grid, dim),
+        x,
+        grid,
+        dim,
+    );
+    count.n
 }
 
 /// The number of particles whose new cell is `c`, for every cell `c` (ids are below
 /// `u32::MAX`).
 #[cube(launch)]
 pub fn count_cells<F: Float>(
-    new_cell: &Array<u32>,
-    id: &Array<u32>,
+    moving: &Moving,
+    x: &Array<F>,
     grid: &Grid<F>,
     counts: &mut Array<u32>,
     #[comptime] dim: u32,
 ) {
     let c = ABSOLUTE_POS as u32;
     if c < cell_count::<F>(grid, dim) {
-        counts[c as usize] = members_below::<F>(c, 0xFFFF_FFFFu32, new_cell, id, grid, dim);
+        counts[c as usize] = members_below::<F>(c, 0xFFFF_FFFFu32, moving, x, grid, dim);
     }
 }
 
@@ -195,17 +249,17 @@ pub fn chunk_starts(
 /// cell's start and its rank by id inside that cell (grid holds the old cell ranges).
 #[cube(launch)]
 pub fn destinations<F: Float>(
-    new_cell: &Array<u32>,
-    id: &Array<u32>,
+    moving: &Moving,
+    x: &Array<F>,
     grid: &Grid<F>,
     new_start: &Array<u32>,
     source: &mut Array<u32>,
     #[comptime] dim: u32,
 ) {
     let i = ABSOLUTE_POS;
-    if i < new_cell.len() && new_cell[i] != cell_count::<F>(grid, dim) {
-        let c = new_cell[i];
-        let rank = members_below::<F>(c, id[i], new_cell, id, grid, dim);
+    if i < moving.new_cell.len() && moving.new_cell[i] != cell_count::<F>(grid, dim) {
+        let c = moving.new_cell[i];
+        let rank = members_below::<F>(c, moving.id[i], moving, x, grid, dim);
         let dest = new_start[c as usize] + rank;
         source[dest as usize] = i as u32;
     }
