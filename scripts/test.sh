@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Lahar's test suite: installs what the tests need (meshio reads our VTU files back), then
-# runs every test in release mode.
+# Lahar's test suite: installs what the tests need (meshio reads our VTU files back; NVRTC and
+# the CUDA headers, from NVIDIA's wheels, compile every CUDA kernel without a GPU), then runs
+# every test in release mode.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # System packages (as root, when missing): DejaVu Sans for the text of the validation figures,
@@ -11,6 +12,10 @@ if [ "$(id -u)" = 0 ] && { [ ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.tt
     apt-get install -y --no-install-recommends fonts-dejavu-core mesa-vulkan-drivers libvulkan1
 fi
 python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore meshio
+if [ ! -e target/nvrtc/nvidia/cuda_nvrtc/lib/libnvrtc.so.12 ]; then
+    python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore \
+        --target target/nvrtc nvidia-cuda-nvrtc-cu12==12.9.86 nvidia-cuda-runtime-cu12==12.9.79
+fi
 # lavapipe wants a runtime directory.
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 cargo test --release --workspace "$@"

@@ -1,0 +1,617 @@
+//! Every CUDA kernel compiled by NVRTC without a GPU or a driver (issue 11, first part: the
+//! physics passes). CubeCL's own CUDA compiler turns each kernel, built as the backend
+//! launches it (its arguments registered from a lavapipe backend's buffers), into CUDA C++,
+//! and NVRTC, from the `nvidia-cuda-nvrtc-cu12` wheel that `scripts/test.sh` installs under
+//! `target/nvrtc`, compiles it for sm_80, sm_89 and sm_90a. `cargo test --release -p lahar-gpu
+//! nvrtc` runs this file; `LAHAR_NVRTC` names another install of the wheels.
+#![cfg(all(feature = "cuda", feature = "wgpu"))]
+
+use cubecl::CubeTask;
+use cubecl::cuda::CudaCompiler;
+use cubecl::prelude::*;
+use cubecl::wgpu::WgpuRuntime;
+use lahar_gpu::backend::Gpu;
+use lahar_gpu::bind::Named;
+use lahar_gpu::kernels::cells::Grid;
+use lahar_gpu::kernels::{eos, force, integrate, probes, reduce, sort, step, viscosity, wall};
+use lahar_sim::backend::Backend;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+mod common;
+
+const ARCHITECTURES: [&str; 3] = ["sm_80", "sm_89", "sm_90a"];
+
+/// Where the wheels are installed: the NVRTC library and the CUDA runtime headers.
+fn wheels() -> PathBuf {
+    std::env::var_os("LAHAR_NVRTC").map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/nvrtc"),
+        PathBuf::from,
+    )
+}
+
+/// Loads NVRTC from the wheel once. cudarc opens it by its soname, which then resolves to the
+/// library already loaded, so no `LD_LIBRARY_PATH` is needed.
+fn nvrtc_loaded() {
+    static LOADED: OnceLock<libloading::Library> = OnceLock::new();
+    LOADED.get_or_init(|| {
+        let lib = wheels().join("nvidia/cuda_nvrtc/lib/libnvrtc.so.12");
+        // SAFETY: loading NVRTC runs only its initialisers, which have no preconditions; the
+        // library stays loaded for the life of the process (held in the static).
+        unsafe { libloading::Library::new(&lib) }.unwrap_or_else(|e| {
+            panic!(
+                "NVRTC not found at {} ({e}); install it with scripts/test.sh or `pip install \
+                 --target target/nvrtc nvidia-cuda-nvrtc-cu12 nvidia-cuda-runtime-cu12`",
+                lib.display()
+            )
+        })
+    });
+}
+
+/// NVRTC's PTX of `source` for `arch`, or its log.
+fn nvrtc(source: &str, arch: &str) -> Result<String, String> {
+    nvrtc_loaded();
+    let include = wheels().join("nvidia/cuda_runtime/include");
+    let options = cudarc::nvrtc::CompileOptions {
+        include_paths: vec![include.display().to_string()],
+        options: vec![format!("--gpu-architecture={arch}")],
+        ..Default::default()
+    };
+    cudarc::nvrtc::compile_ptx_with_opts(source, options)
+        .map(|ptx| ptx.to_src())
+        .map_err(|e| format!("{e:?}"))
+}
+
+/// The CUDA C++ of a kernel, from CubeCL's CUDA compiler.
+fn cuda_source<K: CubeKernel + 'static>(kernel: K) -> String {
+    let task = KernelTask::<CudaCompiler, K>::new(kernel);
+    task.compile(
+        &mut CudaCompiler::default(),
+        &Default::default(),
+        ExecutionMode::Checked,
+        task.address_type(),
+    )
+    .unwrap_or_else(|e| panic!("CubeCL's CUDA compiler: {e}"))
+    .source
+}
+
+/// Compiles `source` for every architecture; the generated source is kept under
+/// `target/nvrtc/sources` for inspection.
+fn compiles(name: &str, source: &str) {
+    let dir = wheels().join("sources");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join(format!("{name}.cu")), source).unwrap();
+    for arch in ARCHITECTURES {
+        if let Err(log) = nvrtc(source, arch) {
+            panic!("{name} for {arch}: NVRTC failed:\n{log}");
+        }
+    }
+    eprintln!("{name}: compiled for {}", ARCHITECTURES.join(", "));
+}
+
+/// A lavapipe backend holding a shipped case, whose buffers give the launch arguments (a
+/// scalar argument's compilation argument is `()`: its value does not shape the kernel).
+fn backend<const D: usize>(case: &str) -> (Gpu<WgpuRuntime>, lahar_sim::model::Model<D>) {
+    let mut model = lahar_sim::case::build::<D>(&common::shipped(case))
+        .unwrap()
+        .model;
+    let mut gpu = common::lavapipe();
+    Backend::<D>::restore_neighbours(&mut gpu, &mut model);
+    (gpu, model)
+}
+
+fn launcher() -> (KernelSettings, KernelLauncher<WgpuRuntime>) {
+    let settings = KernelSettings::default()
+        .cube_dim(CubeDim::new_1d(256))
+        .address_type(AddressType::U32);
+    (settings.clone(), KernelLauncher::new(settings))
+}
+
+fn eos_source(gpu: &Gpu<WgpuRuntime>) -> String {
+    let (settings, mut l) = launcher();
+    let state = eos::State::<f32>::register(eos::State::<f32>::bind(gpu), &mut l);
+    let out = eos::Pressure::<f32>::register(eos::Pressure::<f32>::bind(gpu), &mut l);
+    cuda_source(eos::eos::Eos::<f32, WgpuRuntime>::new(
+        settings,
+        gpu.client().clone(),
+        state,
+        out,
+    ))
+}
+
+fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
+    let (settings, mut l) = launcher();
+    let particles = wall::Particles::<f32>::register(wall::Particles::<f32>::bind(gpu), &mut l);
+    let grid = Grid::<f32>::register(gpu.cells(), &mut l);
+    let external = Array::<f32>::register(gpu.named("external"), &mut l);
+    cuda_source(wall::wall::Wall::<f32, WgpuRuntime>::new(
+        settings,
+        gpu.client().clone(),
+        particles,
+        grid,
+        external,
+        (),
+        (),
+        (),
+        dim,
+    ))
+}
+
+fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, dim: u32) -> String {
+    let (settings, mut l) = launcher();
+    let state = force::State::<f32>::register(force::State::<f32>::bind(gpu), &mut l);
+    let grid = Grid::<f32>::register(gpu.cells(), &mut l);
+    let terms = force::Terms::<f32>::register(force::Terms::<f32>::bind(gpu), &mut l);
+    let out = force::Rates::<f32>::register(force::Rates::<f32>::bind(gpu), &mut l);
+    cuda_source(force::force::Force::<f32, WgpuRuntime>::new(
+        settings,
+        gpu.client().clone(),
+        state,
+        grid,
+        terms,
+        (),
+        (),
+        (),
+        (),
+        (),
+        (),
+        out,
+        several_fluids,
+        dim,
+    ))
+}
+
+type L = KernelLauncher<WgpuRuntime>;
+
+/// Compilation arguments of device arrays of each element type: only the type shapes the
+/// kernel, so any array of it serves.
+fn f32s(gpu: &Gpu<WgpuRuntime>, l: &mut L) -> ArrayCompilationArg {
+    Array::<f32>::register(gpu.named("density"), l)
+}
+
+fn f64s(gpu: &Gpu<WgpuRuntime>, l: &mut L) -> ArrayCompilationArg {
+    Array::<f64>::register(gpu.named("position"), l)
+}
+
+fn u32s(gpu: &Gpu<WgpuRuntime>, l: &mut L) -> ArrayCompilationArg {
+    Array::<u32>::register(gpu.named("kind"), l)
+}
+
+/// Every other kernel the backend launches, in each instantiation it uses, by name.
+fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
+    let c = || gpu.client().clone();
+    let mut out = Vec::new();
+    let (st, mut l) = launcher();
+    let (state, grid, rheology, viscous) = (
+        viscosity::State::<f32>::register(viscosity::State::<f32>::bind(gpu), &mut l),
+        Grid::<f32>::register(gpu.cells(), &mut l),
+        viscosity::Rheology::<f32>::register(viscosity::Rheology::<f32>::bind(gpu), &mut l),
+        viscosity::Viscous::<f32>::register(viscosity::Viscous::<f32>::bind(gpu), &mut l),
+    );
+    out.push((
+        format!("viscosity_{dim}d"),
+        cuda_source(viscosity::viscosity::Viscosity::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            state,
+            grid,
+            rheology,
+            (),
+            (),
+            (),
+            (),
+            viscous,
+            dim,
+        )),
+    ));
+    for (which, name) in lahar_physics::timestep::LIMITS.iter().enumerate() {
+        let (st, mut l) = launcher();
+        let s = step::Limited::<f32>::register(step::Limited::<f32>::bind(gpu), &mut l);
+        let dt = f32s(gpu, &mut l);
+        out.push((
+            format!("limit_{name}_{dim}d"),
+            cuda_source(step::limit::Limit::<f32, WgpuRuntime>::new(
+                st,
+                c(),
+                s,
+                (),
+                (),
+                (),
+                dt,
+                which as u32,
+                dim,
+            )),
+        ));
+    }
+    let (st, mut l) = launcher();
+    let (s, ok) = (
+        step::Checked::<f64, f32>::register(step::Checked::<f64, f32>::bind(gpu), &mut l),
+        u32s(gpu, &mut l),
+    );
+    out.push((
+        format!("stable_{dim}d"),
+        cuda_source(step::stable::Stable::<f64, f32, WgpuRuntime>::new(
+            st,
+            c(),
+            s,
+            (),
+            (),
+            (),
+            ok,
+            dim,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (s, lo, hi, periodic, ok) = (
+        step::Moved::<f64>::register(step::Moved::<f64>::bind(gpu), &mut l),
+        f64s(gpu, &mut l),
+        f64s(gpu, &mut l),
+        u32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+    );
+    out.push((
+        format!("lists_valid_{dim}d"),
+        cuda_source(step::lists_valid::ListsValid::<f64, WgpuRuntime>::new(
+            st,
+            c(),
+            s,
+            lo,
+            hi,
+            periodic,
+            (),
+            ok,
+            dim,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (s, partial) = (
+        reduce::Summed::<f32>::register(reduce::Summed::<f32>::bind(gpu), &mut l),
+        f64s(gpu, &mut l),
+    );
+    out.push((
+        format!("summary_stage_{dim}d"),
+        cuda_source(
+            reduce::summary_stage::SummaryStage::<f32, f64, WgpuRuntime>::new(
+                st,
+                c(),
+                s,
+                (),
+                partial,
+                dim,
+            ),
+        ),
+    ));
+    let (st, mut l) = launcher();
+    let (s, grid, points, sums) = (
+        probes::Fluid::<f32>::register(probes::Fluid::<f32>::bind(gpu), &mut l),
+        Grid::<f32>::register(gpu.cells(), &mut l),
+        f32s(gpu, &mut l),
+        f32s(gpu, &mut l),
+    );
+    out.push((
+        format!("sample_{dim}d"),
+        cuda_source(probes::sample::Sample::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            s,
+            grid,
+            points,
+            (),
+            (),
+            sums,
+            dim,
+        )),
+    ));
+    for comps in [1, dim] {
+        let (st, mut l) = launcher();
+        let (field, saved, rate, kind) = (
+            f32s(gpu, &mut l),
+            f32s(gpu, &mut l),
+            f32s(gpu, &mut l),
+            u32s(gpu, &mut l),
+        );
+        out.push((
+            format!("advance_{comps}"),
+            cuda_source(integrate::advance::Advance::<f32, WgpuRuntime>::new(
+                st,
+                c(),
+                field,
+                saved,
+                rate,
+                kind,
+                (),
+                comps,
+            )),
+        ));
+    }
+    let (st, mut l) = launcher();
+    let (x, x32, xn, vn, v, kind) = (
+        f64s(gpu, &mut l),
+        f32s(gpu, &mut l),
+        f64s(gpu, &mut l),
+        f32s(gpu, &mut l),
+        f32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+    );
+    let axes = integrate::Axes::<f64>::register(
+        integrate::AxesLaunch::new(
+            gpu.named("position"),
+            gpu.named("position"),
+            gpu.named("kind"),
+        ),
+        &mut l,
+    );
+    out.push((
+        format!("advance_positions_{dim}d"),
+        cuda_source(integrate::advance_positions::AdvancePositions::<
+            f64,
+            f32,
+            WgpuRuntime,
+        >::new(
+            st, c(), x, x32, xn, vn, v, kind, axes, (), dim
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (x, kind, old_cell, grid, lo, hi, new_cell, moved) = (
+        f32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+        Grid::<f32>::register(gpu.cells(), &mut l),
+        f32s(gpu, &mut l),
+        f32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+    );
+    out.push((
+        format!("assign_cells_{dim}d"),
+        cuda_source(sort::assign_cells::AssignCells::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            x,
+            kind,
+            old_cell,
+            grid,
+            lo,
+            hi,
+            new_cell,
+            moved,
+            dim,
+        )),
+    ));
+    let moving = |l: &mut L| {
+        sort::Moving::register(
+            sort::MovingLaunch::new(gpu.named("kind"), gpu.named("id")),
+            l,
+        )
+    };
+    let (st, mut l) = launcher();
+    let (m, x, grid, counts) = (
+        moving(&mut l),
+        f32s(gpu, &mut l),
+        Grid::<f32>::register(gpu.cells(), &mut l),
+        u32s(gpu, &mut l),
+    );
+    out.push((
+        format!("count_cells_{dim}d"),
+        cuda_source(sort::count_cells::CountCells::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            m,
+            x,
+            grid,
+            counts,
+            dim,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (m, x, grid, start, source) = (
+        moving(&mut l),
+        f32s(gpu, &mut l),
+        Grid::<f32>::register(gpu.cells(), &mut l),
+        u32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+    );
+    out.push((
+        format!("destinations_{dim}d"),
+        cuda_source(sort::destinations::Destinations::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            m,
+            x,
+            grid,
+            start,
+            source,
+            dim,
+        )),
+    ));
+    out
+}
+
+/// The kernels whose shape does not depend on the dimension.
+fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
+    let c = || gpu.client().clone();
+    let mut out = Vec::new();
+    let (st, mut l) = launcher();
+    let (counts, sums) = (u32s(gpu, &mut l), u32s(gpu, &mut l));
+    out.push((
+        "chunk_sums".into(),
+        cuda_source(sort::chunk_sums::ChunkSums::<WgpuRuntime>::new(
+            st,
+            c(),
+            counts,
+            (),
+            sums,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let sums = u32s(gpu, &mut l);
+    out.push((
+        "scan_chunk_sums".into(),
+        cuda_source(sort::scan_chunk_sums::ScanChunkSums::<WgpuRuntime>::new(
+            st,
+            c(),
+            sums,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (counts, offsets, starts) = (u32s(gpu, &mut l), u32s(gpu, &mut l), u32s(gpu, &mut l));
+    out.push((
+        "chunk_starts".into(),
+        cuda_source(sort::chunk_starts::ChunkStarts::<WgpuRuntime>::new(
+            st,
+            c(),
+            counts,
+            offsets,
+            (),
+            starts,
+        )),
+    ));
+    for comps in [1u32, 2, 3] {
+        let (st, mut l) = launcher();
+        let (input, source, output) = (f64s(gpu, &mut l), u32s(gpu, &mut l), f64s(gpu, &mut l));
+        out.push((
+            format!("gather_f64_{comps}"),
+            cuda_source(sort::gather::Gather::<f64, WgpuRuntime>::new(
+                st,
+                c(),
+                input,
+                source,
+                output,
+                comps,
+            )),
+        ));
+        let (st, mut l) = launcher();
+        let (input, source, output) = (u32s(gpu, &mut l), u32s(gpu, &mut l), u32s(gpu, &mut l));
+        out.push((
+            format!("gather_u32_{comps}"),
+            cuda_source(sort::gather::Gather::<u32, WgpuRuntime>::new(
+                st,
+                c(),
+                input,
+                source,
+                output,
+                comps,
+            )),
+        ));
+    }
+    let (st, mut l) = launcher();
+    let (from, to) = (f64s(gpu, &mut l), f64s(gpu, &mut l));
+    out.push((
+        "copy_f64".into(),
+        cuda_source(integrate::copy::Copy::<f64, WgpuRuntime>::new(
+            st,
+            c(),
+            from,
+            to,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (from, to) = (u32s(gpu, &mut l), u32s(gpu, &mut l));
+    out.push((
+        "copy_u32".into(),
+        cuda_source(integrate::copy::Copy::<u32, WgpuRuntime>::new(
+            st,
+            c(),
+            from,
+            to,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (values, keys, out_v, out_k) = (
+        f32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+        f32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+    );
+    out.push((
+        "min_stage_f32".into(),
+        cuda_source(reduce::min_stage::MinStage::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            values,
+            keys,
+            (),
+            (),
+            (),
+            out_v,
+            out_k,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (values, keys, out_v, out_k) = (
+        u32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+        u32s(gpu, &mut l),
+    );
+    out.push((
+        "min_stage_u32".into(),
+        cuda_source(reduce::min_stage::MinStage::<u32, WgpuRuntime>::new(
+            st,
+            c(),
+            values,
+            keys,
+            (),
+            (),
+            (),
+            out_v,
+            out_k,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (input, output) = (f64s(gpu, &mut l), f64s(gpu, &mut l));
+    out.push((
+        "sum_stage".into(),
+        cuda_source(reduce::sum_stage::SumStage::<f64, WgpuRuntime>::new(
+            st,
+            c(),
+            input,
+            (),
+            output,
+            6,
+        )),
+    ));
+    out
+}
+
+#[test]
+fn nvrtc_compiles_the_physics_pass_kernels() {
+    let (gpu2, _) = backend::<2>("dam_break_2d");
+    let (gpu3, _) = backend::<3>("hydrostatic_3d");
+    compiles("eos", &eos_source(&gpu2));
+    for (gpu, dim) in [(&gpu2, 2), (&gpu3, 3)] {
+        compiles(&format!("wall_{dim}d"), &wall_source(gpu, dim));
+        for several in [false, true] {
+            let name = format!(
+                "force_{dim}d_{}",
+                if several {
+                    "several_fluids"
+                } else {
+                    "one_fluid"
+                }
+            );
+            compiles(&name, &force_source(gpu, several, dim));
+        }
+    }
+}
+
+#[test]
+fn nvrtc_compiles_the_sort_integrator_check_and_reduction_kernels() {
+    let (gpu2, _) = backend::<2>("dam_break_2d");
+    let (gpu3, _) = backend::<3>("hydrostatic_3d");
+    let mut all = shared_sources(&gpu2);
+    all.extend(other_sources(&gpu2, 2));
+    all.extend(other_sources(&gpu3, 3));
+    for (name, source) in &all {
+        compiles(name, source);
+    }
+    eprintln!("{} kernel instantiations", all.len());
+}
+
+#[test]
+fn nvrtc_reports_a_broken_kernel_with_its_log() {
+    let (gpu, _) = backend::<2>("dam_break_2d");
+    let broken = eos_source(&gpu).replacen("const bool l_1 =", "const bool l_1 = undeclared +", 1);
+    let log = nvrtc(&broken, "sm_90a").expect_err("a broken kernel compiles");
+    assert!(log.contains("undeclared"), "{log}");
+}
