@@ -10,7 +10,8 @@
 # (poiseuille_bingham at 16, 32, 64 particles/m), each with its per-kernel breakdown.
 # The dam breaks warm up for 300 steps, until the water moves and the lists are rebuilt (by a
 # sort on the device) every few steps, as in a real run. Every step has a time limit; the
-# whole script stays under 5 minutes.
+# whole script stays under 5 minutes, and it stops at the first failure with a one-line
+# reason (`STOP: ...`), so that no device time goes to steps that cannot work.
 set -u
 cd "$(dirname "$0")/.."
 
@@ -32,19 +33,31 @@ step() {
     echo
     echo "== $1 ($(($(date +%s) - start)) s in)"
 }
+# Runs a command; on failure, stops the check with a one-line reason.
+must() {
+    "$@"
+    local rc=$?
+    if [ $rc -ne 0 ]; then
+        echo "STOP: \`$*\` failed (exit $rc) $(($(date +%s) - start)) s in"
+        exit 1
+    fi
+}
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp}
 
-step "GPU"
-nvidia-smi --query-gpu=name,driver_version,memory.total,compute_cap --format=csv 2>&1 || echo "nvidia-smi: not available"
+step "GPU: name, driver, memory, compute capability"
+must nvidia-smi --query-gpu=name,driver_version,memory.total,compute_cap --format=csv
 step "NVRTC (CUDA compiles kernels at run time with it)"
-if ! ldconfig -p | grep -i nvrtc; then
+lib=$(ldconfig -p | grep -o '/[^ ]*libnvrtc\.so[^ ]*' | head -n 1)
+if [ -z "$lib" ]; then
     echo "no libnvrtc in the linker cache; looking in the CUDA and Python installs"
-    lib=$(find /usr/local /opt /usr/lib -name 'libnvrtc.so*' 2>/dev/null | head -n 1)
-    if [ -n "$lib" ]; then
-        export LD_LIBRARY_PATH="$(dirname "$lib")${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
-        echo "using $lib"
-    fi
+    lib=$(find /usr/local /opt /usr/lib target/nvrtc -name 'libnvrtc.so*' 2>/dev/null | head -n 1)
+    [ -n "$lib" ] && export LD_LIBRARY_PATH="$(dirname "$lib")${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 fi
+if [ -z "$lib" ]; then
+    echo "STOP: no libnvrtc on this machine: no CUDA kernel can compile"
+    exit 1
+fi
+echo "using $lib, version $(basename "$(readlink -f "$lib")" | sed 's/^libnvrtc\.so\.//')"
 step "Vulkan drivers"
 ls /usr/share/vulkan/icd.d /etc/vulkan/icd.d /usr/local/nvidia/share/vulkan/icd.d 2>&1
 if [ -z "${VK_DRIVER_FILES:-}" ] && [ -e /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ]; then
@@ -52,21 +65,22 @@ if [ -z "${VK_DRIVER_FILES:-}" ] && [ -e /usr/local/nvidia/share/vulkan/icd.d/nv
 fi
 ldconfig -p | grep -q libvulkan || echo "no Vulkan loader (libvulkan): wgpu will find no adapter"
 step "lahar info"
-"$BIN" info | tee /tmp/lahar-info.txt
+must "$BIN" info
+"$BIN" info > /tmp/lahar-info.txt
 
 step "parity on CUDA"
-timeout 60 "$BIN" parity --backend cuda
+must timeout 60 "$BIN" parity --backend cuda
 if grep "^wgpu/" /tmp/lahar-info.txt | grep -vq software; then
     step "parity on wgpu (hardware Vulkan driver)"
-    timeout 45 "$BIN" parity --backend wgpu
+    must timeout 45 "$BIN" parity --backend wgpu
 else
     echo "(no hardware wgpu adapter: wgpu parity skipped)"
 fi
 
 step "bench dam_break_3d, 1 M particles, CUDA"
-timeout 50 "$BIN" bench dam_break_3d --particles 1000000 --warmup 300 --steps 20 --backend cuda
+must timeout 50 "$BIN" bench dam_break_3d --particles 1000000 --warmup 300 --steps 20 --backend cuda
 step "bench dam_break_3d, 4 M particles, CUDA"
-timeout 70 "$BIN" bench dam_break_3d --particles 4000000 --warmup 300 --steps 10 --backend cuda
+must timeout 70 "$BIN" bench dam_break_3d --particles 4000000 --warmup 300 --steps 10 --backend cuda
 step "Table 2: bench poiseuille_bingham --ppm 16,32,64, CUDA"
-timeout 60 "$BIN" bench poiseuille_bingham --ppm 16,32,64 --steps 50 --backend cuda
+must timeout 60 "$BIN" bench poiseuille_bingham --ppm 16,32,64 --steps 50 --backend cuda
 step "done"
