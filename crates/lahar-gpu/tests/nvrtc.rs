@@ -163,20 +163,6 @@ fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, dim: u32) -> Strin
 
 type L = KernelLauncher<WgpuRuntime>;
 
-/// Compilation arguments of device arrays of each element type: only the type shapes the
-/// kernel, so any array of it serves.
-fn f32s(gpu: &Gpu<WgpuRuntime>, l: &mut L) -> ArrayCompilationArg {
-    Array::<f32>::register(gpu.named("density"), l)
-}
-
-fn f64s(gpu: &Gpu<WgpuRuntime>, l: &mut L) -> ArrayCompilationArg {
-    Array::<f64>::register(gpu.named("position"), l)
-}
-
-fn u32s(gpu: &Gpu<WgpuRuntime>, l: &mut L) -> ArrayCompilationArg {
-    Array::<u32>::register(gpu.named("kind"), l)
-}
-
 /// Every other kernel the backend launches, in each instantiation it uses, by name.
 fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     let c = || gpu.client().clone();
@@ -207,7 +193,7 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     for (which, name) in lahar_physics::timestep::LIMITS.iter().enumerate() {
         let (st, mut l) = launcher();
         let s = step::Limited::<f32>::register(step::Limited::<f32>::bind(gpu), &mut l);
-        let dt = f32s(gpu, &mut l);
+        let dt = array::<f32>(gpu, &mut l);
         out.push((
             format!("limit_{name}_{dim}d"),
             cuda_source(step::limit::Limit::<f32, WgpuRuntime>::new(
@@ -226,7 +212,7 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     let (st, mut l) = launcher();
     let (s, ok) = (
         step::Checked::<f64, f32>::register(step::Checked::<f64, f32>::bind(gpu), &mut l),
-        u32s(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
     );
     out.push((
         format!("stable_{dim}d"),
@@ -244,10 +230,10 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     let (st, mut l) = launcher();
     let (s, lo, hi, periodic, ok) = (
         step::Moved::<f64>::register(step::Moved::<f64>::bind(gpu), &mut l),
-        f64s(gpu, &mut l),
-        f64s(gpu, &mut l),
-        u32s(gpu, &mut l),
-        u32s(gpu, &mut l),
+        array::<f64>(gpu, &mut l),
+        array::<f64>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
     );
     out.push((
         format!("lists_valid_{dim}d"),
@@ -266,7 +252,7 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     let (st, mut l) = launcher();
     let (s, partial) = (
         reduce::Summed::<f32>::register(reduce::Summed::<f32>::bind(gpu), &mut l),
-        f64s(gpu, &mut l),
+        array::<f64>(gpu, &mut l),
     );
     out.push((
         format!("summary_stage_{dim}d"),
@@ -285,8 +271,8 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     let (s, grid, points, sums) = (
         probes::Fluid::<f32>::register(probes::Fluid::<f32>::bind(gpu), &mut l),
         Grid::<f32>::register(gpu.cells(), &mut l),
-        f32s(gpu, &mut l),
-        f32s(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
     );
     out.push((
         format!("sample_{dim}d"),
@@ -305,10 +291,10 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     for comps in [1, dim] {
         let (st, mut l) = launcher();
         let (field, saved, rate, kind) = (
-            f32s(gpu, &mut l),
-            f32s(gpu, &mut l),
-            f32s(gpu, &mut l),
-            u32s(gpu, &mut l),
+            array::<f32>(gpu, &mut l),
+            array::<f32>(gpu, &mut l),
+            array::<f32>(gpu, &mut l),
+            array::<u32>(gpu, &mut l),
         );
         out.push((
             format!("advance_{comps}"),
@@ -326,12 +312,12 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     }
     let (st, mut l) = launcher();
     let (x, x32, xn, vn, v, kind) = (
-        f64s(gpu, &mut l),
-        f32s(gpu, &mut l),
-        f64s(gpu, &mut l),
-        f32s(gpu, &mut l),
-        f32s(gpu, &mut l),
-        u32s(gpu, &mut l),
+        array::<f64>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<f64>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
     );
     let axes = integrate::Axes::<f64>::register(
         integrate::AxesLaunch::new(
@@ -353,14 +339,14 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     ));
     let (st, mut l) = launcher();
     let (x, kind, old_cell, grid, lo, hi, new_cell, moved) = (
-        f32s(gpu, &mut l),
-        u32s(gpu, &mut l),
-        u32s(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
         Grid::<f32>::register(gpu.cells(), &mut l),
-        f32s(gpu, &mut l),
-        f32s(gpu, &mut l),
-        u32s(gpu, &mut l),
-        u32s(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
     );
     out.push((
         format!("assign_cells_{dim}d"),
@@ -387,9 +373,9 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     let (st, mut l) = launcher();
     let (m, x, grid, counts) = (
         moving(&mut l),
-        f32s(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
         Grid::<f32>::register(gpu.cells(), &mut l),
-        u32s(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
     );
     out.push((
         format!("count_cells_{dim}d"),
@@ -406,10 +392,10 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     let (st, mut l) = launcher();
     let (m, x, grid, start, source) = (
         moving(&mut l),
-        f32s(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
         Grid::<f32>::register(gpu.cells(), &mut l),
-        u32s(gpu, &mut l),
-        u32s(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
     );
     out.push((
         format!("destinations_{dim}d"),
@@ -427,12 +413,84 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     out
 }
 
+/// Any device array of element type `T` (only the type shapes the kernel).
+fn array<T: CubePrimitive>(gpu: &Gpu<WgpuRuntime>, l: &mut L) -> ArrayCompilationArg {
+    let name = match std::any::type_name::<T>() {
+        "f64" => "position",
+        "f32" => "density",
+        _ => "kind",
+    };
+    Array::<T>::register(gpu.named(name), l)
+}
+
+/// The kernels generic over their element type, for `T`: the sort's gather (1 to 3
+/// components), the copy of state n, and the minimum with its key.
+fn typed_sources<T: Numeric + CubeElement>(
+    gpu: &Gpu<WgpuRuntime>,
+    tag: &str,
+) -> Vec<(String, String)> {
+    let c = || gpu.client().clone();
+    let mut out = Vec::new();
+    for comps in [1u32, 2, 3] {
+        let (st, mut l) = launcher();
+        let (input, source, output) = (
+            array::<T>(gpu, &mut l),
+            array::<u32>(gpu, &mut l),
+            array::<T>(gpu, &mut l),
+        );
+        out.push((
+            format!("gather_{tag}_{comps}"),
+            cuda_source(sort::gather::Gather::<T, WgpuRuntime>::new(
+                st,
+                c(),
+                input,
+                source,
+                output,
+                comps,
+            )),
+        ));
+    }
+    let (st, mut l) = launcher();
+    let (from, to) = (array::<T>(gpu, &mut l), array::<T>(gpu, &mut l));
+    out.push((
+        format!("copy_{tag}"),
+        cuda_source(integrate::copy::Copy::<T, WgpuRuntime>::new(
+            st,
+            c(),
+            from,
+            to,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (values, keys, out_v, out_k) = (
+        array::<T>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+        array::<T>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+    );
+    out.push((
+        format!("min_stage_{tag}"),
+        cuda_source(reduce::min_stage::MinStage::<T, WgpuRuntime>::new(
+            st,
+            c(),
+            values,
+            keys,
+            (),
+            (),
+            (),
+            out_v,
+            out_k,
+        )),
+    ));
+    out
+}
+
 /// The kernels whose shape does not depend on the dimension.
 fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
     let c = || gpu.client().clone();
     let mut out = Vec::new();
     let (st, mut l) = launcher();
-    let (counts, sums) = (u32s(gpu, &mut l), u32s(gpu, &mut l));
+    let (counts, sums) = (array::<u32>(gpu, &mut l), array::<u32>(gpu, &mut l));
     out.push((
         "chunk_sums".into(),
         cuda_source(sort::chunk_sums::ChunkSums::<WgpuRuntime>::new(
@@ -444,7 +502,7 @@ fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
         )),
     ));
     let (st, mut l) = launcher();
-    let sums = u32s(gpu, &mut l);
+    let sums = array::<u32>(gpu, &mut l);
     out.push((
         "scan_chunk_sums".into(),
         cuda_source(sort::scan_chunk_sums::ScanChunkSums::<WgpuRuntime>::new(
@@ -454,7 +512,11 @@ fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
         )),
     ));
     let (st, mut l) = launcher();
-    let (counts, offsets, starts) = (u32s(gpu, &mut l), u32s(gpu, &mut l), u32s(gpu, &mut l));
+    let (counts, offsets, starts) = (
+        array::<u32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+    );
     out.push((
         "chunk_starts".into(),
         cuda_source(sort::chunk_starts::ChunkStarts::<WgpuRuntime>::new(
@@ -466,100 +528,11 @@ fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
             starts,
         )),
     ));
-    for comps in [1u32, 2, 3] {
-        let (st, mut l) = launcher();
-        let (input, source, output) = (f64s(gpu, &mut l), u32s(gpu, &mut l), f64s(gpu, &mut l));
-        out.push((
-            format!("gather_f64_{comps}"),
-            cuda_source(sort::gather::Gather::<f64, WgpuRuntime>::new(
-                st,
-                c(),
-                input,
-                source,
-                output,
-                comps,
-            )),
-        ));
-        let (st, mut l) = launcher();
-        let (input, source, output) = (u32s(gpu, &mut l), u32s(gpu, &mut l), u32s(gpu, &mut l));
-        out.push((
-            format!("gather_u32_{comps}"),
-            cuda_source(sort::gather::Gather::<u32, WgpuRuntime>::new(
-                st,
-                c(),
-                input,
-                source,
-                output,
-                comps,
-            )),
-        ));
-    }
+    out.extend(typed_sources::<f64>(gpu, "f64"));
+    out.extend(typed_sources::<f32>(gpu, "f32"));
+    out.extend(typed_sources::<u32>(gpu, "u32"));
     let (st, mut l) = launcher();
-    let (from, to) = (f64s(gpu, &mut l), f64s(gpu, &mut l));
-    out.push((
-        "copy_f64".into(),
-        cuda_source(integrate::copy::Copy::<f64, WgpuRuntime>::new(
-            st,
-            c(),
-            from,
-            to,
-        )),
-    ));
-    let (st, mut l) = launcher();
-    let (from, to) = (u32s(gpu, &mut l), u32s(gpu, &mut l));
-    out.push((
-        "copy_u32".into(),
-        cuda_source(integrate::copy::Copy::<u32, WgpuRuntime>::new(
-            st,
-            c(),
-            from,
-            to,
-        )),
-    ));
-    let (st, mut l) = launcher();
-    let (values, keys, out_v, out_k) = (
-        f32s(gpu, &mut l),
-        u32s(gpu, &mut l),
-        f32s(gpu, &mut l),
-        u32s(gpu, &mut l),
-    );
-    out.push((
-        "min_stage_f32".into(),
-        cuda_source(reduce::min_stage::MinStage::<f32, WgpuRuntime>::new(
-            st,
-            c(),
-            values,
-            keys,
-            (),
-            (),
-            (),
-            out_v,
-            out_k,
-        )),
-    ));
-    let (st, mut l) = launcher();
-    let (values, keys, out_v, out_k) = (
-        u32s(gpu, &mut l),
-        u32s(gpu, &mut l),
-        u32s(gpu, &mut l),
-        u32s(gpu, &mut l),
-    );
-    out.push((
-        "min_stage_u32".into(),
-        cuda_source(reduce::min_stage::MinStage::<u32, WgpuRuntime>::new(
-            st,
-            c(),
-            values,
-            keys,
-            (),
-            (),
-            (),
-            out_v,
-            out_k,
-        )),
-    ));
-    let (st, mut l) = launcher();
-    let (input, output) = (f64s(gpu, &mut l), f64s(gpu, &mut l));
+    let (input, output) = (array::<f64>(gpu, &mut l), array::<f64>(gpu, &mut l));
     out.push((
         "sum_stage".into(),
         cuda_source(reduce::sum_stage::SumStage::<f64, WgpuRuntime>::new(
