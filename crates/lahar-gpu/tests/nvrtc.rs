@@ -91,13 +91,13 @@ fn compiles(name: &str, source: &str) {
 
 /// A lavapipe backend holding a shipped case, whose buffers give the launch arguments (a
 /// scalar argument's compilation argument is `()`: its value does not shape the kernel).
-fn backend<const D: usize>(case: &str) -> (Gpu<WgpuRuntime>, lahar_sim::model::Model<D>) {
+fn backend<const D: usize>(case: &str) -> Gpu<WgpuRuntime> {
     let mut model = lahar_sim::case::build::<D>(&common::shipped(case))
         .unwrap()
         .model;
     let mut gpu = common::lavapipe();
     Backend::<D>::restore_neighbours(&mut gpu, &mut model);
-    (gpu, model)
+    gpu
 }
 
 fn launcher() -> (KernelSettings, KernelLauncher<WgpuRuntime>) {
@@ -549,8 +549,8 @@ fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
 
 #[test]
 fn nvrtc_compiles_the_physics_pass_kernels() {
-    let (gpu2, _) = backend::<2>("dam_break_2d");
-    let (gpu3, _) = backend::<3>("hydrostatic_3d");
+    let gpu2 = backend::<2>("dam_break_2d");
+    let gpu3 = backend::<3>("hydrostatic_3d");
     compiles("eos", &eos_source(&gpu2));
     for (gpu, dim) in [(&gpu2, 2), (&gpu3, 3)] {
         compiles(&format!("wall_{dim}d"), &wall_source(gpu, dim));
@@ -570,8 +570,8 @@ fn nvrtc_compiles_the_physics_pass_kernels() {
 
 #[test]
 fn nvrtc_compiles_the_sort_integrator_check_and_reduction_kernels() {
-    let (gpu2, _) = backend::<2>("dam_break_2d");
-    let (gpu3, _) = backend::<3>("hydrostatic_3d");
+    let gpu2 = backend::<2>("dam_break_2d");
+    let gpu3 = backend::<3>("hydrostatic_3d");
     let mut all = shared_sources(&gpu2);
     all.extend(other_sources(&gpu2, 2));
     all.extend(other_sources(&gpu3, 3));
@@ -583,7 +583,7 @@ fn nvrtc_compiles_the_sort_integrator_check_and_reduction_kernels() {
 
 #[test]
 fn nvrtc_reports_a_broken_kernel_with_its_log() {
-    let (gpu, _) = backend::<2>("dam_break_2d");
+    let gpu = backend::<2>("dam_break_2d");
     let broken = eos_source(&gpu).replacen("const bool l_1 =", "const bool l_1 = undeclared +", 1);
     let log = nvrtc(&broken, "sm_90a").expect_err("a broken kernel compiles");
     assert!(log.contains("undeclared"), "{log}");

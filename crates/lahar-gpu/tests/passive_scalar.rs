@@ -130,14 +130,37 @@ fn named<const D: usize>(model: &Model<D>, name: &str) -> RealId {
 
 struct OnCpu;
 
-fn host_point<const D: usize>(model: &Model<D>, i: usize) -> ScalarPoint<f64> {
-    let (c, f) = (model.particles.core, &model.particles.fields);
-    ScalarPoint {
-        phi: f.scalar(named(model, "scalar"))[i],
-        kappa: f.scalar(named(model, "scalar_diffusivity"))[i],
-        rho: f.scalar(c.rho)[i],
-        m: f.scalar(c.m)[i],
-        kind: f.ints(c.kind)[i],
+/// The host fields the scalar's interaction reads, looked up by name once per pass.
+struct HostScalar<'a> {
+    phi: &'a [f64],
+    kappa: &'a [f64],
+    rho: &'a [f64],
+    m: &'a [f64],
+    kind: &'a [u32],
+    id: &'a [u32],
+}
+
+impl<'a> HostScalar<'a> {
+    fn of<const D: usize>(model: &'a Model<D>) -> Self {
+        let (c, f) = (model.particles.core, &model.particles.fields);
+        HostScalar {
+            phi: f.scalar(named(model, "scalar")),
+            kappa: f.scalar(named(model, "scalar_diffusivity")),
+            rho: f.scalar(c.rho),
+            m: f.scalar(c.m),
+            kind: f.ints(c.kind),
+            id: f.ints(c.id),
+        }
+    }
+
+    fn point(&self, i: usize) -> ScalarPoint<f64> {
+        ScalarPoint {
+            phi: self.phi[i],
+            kappa: self.kappa[i],
+            rho: self.rho[i],
+            m: self.m[i],
+            kind: self.kind[i],
+        }
     }
 }
 
@@ -153,13 +176,14 @@ impl<const D: usize> CpuPass<D> for OnCpu {
             support2: model.kernel.support2(),
         };
         let walker = Walker::of(model);
+        let host = HostScalar::of(model);
         let rates: Vec<f64> = (0..model.particles.len())
             .map(|a| {
-                let home = host_point(model, a);
+                let home = host.point(a);
                 let mut s = ScalarSums { rate: 0.0 };
                 if home.kind == FLUID {
                     for (b, _, r2) in walker.listed(lists, a) {
-                        scalar_pair(&mut s, &home, &host_point(model, b), r2, &k);
+                        scalar_pair(&mut s, &home, &host.point(b), r2, &k);
                     }
                 }
                 s.rate
@@ -170,17 +194,12 @@ impl<const D: usize> CpuPass<D> for OnCpu {
     }
 
     fn limits(&self, model: &Model<D>) -> Vec<Limit> {
-        let id = model.particles.fields.ints(model.particles.core.id);
+        let host = HostScalar::of(model);
         let least = (0..model.particles.len())
-            .filter(|&i| model.particles.fields.ints(model.particles.core.kind)[i] == FLUID)
+            .filter(|&i| host.kind[i] == FLUID)
             .map(|i| Limit {
-                dt: scalar_limit(
-                    COEFFICIENT,
-                    model.kernel.h,
-                    &host_point(model, i),
-                    f64::INFINITY,
-                ),
-                id: id[i],
+                dt: scalar_limit(COEFFICIENT, model.kernel.h, &host.point(i), f64::INFINITY),
+                id: host.id[i],
             })
             .fold(Limit::NONE, Limit::min);
         vec![least]
