@@ -305,10 +305,7 @@ fn run_dim<const D: usize>(
     });
     bar.finish();
     match ended? {
-        Ended::Reached => eprintln!(
-            "{}",
-            bar.summary(run.sim.time, run.sim.step, run.sim.removed)
-        ),
+        Ended::Reached => eprintln!("{}", bar.summary(run.sim.time, run.sim.step, &run.fluid)),
         Ended::Interrupted => eprintln!(
             "interrupted at t = {:.6} s; continue with `lahar resume {}`",
             run.sim.time,
@@ -355,10 +352,40 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
         );
         println!("  rheology: {}", f.rheology);
     }
+    for l in &setup.lattices {
+        let what = if l.kind == Kind::FLUID {
+            "fluid"
+        } else {
+            "wall"
+        };
+        let spacing: Vec<String> = l
+            .spacing
+            .iter()
+            .map(|s| format!("{:.4}", s / m.dp))
+            .collect();
+        println!(
+            "{}: {} {what} particles, lattice spacing [{}] dp",
+            l.key,
+            l.particles,
+            spacing.join(", ")
+        );
+    }
+    for f in &setup.faces {
+        println!(
+            "{} face {}: at {:.6} m (requested {:.6} m, offset {:+.3} dp), first layer half a cell of {:.4} dp inside",
+            f.key,
+            f.face,
+            f.effective,
+            f.requested,
+            f.offset() / m.dp,
+            f.spacing / m.dp
+        );
+    }
     for p in &setup.probes {
         println!(
-            "probe {}: sensor {:?}, sampled at {:?}",
-            p.name, p.sensor, p.point
+            "probe {}: reads the pressure at {:?} (each neighbour's carried there along the \
+             hydrostatic gradient), sampled at {:?}, dry below a fluid fraction of {}",
+            p.name, p.sensor, p.point, p.min_fraction
         );
     }
     for g in &setup.gauges {

@@ -56,7 +56,7 @@ impl Progress {
         }
         self.last_draw = Instant::now();
         let ratio = self.ratio(t);
-        let (term, _) = info.limits.limiting();
+        let (term, _) = info.limit();
         self.bar.set_position(((t / self.end) * 1000.0) as u64);
         self.bar.set_message(format!(
             "t = {t:.4}/{} s  step {step}  dt = {:.3e} ({term})  ratio {}  ETA {}",
@@ -87,10 +87,11 @@ impl Progress {
         self.bar.finish_and_clear();
     }
 
-    pub fn summary(&self, t: f64, steps: u64, removed: usize) -> String {
+    /// The end-of-run line: time, steps, speed, and where the fluid went (`fluid`).
+    pub fn summary(&self, t: f64, steps: u64, fluid: &impl std::fmt::Display) -> String {
         let wall = self.start.elapsed().as_secs_f64();
         format!(
-            "done: t = {t:.4} s, {steps} steps, wall {}, time ratio {}, {removed} particles left the domain",
+            "done: t = {t:.4} s, {steps} steps, wall {}, time ratio {}; {fluid} (removed.csv lists each particle removed)",
             duration_text(wall),
             ratio_text(self.ratio(t))
         )

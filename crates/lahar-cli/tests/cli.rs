@@ -179,10 +179,13 @@ fn a_run_on_lavapipe_writes_the_outputs_the_cpu_run_writes() {
     }
     let count = |d: &Path| std::fs::read_dir(d.join("vtu")).unwrap().count();
     assert_eq!(count(&cpu), count(&gpu), "VTU snapshots");
-    // Same steps and limiting term; time, dt, kinetic energy and volume to f32.
+    // Same steps and limiting term; time, dt, kinetic energy and volume to f32. A step
+    // shortened to land on a snapshot time is the remainder of the time to it, whose dt
+    // carries the f32 differences of the steps before it.
     let (a, b) = (last_diagnostics(&cpu), last_diagnostics(&gpu));
     assert_eq!((&a[1], &a[3]), (&b[1], &b[3]), "step and limiting term");
-    for col in [0, 2, 8, 11] {
+    let dt = if a[3] == "output" { None } else { Some(2) };
+    for col in [Some(0), dt, Some(8), Some(11)].into_iter().flatten() {
         let (x, y): (f64, f64) = (a[col].parse().unwrap(), b[col].parse().unwrap());
         assert!((x / y - 1.0).abs() < 1e-4, "column {col}: {x} vs {y}");
     }

@@ -104,9 +104,10 @@ fn sort_parity<const D: usize>(case: &Case, reach: f64) -> Gpu<WgpuRuntime> {
         );
     }
     eprintln!(
-        "{}: {} particles sorted, {removed} dropped",
+        "{}: {} particles sorted, {} dropped",
         case.name(),
-        f.len()
+        f.len(),
+        removed.len()
     );
     gpu
 }

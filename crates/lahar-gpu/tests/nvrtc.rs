@@ -268,9 +268,10 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
         ),
     ));
     let (st, mut l) = launcher();
-    let (s, grid, points, sums) = (
+    let (s, grid, points, sensors, sums) = (
         probes::Fluid::<f32>::register(probes::Fluid::<f32>::bind(gpu), &mut l),
         Grid::<f32>::register(gpu.cells(), &mut l),
+        array::<f32>(gpu, &mut l),
         array::<f32>(gpu, &mut l),
         array::<f32>(gpu, &mut l),
     );
@@ -282,6 +283,7 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
             s,
             grid,
             points,
+            sensors,
             (),
             (),
             sums,

@@ -512,9 +512,7 @@ fn the_scalar_and_its_limit_reach_the_output() {
         .map(|e| e.unwrap().path())
         .max()
         .unwrap();
-    // The header is XML; the arrays follow it as raw appended data.
-    let bytes = std::fs::read(&vtu).unwrap();
-    let header = String::from_utf8_lossy(&bytes);
+    let header = std::fs::read_to_string(&vtu).unwrap();
     for array in ["scalar", "scalar_rate", "scalar_diffusivity"] {
         assert!(
             header.contains(&format!("Name=\"{array}\"")),

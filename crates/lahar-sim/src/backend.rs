@@ -11,22 +11,30 @@ use crate::passes::{
     self,
     timestep::{DtLimits, Limit},
 };
-use crate::probes::Sample;
-use crate::vector::{Vector, dot, is_finite};
+use crate::probes::{Sample, SamplePoint};
+use crate::vector::{Vector, dot, is_finite, sub};
 use lahar_physics::eos::Eos;
 use lahar_physics::interaction::force::ForceSums;
 use lahar_physics::interaction::sample::{sample_pair, sample_sums};
 use lahar_physics::timestep::LIMITS;
-use lahar_physics::vector::V3;
+use lahar_physics::vector::{V3, add};
 use rayon::prelude::*;
+
+/// A fluid particle removed because it left the domain, as it was when removed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Departure<const D: usize> {
+    pub id: u32,
+    pub position: Vector<D>,
+    pub velocity: Vector<D>,
+}
 
 pub trait Backend<const D: usize> {
     fn name(&self) -> &'static str;
     /// Brings the neighbour lists up to date: when none exist yet, a particle has moved more
     /// than [`Model::rebuild_displacement`] since the last build or a fluid particle has left
-    /// the domain, sorts particles by (cell, id), drops those that left (returns how many)
-    /// and rebuilds the lists.
-    fn update_neighbours(&mut self, model: &mut Model<D>) -> usize;
+    /// the domain, sorts particles by (cell, id), drops those that left (returns them) and
+    /// rebuilds the lists.
+    fn update_neighbours(&mut self, model: &mut Model<D>) -> Vec<Departure<D>>;
     /// Rebuilds the lists exactly as last built, from the positions saved then (restart).
     fn restore_neighbours(&mut self, model: &mut Model<D>);
     /// Runs one pass of `passes::declare` at the current state.
@@ -65,7 +73,7 @@ pub trait Backend<const D: usize> {
     /// The separate terms of one fluid particle at the current state (diagnostics).
     fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64>;
     /// Fluid quantities interpolated at points (probes and gauges) from the current state.
-    fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>>;
+    fn sample(&self, model: &Model<D>, points: &[SamplePoint<D>]) -> Vec<Sample<D>>;
     /// Number of neighbour pairs in the current lists (benchmarks), where the backend keeps
     /// lists.
     fn pair_count(&self) -> Option<usize>;
@@ -121,17 +129,28 @@ impl Backends for CpuBackends {
 }
 
 /// Sorts the host particles by (cell, id), drops fluid particles that left the domain
-/// (returns how many) and records the positions the lists are built from.
-pub fn sort_and_drop<const D: usize>(model: &mut Model<D>) -> usize {
+/// (returns them, in that order) and records the positions the lists are built from.
+pub fn sort_and_drop<const D: usize>(model: &mut Model<D>) -> Vec<Departure<D>> {
     let c = model.particles.core;
     let f = &mut model.particles.fields;
-    let (x, id, kind) = (f.vector::<D>(c.x), f.ints(c.id), f.ints(c.kind));
+    let (x, v, id, kind) = (
+        f.vector::<D>(c.x),
+        f.vector::<D>(c.v),
+        f.ints(c.id),
+        f.ints(c.kind),
+    );
     let order = neighbours::sort_order(&model.space, x, id);
-    let kept: Vec<u32> = order
+    let (kept, left): (Vec<u32>, Vec<u32>) = order
         .into_iter()
-        .filter(|&i| kind[i as usize] != Kind::FLUID || model.space.contains(&x[i as usize]))
+        .partition(|&i| kind[i as usize] != Kind::FLUID || model.space.contains(&x[i as usize]));
+    let removed = left
+        .iter()
+        .map(|&i| Departure {
+            id: id[i as usize],
+            position: x[i as usize],
+            velocity: v[i as usize],
+        })
         .collect();
-    let removed = f.len() - kept.len();
     f.gather(&kept);
     let x = f.take(c.x);
     f.restore(c.x_built, x.clone());
@@ -192,7 +211,7 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     fn name(&self) -> &'static str {
         (**self).name()
     }
-    fn update_neighbours(&mut self, model: &mut Model<D>) -> usize {
+    fn update_neighbours(&mut self, model: &mut Model<D>) -> Vec<Departure<D>> {
         (**self).update_neighbours(model)
     }
     fn restore_neighbours(&mut self, model: &mut Model<D>) {
@@ -225,7 +244,7 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {
         (**self).particle_terms(model, index)
     }
-    fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {
+    fn sample(&self, model: &Model<D>, points: &[SamplePoint<D>]) -> Vec<Sample<D>> {
         (**self).sample(model, points)
     }
     fn pair_count(&self) -> Option<usize> {
@@ -347,11 +366,11 @@ impl<const D: usize> Backend<D> for Cpu<D> {
         "cpu"
     }
 
-    fn update_neighbours(&mut self, model: &mut Model<D>) -> usize {
+    fn update_neighbours(&mut self, model: &mut Model<D>) -> Vec<Departure<D>> {
         let mut timings = std::mem::take(&mut self.timings);
         let removed = timings.time(PREPARE, || {
             if self.neighbours.start.len() == model.particles.len() + 1 && !needs_rebuild(model) {
-                0
+                Vec::new()
             } else {
                 let removed = sort_and_drop(model);
                 self.neighbours = host_lists(model);
@@ -440,19 +459,21 @@ impl<const D: usize> Backend<D> for Cpu<D> {
         (0, self.sorts)
     }
 
-    fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {
+    fn sample(&self, model: &Model<D>, points: &[SamplePoint<D>]) -> Vec<Sample<D>> {
         let c = model.particles.core;
         let f = &model.particles.fields;
         let (v, rho, m) = (f.vector::<D>(c.v), f.scalar(c.rho), f.scalar(c.m));
         let (kind, fluid) = (f.ints(c.kind), f.ints(c.fluid));
         let k = model.kernel;
         let eos: Vec<Eos<f64>> = model.fluids.iter().map(|f| f.eos()).collect();
+        let accel = V3::of(&model.physics.external_acceleration());
         let walker = Walker::of(model);
         points
             .par_iter()
-            .map(|point| {
+            .map(|at| {
                 let mut s = sample_sums();
-                walker.around(&self.neighbours.cell_start, point, |b, _, r2| {
+                let offset = V3::of(&sub(&at.sensor, &at.point));
+                walker.around(&self.neighbours.cell_start, &at.point, |b, r, r2| {
                     sample_pair(
                         &mut s,
                         kind[b],
@@ -460,6 +481,8 @@ impl<const D: usize> Backend<D> for Cpu<D> {
                         rho[b],
                         V3::of(&v[b]),
                         &eos[fluid[b] as usize],
+                        add(offset, r, D as u32),
+                        accel,
                         r2,
                         k.h,
                         k.w_norm,

@@ -1,5 +1,8 @@
-//! Geometry primitives as regions of space and the lattices that fill them. Particles sit at
-//! dp/2 from every surface: a box `[min, max]` holds the points `min + (i + 1/2) dp`.
+//! Geometry primitives as regions of space and the lattices that fill them. Particles sit
+//! half a cell from every plane face: a box `[min, max]` holds the points `min + (i + 1/2) s`,
+//! where the spacing `s` along each axis is the box's length over the whole number of cells
+//! nearest `length / dp` (a box that is not a whole number of dp long is stretched or
+//! squeezed a little, rather than having one face off its place).
 
 use crate::vector::Vector;
 
@@ -151,23 +154,57 @@ pub fn lattice_dims<const D: usize>(min: &Vector<D>, max: &Vector<D>, dp: f64) -
     std::array::from_fn(|k| ((max[k] - min[k]) / dp - 1e-9).round().max(0.0) as usize)
 }
 
-/// Calls `each` for the lattice points of the box `[min, max]`, in a fixed order.
+/// The spacing along each axis of the lattice fitted to the box `[min, max]`: its length
+/// over its number of cells (dp along an axis too short for one).
+pub fn fitted_spacing<const D: usize>(min: &Vector<D>, max: &Vector<D>, dp: f64) -> Vector<D> {
+    let dims = lattice_dims(min, max, dp);
+    std::array::from_fn(|k| {
+        if dims[k] == 0 {
+            dp
+        } else {
+            (max[k] - min[k]) / dims[k] as f64
+        }
+    })
+}
+
+/// Calls `each` for the points of the product of per-axis coordinates, axis 0 fastest.
+fn for_each_product<const D: usize>(coords: &[Vec<f64>; D], mut each: impl FnMut(Vector<D>)) {
+    let total: usize = coords.iter().map(Vec::len).product();
+    for code in 0..total {
+        let mut rest = code;
+        let x = std::array::from_fn(|k| {
+            let c = coords[k][rest % coords[k].len()];
+            rest /= coords[k].len();
+            c
+        });
+        each(x);
+    }
+}
+
+/// The cell centres `from + (i + 1/2) step` for `i < cells` (`step` may be negative).
+fn centres(from: f64, step: f64, cells: usize) -> impl Iterator<Item = f64> {
+    (0..cells).map(move |i| from + (i as f64 + 0.5) * step)
+}
+
+/// Calls `each` for the points of the lattice fitted to the box `[min, max]`, in a fixed
+/// order.
 pub fn for_each_lattice_point<const D: usize>(
     min: &Vector<D>,
     max: &Vector<D>,
     dp: f64,
-    mut each: impl FnMut(Vector<D>),
+    each: impl FnMut(Vector<D>),
 ) {
-    let dims = lattice_dims(min, max, dp);
-    let total: usize = dims.iter().product();
-    for code in 0..total {
-        let mut rest = code;
-        let mut x = [0.0; D];
-        for k in 0..D {
-            x[k] = min[k] + (((rest % dims[k]) as f64) + 0.5) * dp;
-            rest /= dims[k];
-        }
-        each(x);
+    let (dims, s) = (lattice_dims(min, max, dp), fitted_spacing(min, max, dp));
+    let coords = std::array::from_fn(|k| centres(min[k], s[k], dims[k]).collect());
+    for_each_product(&coords, each);
+}
+
+/// The lattice spacing along each axis with which `fill` fills `region`: fitted to a box, dp
+/// for round shapes (their curved surfaces cannot all sit half a cell from the lattice).
+pub fn spacing<const D: usize>(region: &Region<D>, dp: f64) -> Vector<D> {
+    match region {
+        Region::Box { min, max } => fitted_spacing(min, max, dp),
+        _ => [dp; D],
     }
 }
 
@@ -202,31 +239,48 @@ fn lattice_where<const D: usize>(
     out
 }
 
-/// The wall layers of a tank: lattice points of the inner box grown by `thickness` on the
-/// walled faces (`walls[k] = (low face, high face)`), outside the inner box.
+/// The wall layers of a tank: `layers` cells outside each walled face of the inner box
+/// (`walls[k] = (low face, high face)`), on the inner box's fitted lattice continued beyond
+/// its faces, so that the first layer sits half a cell from each face.
 pub fn tank_walls<const D: usize>(
     min: &Vector<D>,
     max: &Vector<D>,
     walls: &[(bool, bool); D],
-    thickness: f64,
+    layers: usize,
     dp: f64,
 ) -> Vec<Vector<D>> {
-    let (lo, hi) = tank_outer(min, max, walls, thickness);
+    let (dims, s) = (lattice_dims(min, max, dp), fitted_spacing(min, max, dp));
+    let coords: [Vec<f64>; D] = std::array::from_fn(|k| {
+        let below = if walls[k].0 { layers } else { 0 };
+        let above = if walls[k].1 { layers } else { 0 };
+        let mut c: Vec<f64> = centres(min[k], -s[k], below).collect();
+        c.reverse();
+        c.extend(centres(min[k], s[k], dims[k]));
+        c.extend(centres(max[k], s[k], above));
+        c
+    });
     let inner = Region::Box {
         min: *min,
         max: *max,
     };
-    lattice_where(&lo, &hi, dp, |x| !inner.contains(x))
+    let mut out = Vec::new();
+    for_each_product(&coords, |x| {
+        if !inner.contains(&x) {
+            out.push(x);
+        }
+    });
+    out
 }
 
+/// The box a tank's wall layers fill: the inner box grown by `depth[k]` on its walled faces.
 pub fn tank_outer<const D: usize>(
     min: &Vector<D>,
     max: &Vector<D>,
     walls: &[(bool, bool); D],
-    thickness: f64,
+    depth: &Vector<D>,
 ) -> (Vector<D>, Vector<D>) {
     (
-        std::array::from_fn(|k| min[k] - if walls[k].0 { thickness } else { 0.0 }),
-        std::array::from_fn(|k| max[k] + if walls[k].1 { thickness } else { 0.0 }),
+        std::array::from_fn(|k| min[k] - if walls[k].0 { depth[k] } else { 0.0 }),
+        std::array::from_fn(|k| max[k] + if walls[k].1 { depth[k] } else { 0.0 }),
     )
 }

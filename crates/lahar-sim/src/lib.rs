@@ -4,6 +4,7 @@
 // Component loops `for k in 0..D` over several fixed-size vectors read as the formulas do.
 #![allow(clippy::needless_range_loop)]
 
+pub mod accounting;
 pub mod backend;
 pub mod case;
 pub mod diagnostics;

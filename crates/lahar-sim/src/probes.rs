@@ -2,7 +2,27 @@
 //! water level along vertical lines (the height where the interpolated fluid fraction falls
 //! below 0.5). The vertical axis is the last one (y in 2-D, z in 3-D).
 
+use crate::backend::Backend;
+use crate::model::Model;
 use crate::vector::Vector;
+
+/// Where the fluid is sampled (the kernel's centre) and the sensor that each neighbour's
+/// pressure is carried to (`lahar_physics::interaction::sample`); the same point for a
+/// sensor away from walls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SamplePoint<const D: usize> {
+    pub point: Vector<D>,
+    pub sensor: Vector<D>,
+}
+
+impl<const D: usize> SamplePoint<D> {
+    pub fn at(point: Vector<D>) -> Self {
+        SamplePoint {
+            point,
+            sensor: point,
+        }
+    }
+}
 
 /// Fluid quantities interpolated at a point from fluid particles only.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +60,59 @@ pub struct Probe<const D: usize> {
     pub sensor: Vector<D>,
     /// Where the fluid is sampled: the sensor moved into the fluid along the face normal.
     pub point: Vector<D>,
+    /// Below this fluid fraction at `point` the probe is dry and reads nothing.
+    pub min_fraction: f64,
+}
+
+impl<const D: usize> Probe<D> {
+    pub fn sample_point(&self) -> SamplePoint<D> {
+        SamplePoint {
+            point: self.point,
+            sensor: self.sensor,
+        }
+    }
+}
+
+/// Each probe's pressure and velocity components, in the order of the CSV columns; NaN (an
+/// empty cell) where the probe is dry.
+pub fn probe_values<const D: usize, B: Backend<D> + ?Sized>(
+    backend: &B,
+    model: &Model<D>,
+    probes: &[Probe<D>],
+) -> Vec<f64> {
+    let points: Vec<_> = probes.iter().map(Probe::sample_point).collect();
+    let samples = backend.sample(model, &points);
+    probes
+        .iter()
+        .zip(samples)
+        .flat_map(|(p, s)| {
+            let wet = s.fraction >= p.min_fraction;
+            std::iter::once(s.pressure)
+                .chain(s.velocity)
+                .map(move |v| if wet { v } else { f64::NAN })
+        })
+        .collect()
+}
+
+/// Each gauge's level.
+pub fn gauge_levels<const D: usize, B: Backend<D> + ?Sized>(
+    backend: &B,
+    model: &Model<D>,
+    gauges: &[Gauge<D>],
+) -> Vec<f64> {
+    gauges
+        .iter()
+        .map(|g| {
+            let points = g.points();
+            let at: Vec<_> = points.iter().copied().map(SamplePoint::at).collect();
+            let fractions: Vec<f64> = backend
+                .sample(model, &at)
+                .iter()
+                .map(|s| s.fraction)
+                .collect();
+            g.level(&points, &fractions)
+        })
+        .collect()
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -11,6 +11,7 @@ use crate::backend::{Backend, Cpu};
 use crate::case::{self, Case};
 use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
+use crate::probes::{gauge_levels, probe_values};
 use crate::run::Run;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -184,20 +185,7 @@ fn row<const D: usize>(run: &Run<D, Cpu<D>>) -> Vec<f64> {
         max_rho,
         sim.backend.sorts as f64,
     ];
-    let points: Vec<_> = run.probes.iter().map(|p| p.point).collect();
-    for sample in sim.backend.sample(m, &points) {
-        out.push(sample.pressure);
-        out.extend(sample.velocity);
-    }
-    for g in &run.gauges {
-        let points = g.points();
-        let fractions: Vec<f64> = sim
-            .backend
-            .sample(m, &points)
-            .iter()
-            .map(|s| s.fraction)
-            .collect();
-        out.push(g.level(&points, &fractions));
-    }
+    out.extend(probe_values(&sim.backend, m, &run.probes));
+    out.extend(gauge_levels(&sim.backend, m, &run.gauges));
     out
 }

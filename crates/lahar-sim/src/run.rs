@@ -1,14 +1,22 @@
 //! A run: the simulation with its output writers on time schedules (VTU + PVD, probe and
 //! gauge CSV, diagnostics CSV, checkpoints), started fresh or resumed from a checkpoint,
 //! stopped at an end time or by a stop flag (Ctrl-C) after finishing the current output.
+//!
+//! Snapshots and series land on their requested times: a step that would pass the next
+//! snapshot time (or the end time) is shortened to end on it, and probe and gauge rows are
+//! interpolated linearly between the readings of the steps on either side of each row's time,
+//! so that they never depend on `probe_interval` (nor shorten a step).
 
+use crate::accounting::{BehindWalls, Exit, behind_walls, exit};
 use crate::backend::Backend;
 use crate::case::{Case, RunSettings, Setup};
+use crate::geometry::Region;
 use crate::output::checkpoint::{self, Clock};
 use crate::output::csv::CsvSeries;
 use crate::output::vtu;
-use crate::probes::{Gauge, Probe};
+use crate::probes::{Gauge, Probe, gauge_levels, probe_values};
 use crate::simulation::{Failure, Simulation, StepInfo};
+use crate::space::Space;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -73,6 +81,11 @@ struct Outputs {
     probes_csv: Option<CsvSeries>,
     gauges_csv: Option<CsvSeries>,
     diag_csv: CsvSeries,
+    /// Every fluid particle removed: when, which, where, how fast, and how it left.
+    removed_csv: CsvSeries,
+    /// The readings of probes and gauges at the previous step (time, values), the start of
+    /// the interpolation to the next row's time.
+    before: Option<(f64, Vec<f64>)>,
 }
 
 pub struct Run<const D: usize, B: Backend<D>> {
@@ -80,9 +93,32 @@ pub struct Run<const D: usize, B: Backend<D>> {
     pub settings: RunSettings,
     pub probes: Vec<Probe<D>>,
     pub gauges: Vec<Gauge<D>>,
+    /// The walls' solid regions, which fluid must not enter.
+    pub walls: Vec<Region<D>>,
+    pub fluid: FluidAccount,
     /// A step count at which [`Run::advance`] stops even before its end time.
     pub stop_at_step: Option<u64>,
     outputs: Option<Outputs>,
+}
+
+/// Where the fluid went: particles removed by how they left, and the most that lay behind a
+/// wall's no-slip plane at one diagnostics time, with the deepest.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FluidAccount {
+    pub open_side: usize,
+    pub through_wall: usize,
+    pub behind_walls: BehindWalls,
+}
+
+impl fmt::Display for FluidAccount {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} fluid particles left through open sides of the domain, {} leaked through walls; \
+             at most {} lay behind a wall's no-slip plane at once, the deepest {:.3} m in",
+            self.open_side, self.through_wall, self.behind_walls.count, self.behind_walls.depth
+        )
+    }
 }
 
 const CHECKPOINT: &str = "checkpoint.bin";
@@ -101,6 +137,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             settings: setup.run,
             probes: setup.probes,
             gauges: setup.gauges,
+            walls: setup.walls,
+            fluid: FluidAccount::default(),
             stop_at_step: None,
             outputs: None,
         }
@@ -160,6 +198,15 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             settings: setup.run,
             probes: setup.probes,
             gauges: setup.gauges,
+            walls: setup.walls,
+            fluid: FluidAccount {
+                open_side: clock.removed as usize - clock.leaked as usize,
+                through_wall: clock.leaked as usize,
+                behind_walls: BehindWalls {
+                    count: clock.behind_walls as usize,
+                    depth: clock.behind_depth,
+                },
+            },
             stop_at_step: None,
             outputs: None,
         };
@@ -215,6 +262,9 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             }
             collection = read_collection(&dir.join(format!("{}.pvd", case.name())), kept(3));
         }
+        let before = clock
+            .and_then(|c| c.readings.split_first())
+            .map(|(t, values)| (*t, values.to_vec()));
         Outputs {
             dir: dir.to_path_buf(),
             name: case.name(),
@@ -230,6 +280,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                 diagnostics_header(&self.sim.backend.limit_names()),
                 2,
             ),
+            removed_csv: series("removed.csv", removed_header::<D>(), 4),
+            before,
         }
     }
 
@@ -248,8 +300,13 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                 self.finish(true)?;
                 return Ok(Ended::Interrupted);
             }
+            let snapshot = self.outputs.as_ref().map_or(f64::INFINITY, |o| o.vtu.next);
+            self.sim.stop_at = snapshot.min(self.settings.end_time);
             match self.sim.step() {
                 Ok(info) => {
+                    let mut o = self.outputs.take();
+                    self.account(o.as_mut().map(|o| &mut o.removed_csv));
+                    self.outputs = o;
                     self.write_due()?;
                     on_step(self, &info);
                 }
@@ -261,6 +318,34 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         }
         self.finish(true)?;
         Ok(Ended::Reached)
+    }
+
+    /// Judges how each particle removed since the last call left, counts it and lists it.
+    fn account(&mut self, mut listed: Option<&mut CsvSeries>) {
+        let departures = self.sim.take_departures();
+        if departures.is_empty() {
+            return;
+        }
+        let dp = self.sim.model.dp;
+        let reach = exit_reach(&self.walls, &self.sim.model.space) + dp;
+        let step = 0.25 * dp;
+        let t = self.sim.time;
+        for d in departures {
+            let how = exit(&self.walls, &d, reach, step);
+            match how {
+                Exit::OpenSide => self.fluid.open_side += 1,
+                Exit::ThroughWall => self.fluid.through_wall += 1,
+            }
+            if let Some(csv) = listed.as_deref_mut() {
+                let mut row = format!("{t:.6},{}", d.id);
+                for v in d.position.iter().chain(&d.velocity) {
+                    row.push_str(&format!(",{v:.6e}"));
+                }
+                row.push(',');
+                row.push_str(how.name());
+                csv.push(row);
+            }
+        }
     }
 
     /// Writes every output that is due at the current time.
@@ -275,10 +360,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
 
     fn write_due_into(&mut self, o: &mut Outputs) -> Result<(), RunError> {
         let t = self.sim.time;
-        if o.probe.due(t) {
-            self.sample(o);
-            o.probe.advance(t);
-        }
+        self.sample(o);
         if o.diag.due(t) {
             self.diagnostics_row(o);
             o.diag.advance(t);
@@ -296,45 +378,83 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         Ok(())
     }
 
+    /// Each probe's values, then each gauge's level, at the current state.
+    fn readings(&self) -> Vec<f64> {
+        let (backend, model) = (&self.sim.backend, &self.sim.model);
+        let mut values = probe_values(backend, model, &self.probes);
+        values.extend(gauge_levels(backend, model, &self.gauges));
+        values
+    }
+
+    /// Writes a row for each probe time reached, interpolated between the readings of the
+    /// previous step and those of now. Readings are taken at every step: a step may be
+    /// longer than twice the previous one, so no rule of thumb tells which step's readings
+    /// the next row will need.
     fn sample(&self, o: &mut Outputs) {
-        let t = self.sim.time;
-        if let Some(csv) = o.probes_csv.as_mut() {
-            let points: Vec<_> = self.probes.iter().map(|p| p.point).collect();
-            let samples = self.sim.backend.sample(&self.sim.model, &points);
-            let mut row = format!("{t:.6}");
-            for s in samples {
-                row.push_str(&format!(",{:.6e}", s.pressure));
-                for k in 0..D {
-                    row.push_str(&format!(",{:.6e}", s.velocity[k]));
-                }
-            }
-            csv.push(row);
+        if o.probes_csv.is_none() && o.gauges_csv.is_none() {
+            return;
         }
-        if let Some(csv) = o.gauges_csv.as_mut() {
-            let mut row = format!("{t:.6}");
-            for g in &self.gauges {
-                let points = g.points();
-                let fractions: Vec<f64> = self
-                    .sim
-                    .backend
-                    .sample(&self.sim.model, &points)
-                    .iter()
-                    .map(|s| s.fraction)
-                    .collect();
-                row.push_str(&format!(",{:.6e}", g.level(&points, &fractions)));
+        let t = self.sim.time;
+        let now = self.readings();
+        while o.probe.due(t) {
+            let at = o.probe.next;
+            let values = match &o.before {
+                Some((t0, before)) if *t0 < at && *t0 < t => {
+                    let w = ((at - t0) / (t - t0)).clamp(0.0, 1.0);
+                    before
+                        .iter()
+                        .zip(&now)
+                        .map(|(a, b)| a + w * (b - a))
+                        .collect()
+                }
+                _ => now.clone(),
+            };
+            self.push_rows(o, at, &values);
+            o.probe.advance(at);
+        }
+        o.before = Some((t, now));
+    }
+
+    /// One row of each series at time `t` from `values` (probes', then gauges'); NaN is an
+    /// empty cell (a dry probe).
+    fn push_rows(&self, o: &mut Outputs, t: f64, values: &[f64]) {
+        let (probes, gauges) = values.split_at(self.probes.len() * (1 + D));
+        for (csv, values) in [
+            (o.probes_csv.as_mut(), probes),
+            (o.gauges_csv.as_mut(), gauges),
+        ] {
+            if let Some(csv) = csv {
+                let mut row = format!("{t:.6}");
+                for v in values {
+                    if v.is_nan() {
+                        row.push(',');
+                    } else {
+                        row.push_str(&format!(",{v:.6e}"));
+                    }
+                }
+                csv.push(row);
             }
-            csv.push(row);
         }
     }
 
-    fn diagnostics_row(&self, o: &mut Outputs) {
+    fn diagnostics_row(&mut self, o: &mut Outputs) {
+        let behind = if self.walls.is_empty() {
+            BehindWalls::default()
+        } else {
+            self.sim.backend.sync_host(&mut self.sim.model);
+            behind_walls(&self.walls, &self.sim.model)
+        };
+        let seen = &mut self.fluid.behind_walls;
+        seen.count = seen.count.max(behind.count);
+        seen.depth = seen.depth.max(behind.depth);
         let s = self.sim.backend.summary(&self.sim.model);
         let t = self.sim.time;
         let mut row = format!("{t:.6},{}", self.sim.step);
         match &self.sim.last {
             Some(info) => {
-                let (name, lim) = info.limits.limiting();
-                row.push_str(&format!(",{:.6e},{name},{}", info.dt, lim.id));
+                let (name, id) = info.limit();
+                let id = id.map_or(String::new(), |id| id.to_string());
+                row.push_str(&format!(",{:.6e},{name},{id}", info.dt));
                 for (_, l) in info.limits.all() {
                     row.push_str(&format!(",{:.6e}", l.dt));
                 }
@@ -343,8 +463,15 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             None => row.push_str(&",".repeat(3 + self.sim.backend.limit_names().len())),
         }
         row.push_str(&format!(
-            ",{:.9e},{},{},{:.9e}",
-            s.kinetic_energy, s.fluid_particles, self.sim.removed, s.volume
+            ",{:.9e},{},{},{:.9e},{},{},{},{:.4}",
+            s.kinetic_energy,
+            s.fluid_particles,
+            self.sim.removed,
+            s.volume,
+            self.fluid.open_side,
+            self.fluid.through_wall,
+            behind.count,
+            behind.depth / self.sim.model.dp
         ));
         o.diag_csv.push(row);
     }
@@ -352,6 +479,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
     fn snapshot(&mut self, o: &mut Outputs) -> Result<(), RunError> {
         let file = format!("vtu/{}_{:06}.vtu", o.name, o.collection.len());
         self.write_vtu(&o.dir.join(&file))?;
+        self.account(Some(&mut o.removed_csv));
         o.collection.push((self.sim.time, file));
         let pvd = o.dir.join(format!("{}.pvd", o.name));
         vtu::write_collection(&pvd, &o.collection).map_err(io_err(&pvd))?;
@@ -368,6 +496,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             o.probes_csv.as_ref(),
             o.gauges_csv.as_ref(),
             Some(&o.diag_csv),
+            Some(&o.removed_csv),
         ]
         .into_iter()
         .flatten()
@@ -389,13 +518,22 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             time: self.sim.time,
             step: self.sim.step,
             removed: self.sim.removed as u64,
+            leaked: self.fluid.through_wall as u64,
+            behind_walls: self.fluid.behind_walls.count as u64,
+            behind_depth: self.fluid.behind_walls.depth,
             schedules,
             rows: vec![
                 o.probes_csv.as_ref().map_or(0, |c| c.len()) as u64,
                 o.gauges_csv.as_ref().map_or(0, |c| c.len()) as u64,
                 o.diag_csv.len() as u64,
                 o.collection.len() as u64,
+                o.removed_csv.len() as u64,
             ],
+            readings: o
+                .before
+                .as_ref()
+                .map(|(t, values)| std::iter::once(*t).chain(values.iter().copied()).collect())
+                .unwrap_or_default(),
         };
         let path = o.dir.join(CHECKPOINT);
         checkpoint::write(&path, &self.sim.model.particles.fields, &clock).map_err(io_err(&path))
@@ -426,10 +564,39 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
     }
 }
 
-/// The columns of `diagnostics.csv`: one `dt_<name>` per dt limit.
+/// The columns of `diagnostics.csv`: one `dt_<name>` per dt limit; the fluid removed so far
+/// (all, then by how it left) and the fluid behind the walls' no-slip planes now (how many,
+/// and the deepest in dp).
 fn diagnostics_header(limit_names: &[&str]) -> String {
     let limits: String = limit_names.iter().map(|n| format!(",dt_{n}")).collect();
-    format!("t,step,dt,limit,limit_particle{limits},kinetic_energy,fluid_particles,removed,volume")
+    format!(
+        "t,step,dt,limit,limit_particle{limits},kinetic_energy,fluid_particles,removed,volume,\
+         left_open_side,left_through_wall,behind_walls,behind_walls_depth_dp"
+    )
+}
+
+/// How far a particle that leaked through a wall may travel before it is outside the domain:
+/// the widest gap between the walls and the domain's bounds.
+fn exit_reach<const D: usize>(walls: &[Region<D>], space: &Space<D>) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
+    for w in walls {
+        let (a, b) = w.bounds();
+        for k in 0..D {
+            lo[k] = lo[k].min(a[k]);
+            hi[k] = hi[k].max(b[k]);
+        }
+    }
+    (0..D)
+        .filter(|&k| !space.periodic[k] && lo[k] <= hi[k])
+        .map(|k| (lo[k] - space.min[k]).max(space.max[k] - hi[k]))
+        .fold(0.0, f64::max)
+}
+
+/// The columns of `removed.csv`.
+fn removed_header<const D: usize>() -> String {
+    let axes = &["x", "y", "z"][..D];
+    let v: Vec<String> = axes.iter().map(|a| format!("v{a}")).collect();
+    format!("t,id,{},{},exit", axes.join(","), v.join(","))
 }
 
 /// The first `count` entries of an existing collection (for resume).

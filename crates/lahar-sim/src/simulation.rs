@@ -1,10 +1,10 @@
 //! The simulation: time stepping with the predictor–corrector of PHYSICS.md §5, adaptive dt
 //! with its limiting term, particles that leave, and the instability check.
 
-use crate::backend::Backend;
+use crate::backend::{Backend, Departure};
 use crate::model::Model;
 use crate::passes::timestep::DtLimits;
-use crate::stepper::{Coupler, NoCoupling, PredictorCorrector, Stepper, Until};
+use crate::stepper::{Coupler, NoCoupling, PredictorCorrector, StepSize, Stepper, Until};
 use crate::vector::Vector;
 use std::fmt;
 
@@ -13,7 +13,21 @@ use std::fmt;
 pub struct StepInfo {
     pub dt: f64,
     pub limits: DtLimits,
+    /// `dt` was shortened below the limits to land on an output time.
+    pub shortened: bool,
     pub removed: usize,
+}
+
+impl StepInfo {
+    /// What chose dt: a limit's name and the particle (by id) that set it, or `output`.
+    pub fn limit(&self) -> (&'static str, Option<u32>) {
+        if self.shortened {
+            ("output", None)
+        } else {
+            let (name, limit) = self.limits.limiting();
+            (name, Some(limit.id))
+        }
+    }
 }
 
 /// Why a run stopped before its end.
@@ -76,7 +90,12 @@ pub struct Simulation<const D: usize, B: Backend<D>> {
     pub step: u64,
     /// Fluid particles removed so far because they left the domain.
     pub removed: usize,
+    /// Those removed since the run last took them (`take_departures`).
+    departures: Vec<Departure<D>>,
     pub last: Option<StepInfo>,
+    /// A time the next step must not pass (the next output): a longer step is shortened to
+    /// end on it.
+    pub stop_at: f64,
 }
 
 impl<const D: usize, B: Backend<D>> Simulation<D, B> {
@@ -89,7 +108,9 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
             time: 0.0,
             step: 0,
             removed: 0,
+            departures: Vec::new(),
             last: None,
+            stop_at: f64::INFINITY,
         }
     }
 
@@ -104,15 +125,39 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
     /// corrector may have moved particles past the lists' skin, so the lists are checked
     /// first (and particles that left are removed and counted, as the next step would).
     pub fn refresh_for_output(&mut self) {
-        self.removed += self.backend.update_neighbours(&mut self.model);
+        let left = self.backend.update_neighbours(&mut self.model);
+        self.depart(left);
         self.backend.refresh_derived(&mut self.model);
+    }
+
+    fn depart(&mut self, left: Vec<Departure<D>>) -> usize {
+        self.removed += left.len();
+        let n = left.len();
+        self.departures.extend(left);
+        n
+    }
+
+    /// The fluid particles removed since the last call, in the order they were removed.
+    pub fn take_departures(&mut self) -> Vec<Departure<D>> {
+        std::mem::take(&mut self.departures)
+    }
+
+    /// The time left to `stop_at`; unbounded once it is reached (a rounding remainder must
+    /// not make a step of nothing).
+    fn time_to_stop(&self) -> f64 {
+        let left = self.stop_at - self.time;
+        if left > 1e-12 * self.stop_at.abs().max(1.0) {
+            left
+        } else {
+            f64::INFINITY
+        }
     }
 
     /// Advances one step. On failure state n is restored, so the caller can write it.
     pub fn step(&mut self) -> Result<StepInfo, Failure> {
-        let m = &mut self.model;
-        let mut removed = self.backend.update_neighbours(m);
-        self.removed += removed;
+        let left = self.backend.update_neighbours(&mut self.model);
+        let mut removed = self.depart(left);
+        let m = &self.model;
         if self.removed as f64 > m.leaving.max_fraction * m.initial_fluid as f64 {
             return Err(Failure::TooManyLeft {
                 removed: self.removed,
@@ -120,16 +165,16 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
                 max_fraction: m.leaving.max_fraction,
             });
         }
+        let at_most = self.time_to_stop();
         let stepped = self.stepper.step(
             &mut self.backend,
             &mut self.model,
             self.coupler.as_mut(),
-            None,
+            StepSize::Limited { at_most },
             Until::End,
         );
-        removed += stepped.removed;
-        self.removed += stepped.removed;
-        let (dt, limits) = (stepped.dt, stepped.limits);
+        removed += self.depart(stepped.removed);
+        let (dt, limits, shortened) = (stepped.dt, stepped.limits, stepped.shortened);
         if let Some((index, quantity)) = self.backend.find_unstable(&mut self.model) {
             return Err(self.diagnose(index, quantity, dt));
         }
@@ -138,6 +183,7 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         let info = StepInfo {
             dt,
             limits,
+            shortened,
             removed,
         };
         self.last = Some(info.clone());
@@ -155,7 +201,7 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
             &mut self.backend,
             &mut self.model,
             self.coupler.as_mut(),
-            Some(dt),
+            StepSize::Given(dt),
             Until::LastEvaluation,
         );
         let terms = self.backend.particle_terms(&self.model, index);

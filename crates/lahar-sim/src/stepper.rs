@@ -4,7 +4,7 @@
 //! each stage, before the state is advanced (a rigid-body engine will read the fluid's forces
 //! on its bodies there and move their walls); [`NoCoupling`] does nothing.
 
-use crate::backend::Backend;
+use crate::backend::{Backend, Departure};
 use crate::model::Model;
 use crate::passes::timestep::DtLimits;
 
@@ -35,28 +35,41 @@ pub enum Until {
     LastEvaluation,
 }
 
+/// How a step's dt is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepSize {
+    /// The limits at state n choose it, shortened to `at_most` (the time left to an output
+    /// that the step must land on).
+    Limited {
+        at_most: f64,
+    },
+    Given(f64),
+}
+
 /// What a step did.
 #[derive(Clone, Debug)]
-pub struct Stepped {
+pub struct Stepped<const D: usize> {
     pub dt: f64,
-    /// The limits at state n, which chose `dt` unless it was given.
+    /// The limits at state n, which chose `dt` unless it was given or shortened.
     pub limits: DtLimits,
+    /// `dt` was shortened below the limits to land on an output time.
+    pub shortened: bool,
     /// Fluid particles that left the domain during the step (removed at a re-sort).
-    pub removed: usize,
+    pub removed: Vec<Departure<D>>,
 }
 
 pub trait Stepper<const D: usize> {
     fn name(&self) -> &'static str;
     /// One step from the current state, which is saved first (so that `restore_state` gives
-    /// it back); `dt` from the limits at that state unless given.
+    /// it back).
     fn step(
         &mut self,
         backend: &mut dyn Backend<D>,
         model: &mut Model<D>,
         coupler: &mut dyn Coupler<D>,
-        dt: Option<f64>,
+        size: StepSize,
         until: Until,
-    ) -> Stepped;
+    ) -> Stepped<D>;
 }
 
 /// The predictor–corrector of PHYSICS.md §5: rates at state n, a half step, rates there, a
@@ -74,13 +87,17 @@ impl<const D: usize> Stepper<D> for PredictorCorrector {
         backend: &mut dyn Backend<D>,
         model: &mut Model<D>,
         coupler: &mut dyn Coupler<D>,
-        dt: Option<f64>,
+        size: StepSize,
         until: Until,
-    ) -> Stepped {
+    ) -> Stepped<D> {
         backend.save_state(model);
         backend.evaluate(model);
         let limits = backend.dt_limits(model);
-        let dt = dt.unwrap_or_else(|| limits.dt());
+        let (dt, shortened) = match size {
+            StepSize::Limited { at_most } if at_most < limits.dt() => (at_most, true),
+            StepSize::Limited { .. } => (limits.dt(), false),
+            StepSize::Given(dt) => (dt, false),
+        };
         coupler.couple(model, Stage::Predictor, dt);
         backend.predictor(model, dt);
         let removed = backend.update_neighbours(model);
@@ -92,6 +109,7 @@ impl<const D: usize> Stepper<D> for PredictorCorrector {
         Stepped {
             dt,
             limits,
+            shortened,
             removed,
         }
     }

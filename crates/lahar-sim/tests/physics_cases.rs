@@ -6,21 +6,12 @@ mod common;
 use common::*;
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
+use lahar_sim::probes::{gauge_levels, probe_values};
 use lahar_sim::simulation::Failure;
 
 #[test]
 fn every_shipped_case_builds_and_runs_a_few_steps() {
-    let dir = repo_root().join("cases");
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| {
-            e.ok()?
-                .path()
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-        })
-        .collect();
-    names.sort();
+    let names = shipped_names();
     assert!(names.len() >= 6, "{names:?}");
     for name in names {
         let case = shipped(&name);
@@ -33,6 +24,74 @@ fn every_shipped_case_builds_and_runs_a_few_steps() {
             before.0, before.1,
             "{name}: fluid particles lost in 3 steps"
         );
+    }
+}
+
+fn shipped_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(repo_root().join("cases"))
+        .unwrap()
+        .filter_map(|e| {
+            e.ok()?
+                .path()
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// Every plane wall face of every shipped case, at its dp and at 0.87 and 0.71 times it (spans
+/// that are no whole number of dp), lies within 0.05 dp of where the case file puts it:
+/// half a cell beyond its first wall layer, as measured on the particles. Tank faces are
+/// those walled, obstacle and wall boxes have two across each axis that is not periodic.
+#[test]
+fn every_wall_face_lies_where_the_case_puts_it() {
+    use lahar_sim::case::schema::Shape;
+    fn placements<const D: usize>(
+        case: &Case,
+    ) -> (Vec<lahar_sim::case::faces::FacePlacement>, f64) {
+        let s = setup::<D>(case);
+        (s.faces, s.model.dp)
+    }
+    for name in shipped_names() {
+        let case = shipped(&name);
+        let dp = case.file.particles.dp;
+        let open_axes = case.dimension() - case.file.domain.periodic.len();
+        let expected: usize = case
+            .file
+            .geometry
+            .iter()
+            .map(|g| match g {
+                Shape::Tank { walls, .. } => walls.len(),
+                Shape::ObstacleBox { .. } | Shape::WallBox { .. } => 2 * open_axes,
+                _ => 0,
+            })
+            .sum();
+        let line = case
+            .source
+            .lines()
+            .find(|l| l.starts_with("dp = "))
+            .expect("a dp line");
+        for scale in [1.0, 0.87, 0.71] {
+            let coarse = shipped_with(&name, &[(line, &format!("dp = {:e}", dp * scale))]);
+            let (faces, dp) = match case.dimension() {
+                2 => placements::<2>(&coarse),
+                _ => placements::<3>(&coarse),
+            };
+            assert_eq!(faces.len(), expected, "{name} x{scale}: {faces:?}");
+            for f in &faces {
+                assert!(
+                    f.offset().abs() < 0.05 * dp,
+                    "{name} at dp {dp}: {} face {} at {} instead of {} ({:.3} dp off)",
+                    f.key,
+                    f.face,
+                    f.effective,
+                    f.requested,
+                    f.offset() / dp
+                );
+            }
+        }
     }
 }
 
@@ -202,14 +261,8 @@ fn a_gauge_reads_the_water_level() {
     let case = shipped("hydrostatic_2d");
     let run = quiet::<2>(&case);
     let g = &run.gauges[0];
-    let points = g.points();
-    let fractions: Vec<f64> =
-        lahar_sim::backend::Backend::<2>::sample(&run.sim.backend, &run.sim.model, &points)
-            .iter()
-            .map(|s| s.fraction)
-            .collect();
     // Near the floor the kernel is cut by the wall; the level must not read as dry there.
-    let level = g.level(&points, &fractions);
+    let level = gauge_levels(&run.sim.backend, &run.sim.model, &run.gauges)[0];
     assert!(
         (level - 0.5).abs() < 0.25 * run.sim.model.dp,
         "level {level} for 0.5 m of water"
@@ -218,6 +271,70 @@ fn a_gauge_reads_the_water_level() {
     let z: Vec<[f64; 2]> = (0..6).map(|i| [0.0, 0.1 * i as f64]).collect();
     let level = g.level(&z, &[0.45, 0.9, 1.0, 0.8, 0.3, 0.0]);
     assert!((level - 0.36).abs() < 1e-12, "{level}");
+}
+
+/// A floor sensor in still water reads the pressure at the floor, although it samples 0.5 h
+/// inside the fluid (where it read 2.5 % low in 2-D, 8 % in a coarse 3-D tank, before each
+/// neighbour's pressure was carried to the sensor): rho g H at set-up; later, averaged over
+/// 0.5-1 s (many periods of the start's acoustic waves), the floor layer's pressure carried
+/// to the floor. A probe above the water reads nothing.
+#[test]
+fn a_floor_sensor_reads_the_floor_pressure_and_a_dry_probe_reads_nothing() {
+    fn check<const D: usize>(case: &lahar_sim::case::Case, depth: f64, tolerance: f64) {
+        type CpuRun<const D: usize> = lahar_sim::run::Run<D, lahar_sim::backend::Cpu<D>>;
+        let mut run = quiet::<D>(case);
+        let mut dry = run.probes[0].clone();
+        dry.name = "air".into();
+        dry.point[D - 1] = depth + 2.0 * run.sim.model.h();
+        dry.sensor = dry.point;
+        run.probes.push(dry);
+        let read = |run: &CpuRun<D>| {
+            let values = probe_values(&run.sim.backend, &run.sim.model, &run.probes);
+            assert!(values[1 + D..].iter().all(|v| v.is_nan()), "{values:?}");
+            values[0]
+        };
+        // The mean over the first fluid layer of p + rho g z.
+        let floor_layer = |run: &CpuRun<D>| {
+            let m = &run.sim.model;
+            let (c, f) = (m.particles.core, &m.particles.fields);
+            let (x, p, rho, kind) = (
+                f.vector::<D>(c.x),
+                f.scalar(c.p),
+                f.scalar(c.rho),
+                f.ints(c.kind),
+            );
+            let layer: Vec<f64> = (0..f.len())
+                .filter(|&i| kind[i] == Kind::FLUID && x[i][D - 1] < m.dp)
+                .map(|i| p[i] + rho[i] * 9.81 * x[i][D - 1])
+                .collect();
+            layer.iter().sum::<f64>() / layer.len() as f64
+        };
+        let at_start = (read(&run), 1000.0 * 9.81 * depth);
+        let (mut sum, mut want, mut n) = (0.0, 0.0, 0.0);
+        while run.sim.time < 1.0 {
+            run.sim.step().unwrap_or_else(|e| panic!("{e}"));
+            if run.sim.time >= 0.5 {
+                sum += read(&run);
+                want += floor_layer(&run);
+                n += 1.0;
+            }
+        }
+        for (when, (floor, expected)) in [
+            ("at set-up", at_start),
+            ("over 0.5-1 s", (sum / n, want / n)),
+        ] {
+            assert!(
+                (floor / expected - 1.0).abs() < tolerance,
+                "{D}-D {when}: floor reads {floor:.1} Pa, expected {expected:.1} Pa"
+            );
+        }
+    }
+    check::<2>(&shipped("hydrostatic_2d"), 0.5, 0.005);
+    check::<3>(
+        &shipped_with("hydrostatic_3d", &[("dp = 0.025", "dp = 0.05")]),
+        0.5,
+        0.005,
+    );
 }
 
 #[test]

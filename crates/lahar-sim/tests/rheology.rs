@@ -24,8 +24,15 @@ fn linear_field_gradient<const D: usize>(name: &str, a: [[f64; D]; D]) {
     for (vi, xi) in v.iter_mut().zip(&x) {
         *vi = std::array::from_fn(|i| (0..D).map(|j| a[i][j] * xi[j]).sum());
     }
-    // Both tanks hold 0.5 m of water.
-    let (lo, hi) = (model.space.min, model.space.max);
+    // Both tanks hold 0.5 m of water, from the tank's inner faces: half a cell beyond the
+    // outermost fluid particles.
+    let dp = model.dp;
+    let fluid = || (0..x.len()).filter(|&i| kind[i] == Kind::FLUID);
+    let lo: [f64; D] =
+        std::array::from_fn(|k| fluid().map(|i| x[i][k]).fold(f64::INFINITY, f64::min) - 0.5 * dp);
+    let hi: [f64; D] = std::array::from_fn(|k| {
+        fluid().map(|i| x[i][k]).fold(f64::NEG_INFINITY, f64::max) + 0.5 * dp
+    });
     let inside = |p: &[f64; D]| {
         (0..D - 1).all(|k| p[k] > lo[k] + 2.0 * h && p[k] < hi[k] - 2.0 * h)
             && p[D - 1] > lo[D - 1] + 2.0 * h

@@ -36,7 +36,14 @@ pub fn validate<const D: usize>(
     let scale = fluid.rho0 * g * height;
     let f = &m.particles.fields;
     let (x, p, kind) = (f.vector::<D>(c.x), f.scalar(c.p), f.ints(c.kind));
-    let (lo, hi) = (m.space.min, m.space.max);
+    // The tank's inner faces: half a cell beyond the fluid at set-up.
+    let fluid0 = || (0..x0.len()).filter(|&i| kind0[i] == Kind::FLUID);
+    let lo: [f64; D] = std::array::from_fn(|k| {
+        fluid0().map(|i| x0[i][k]).fold(f64::INFINITY, f64::min) - 0.5 * m0.dp
+    });
+    let hi: [f64; D] = std::array::from_fn(|k| {
+        fluid0().map(|i| x0[i][k]).fold(f64::NEG_INFINITY, f64::max) + 0.5 * m0.dp
+    });
     let mut layers: std::collections::BTreeMap<i64, (f64, f64, usize)> = Default::default();
     let (mut worst_particle, mut through_wall) = (0.0f64, 0usize);
     let mut scatter = Vec::new();

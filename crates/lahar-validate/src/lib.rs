@@ -129,6 +129,37 @@ pub fn with_replaced(
     Ok(Case::parse(&case.path, out)?)
 }
 
+/// The span along `axis` of the case's boxes (fluid, wall and obstacle boxes, tanks): with no
+/// `[domain]` bounds, a periodic axis's period.
+pub fn box_span(case: &Case, axis: usize) -> Option<(f64, f64)> {
+    use lahar_sim::case::schema::Shape;
+    case.file
+        .geometry
+        .iter()
+        .filter_map(|s| match s {
+            Shape::FluidBox { min, max, .. }
+            | Shape::WallBox { min, max }
+            | Shape::Tank { min, max, .. }
+            | Shape::ObstacleBox { min, max } => Some((*min.get(axis)?, *max.get(axis)?)),
+            _ => None,
+        })
+        .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+}
+
+/// The extent along `axis` of the case's fluid boxes (a channel's gap).
+pub fn fluid_span(case: &Case, axis: usize) -> Option<f64> {
+    use lahar_sim::case::schema::Shape;
+    case.file
+        .geometry
+        .iter()
+        .filter_map(|s| match s {
+            Shape::FluidBox { min, max, .. } => Some((*min.get(axis)?, *max.get(axis)?)),
+            _ => None,
+        })
+        .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+        .map(|(lo, hi)| hi - lo)
+}
+
 /// Sets the period of axis `axis` to `length`: the domain's `max` and every geometry `max`
 /// that sat on the old period move with it (flows that depend only on the other axes).
 pub fn with_period(
@@ -137,7 +168,10 @@ pub fn with_period(
     length: f64,
 ) -> Result<Case, Box<dyn std::error::Error>> {
     let mut doc: toml_edit::DocumentMut = case.source.parse()?;
-    let (lo, hi) = (case.file.domain.min[axis], case.file.domain.max[axis]);
+    let (lo, hi) = match (&case.file.domain.min, &case.file.domain.max) {
+        (Some(min), Some(max)) => (min[axis], max[axis]),
+        _ => box_span(case, axis).ok_or("the case has no box to take the period from")?,
+    };
     let new_hi = lo + length;
     let moved = |max: &mut toml_edit::Item| {
         if let Some(v) = max.get_mut(axis)
@@ -146,7 +180,9 @@ pub fn with_period(
             *v = toml_edit::value(new_hi);
         }
     };
-    moved(&mut doc["domain"]["max"]);
+    if let Some(max) = doc.get_mut("domain").and_then(|d| d.get_mut("max")) {
+        moved(max);
+    }
     if let Some(shapes) = doc
         .get_mut("geometry")
         .and_then(|g| g.as_array_of_tables_mut())

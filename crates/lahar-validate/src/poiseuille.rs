@@ -93,10 +93,22 @@ impl Analytic {
 }
 
 /// The lower no-slip plane and the gap of a plane Poiseuille case (plates across the last
-/// axis, at the domain's bounds).
+/// axis) from its model at set-up: the fluid fills the gap on a lattice whose layers sit half
+/// a cell from each plate.
 pub fn plates<const D: usize>(model: &Model<D>) -> (f64, f64) {
     let z = D - 1;
-    (model.space.min[z], model.space.max[z] - model.space.min[z])
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let (x, kind) = (f.vector::<D>(c.x), f.ints(c.kind));
+    let mut layers: Vec<f64> = (0..f.len())
+        .filter(|&i| kind[i] == Kind::FLUID)
+        .map(|i| x[i][z])
+        .collect();
+    layers.sort_by(f64::total_cmp);
+    layers.dedup_by(|a, b| (*a - *b).abs() < 1e-6 * model.dp);
+    let (first, last) = (layers[0], layers[layers.len() - 1]);
+    let cell = (last - first) / (layers.len() - 1).max(1) as f64;
+    (first - 0.5 * cell, last - first + cell)
 }
 
 /// One resolution's outcome.
@@ -208,7 +220,8 @@ pub fn validate<const D: usize>(
 ) -> ValidationResult {
     let mut profiles = Vec::new();
     for &across in resolutions {
-        let gap = case.file.domain.max[D - 1] - case.file.domain.min[D - 1];
+        let gap = crate::fluid_span(case, D - 1)
+            .ok_or_else(|| format!("{}: no fluid box across the channel", case.path.display()))?;
         let c = narrowest::<D>(&with_replaced(case, "dp", gap / across as f64)?)?;
         let p = profile_at::<D>(&c, &dir.join(format!("n{across}")), ctl, &mut on_step)?;
         let e = p.errors;

@@ -30,9 +30,13 @@ impl Table {
         let mut columns = vec![Vec::new(); names.len()];
         for (n, line) in lines.enumerate() {
             for (k, v) in line.split(',').enumerate().take(names.len()) {
-                let v: f64 = v.trim().parse().map_err(|_| {
-                    format!("{}: line {}: `{v}` is not a number", path.display(), n + 2)
-                })?;
+                // An empty cell is a probe that read nothing (dry).
+                let v: f64 = match v.trim() {
+                    "" => f64::NAN,
+                    v => v.parse().map_err(|_| {
+                        format!("{}: line {}: `{v}` is not a number", path.display(), n + 2)
+                    })?,
+                };
                 columns[k].push(v);
             }
         }
@@ -128,13 +132,26 @@ pub fn validate(
             .ok_or(format!("reference has no P{k}_Pa"))?;
         let offset = mean_before(t_exp, raw, 0.05);
         let e: Vec<f64> = raw.iter().map(|v| v - offset).collect();
-        let s = probes
+        let read = probes
             .column(&format!("{name}_p"))
             .ok_or(format!("run has no probe {name}"))?;
         let ts = probes.column("t").ok_or("probes.csv has no t")?;
+        // A dry sensor reads the air's (gauge) pressure, 0 Pa.
+        let s: &[f64] = &read
+            .iter()
+            .map(|&v| if v.is_nan() { 0.0 } else { v })
+            .collect::<Vec<f64>>();
         r.value(
             &format!("{name}_rms"),
             format!("{:.4}", normalised_rms(t_exp, &e, ts, s, end)),
+        );
+        r.value(
+            &format!("{name}_dry"),
+            format!(
+                "{:.3} (experiment below 1 % of its range: {:.3})",
+                fraction(ts, end, |i| read[i].is_nan()),
+                fraction(t_exp, end, |i| e[i].abs() < 0.01 * range(&e)),
+            ),
         );
         if k == 1 {
             let (te, pe) = peak(t_exp, &e, 0.3, 0.7);
@@ -178,6 +195,21 @@ pub fn moving_average(t: &[f64], y: &[f64], window: f64) -> Vec<f64> {
             sum / (hi - lo) as f64
         })
         .collect()
+}
+
+/// The fraction of the samples before `end` for which `pick` holds.
+fn fraction(t: &[f64], end: f64, pick: impl Fn(usize) -> bool) -> f64 {
+    let within = t.iter().take_while(|&&t| t <= end).count();
+    (0..within).filter(|&i| pick(i)).count() as f64 / within.max(1) as f64
+}
+
+fn range(y: &[f64]) -> f64 {
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    hi - lo
 }
 
 fn mean_before(t: &[f64], y: &[f64], until: f64) -> f64 {

@@ -21,7 +21,7 @@ use cubecl::prelude::*;
 use cubecl::server::Handle;
 use lahar_physics::interaction::force::ForceSums;
 use lahar_physics::timestep::LIMITS;
-use lahar_sim::backend::{self, Backend, PassTimings};
+use lahar_sim::backend::{self, Backend, Departure, PassTimings};
 use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
@@ -29,7 +29,7 @@ use lahar_sim::neighbours;
 use lahar_sim::passes::declare::{EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
 use lahar_sim::passes::gather::force_consts;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
-use lahar_sim::probes::Sample;
+use lahar_sim::probes::{Sample, SamplePoint};
 use lahar_sim::vector::Vector;
 use std::time::Instant;
 
@@ -373,14 +373,14 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         self.name
     }
 
-    fn update_neighbours(&mut self, model: &mut Model<D>) -> usize {
+    fn update_neighbours(&mut self, model: &mut Model<D>) -> Vec<Departure<D>> {
         let start = Instant::now();
         let on_device = if self.consts.is_none() {
             None
-        } else if self.lists_valid(model) {
-            Some(0)
+        } else if self.lists_valid(model) || self.device_sort(model) {
+            Some(Vec::new())
         } else {
-            self.device_sort(model)
+            None
         };
         let removed = on_device.unwrap_or_else(|| {
             if self.consts.is_some() {
@@ -461,12 +461,15 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         lahar_sim::passes::force::particle_terms(&host, &lists, index)
     }
 
-    fn sample(&self, model: &Model<D>, points: &[Vector<D>]) -> Vec<Sample<D>> {
+    fn sample(&self, model: &Model<D>, points: &[SamplePoint<D>]) -> Vec<Sample<D>> {
         if points.is_empty() {
             return Vec::new();
         }
-        let flat: Vec<f32> = points.iter().flatten().map(|&x| x as f32).collect();
-        let pts = self.f32_buf(&flat);
+        let flat = |of: fn(&SamplePoint<D>) -> &Vector<D>| -> Vec<f32> {
+            points.iter().flat_map(of).map(|&x| x as f32).collect()
+        };
+        let pts = self.f32_buf(&flat(|p| &p.point));
+        let sensors = self.f32_buf(&flat(|p| &p.sensor));
         let sums = self.empty(points.len() * (2 + D), 4);
         probes::sample::launch::<f32, R>(
             &self.client,
@@ -475,6 +478,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             probes::Fluid::<f32>::bind(self),
             self.grid(&self.cell_start),
             pts.arg(),
+            sensors.arg(),
             model.h() as f32,
             model.kernel.w_norm as f32,
             sums.arg(),

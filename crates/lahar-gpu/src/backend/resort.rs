@@ -21,9 +21,10 @@ impl<R: Runtime> Gpu<R> {
         self.all_ok(ok)
     }
 
-    /// Sorts on the device (see `kernels::sort`); `None` when a particle jumped further than
-    /// one cell and the host must sort.
-    pub(super) fn device_sort<const D: usize>(&mut self, model: &Model<D>) -> Option<usize> {
+    /// Sorts on the device (see `kernels::sort`); false when the host must sort: a particle
+    /// jumped further than one cell, or a fluid particle left the domain (the host records
+    /// it as it drops it).
+    pub(super) fn device_sort<const D: usize>(&mut self, model: &Model<D>) -> bool {
         let c = model.particles.core;
         let ncells = self.consts().cells;
         let new_cell = self.empty(self.n, 4);
@@ -47,7 +48,7 @@ impl<R: Runtime> Gpu<R> {
             );
         }
         if !self.all_ok(moved_ok) {
-            return None;
+            return false;
         }
         let counts = self.empty(ncells, 4);
         sort::count_cells::launch::<f32, R>(
@@ -87,6 +88,9 @@ impl<R: Runtime> Gpu<R> {
             new_start.arg(),
         );
         let kept = self.read::<u32>(&[&new_start])[0][ncells] as usize;
+        if kept < self.n {
+            return false;
+        }
         let source = self.empty(kept, 4);
         sort::destinations::launch::<f32, R>(
             &self.client,
@@ -141,7 +145,6 @@ impl<R: Runtime> Gpu<R> {
         let int: Vec<Buf> = self.int.iter().map(|b| gathered(b, 1, 4)).collect();
         let x32 = gathered(&self.x32, D, 4);
         let cell = gathered(&new_cell, 1, 4);
-        let removed = self.n - kept;
         self.real = real;
         self.int = int;
         self.x32 = x32;
@@ -150,6 +153,6 @@ impl<R: Runtime> Gpu<R> {
         self.n = kept;
         self.shear_scratch = self.empty(kept, 4);
         self.device_sorts += 1;
-        Some(removed)
+        true
     }
 }

@@ -8,7 +8,7 @@ use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
 use lahar_physics::eos::Eos;
 use lahar_physics::interaction::sample::{SampleSums, sample_pair, sample_sums};
-use lahar_physics::vector::V3;
+use lahar_physics::vector::{V3, add, sub};
 
 bound! {
     /// What sampling reads of the particles and their fluids.
@@ -22,14 +22,17 @@ bound! {
         rho0: F = "rho0",
         stiffness: F = "stiffness",
         gamma: F = "gamma",
+        external: F = "external",
     }
 }
 
-/// The kernel's constants.
+/// The kernel's constants, and the point's sensor relative to the point.
 #[derive(CubeType)]
 pub struct Home<F: Float> {
     pub h: F,
     pub w_norm: F,
+    pub offset: V3<F>,
+    pub accel: V3<F>,
 }
 
 #[cube]
@@ -41,7 +44,7 @@ impl<F: Real> Gather<F> for Fluid<F> {
         home: &Home<F>,
         sums: &mut SampleSums<F>,
         b: usize,
-        _r: V3<F>,
+        r: V3<F>,
         r2: F,
         #[comptime] dim: u32,
     ) {
@@ -60,6 +63,8 @@ impl<F: Real> Gather<F> for Fluid<F> {
                 this.rho[b],
                 load::<F>(&this.v, b, dim),
                 &eos,
+                add::<F>(home.offset, r, dim),
+                home.accel,
                 r2,
                 home.h,
                 home.w_norm,
@@ -69,12 +74,14 @@ impl<F: Real> Gather<F> for Fluid<F> {
     }
 }
 
-/// `sums[(2 + dim) j ..]` = (`sum V W`, `sum p V W`, `sum v V W`) at point `j`.
+/// `sums[(2 + dim) j ..]` = (`sum V W`, `sum p V W`, `sum v V W`) at point `j`, with the
+/// pressures carried to sensor `j`.
 #[cube(launch)]
 pub fn sample<F: Real>(
     s: &Fluid<F>,
     grid: &Grid<F>,
     points: &Array<F>,
+    sensors: &Array<F>,
     h: F,
     w_norm: F,
     sums: &mut Array<F>,
@@ -82,17 +89,15 @@ pub fn sample<F: Real>(
 ) {
     let j = ABSOLUTE_POS;
     if j * (dim as usize) < points.len() {
-        let home = Home::<F> { h, w_norm };
+        let point = load::<F>(points, j, dim);
+        let home = Home::<F> {
+            h,
+            w_norm,
+            offset: sub::<F>(load::<F>(sensors, j, dim), point, dim),
+            accel: load::<F>(&s.external, 0usize, dim),
+        };
         let mut acc = sample_sums::<F>();
-        walk::<F, Fluid<F>>(
-            s,
-            &home,
-            &mut acc,
-            load::<F>(points, j, dim),
-            &s.x,
-            grid,
-            dim,
-        );
+        walk::<F, Fluid<F>>(s, &home, &mut acc, point, &s.x, grid, dim);
         let stride = 2 + dim as usize;
         sums[j * stride] = acc.weight;
         sums[j * stride + 1] = acc.pressure;

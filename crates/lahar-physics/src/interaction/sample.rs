@@ -1,12 +1,17 @@
 //! The sampling interaction (PHYSICS.md §7): the Shepard sums of the fluid particles in reach
 //! of a point (a probe or a gauge sample), `sum V W`, `sum p V W` and `sum v V W`, with the
-//! pressure of each particle's current density.
+//! pressure of each particle's current density carried to the sensor along the hydrostatic
+//! gradient, as the wall treatment extrapolates it (`p_b + rho_b (g - a_w) . (x_s - x_b)`,
+//! PHYSICS.md §6, for a fixed sensor): a sensor on a wall face reads the pressure at the face
+//! although the kernel is centred inside the fluid, where the fluid fraction is a fair test
+//! of wetness.
 
 use crate::codes::FLUID;
 use crate::eos::{Eos, cole_pressure};
 use crate::kernel::wendland_w;
 use crate::math::Real;
-use crate::vector::{V3, add_scaled, zero};
+use crate::vector::{V3, add_scaled, dot, zero};
+use crate::wall::adami_numerator;
 use cubecl::prelude::*;
 
 #[derive(CubeType, CubeTypeMut, Clone, Copy, Debug, PartialEq)]
@@ -27,7 +32,8 @@ pub fn sample_sums<F: Float>() -> SampleSums<F> {
 }
 
 /// Neighbour `b`'s contribution to a point's sums (fluid particles within the support only);
-/// `eos` is the EOS of `b`'s fluid.
+/// `eos` is the EOS of `b`'s fluid, `reach` the vector from `b` to the sensor and `accel` the
+/// external acceleration.
 #[cube]
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -38,6 +44,8 @@ pub fn sample_pair<F: Real>(
     rho_b: F,
     v_b: V3<F>,
     eos: &Eos<F>,
+    reach: V3<F>,
+    accel: V3<F>,
     r2: F,
     h: F,
     w_norm: F,
@@ -49,7 +57,7 @@ pub fn sample_pair<F: Real>(
             let vw = m_b / rho_b * wendland_w::<F>(q, w_norm);
             let p = cole_pressure::<F>(rho_b, eos.rho0, eos.stiffness, eos.gamma);
             s.weight += vw;
-            s.pressure += p * vw;
+            s.pressure += adami_numerator::<F>(p, rho_b, dot::<F>(accel, reach, dim), vw);
             add_scaled::<F>(&mut s.velocity, vw, v_b, dim);
         }
     }

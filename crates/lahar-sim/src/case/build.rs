@@ -6,13 +6,15 @@
 use super::Case;
 use super::context::{AXES, Ctx, axis_index};
 use super::error::CaseError;
+use super::faces::{self, FacePlacement, Lattice};
 use super::pieces::{
-    FluidNames, Frame, Piece, check_wall_overlap, extent_along, off_lattice_warnings, pieces,
-    resolve_overlaps,
+    FluidNames, Frame, Piece, bounding_domain, check_wall_overlap, extent_along, pieces,
+    resolve_overlaps, walls_outside,
 };
 use super::schema::CaseFile;
 use super::sensors::{build_probes, gauges};
 use super::sizing::{GIB, available_memory, bytes_per_particle, estimate_count};
+use crate::geometry::Region;
 use crate::materials::Fluid;
 use crate::model::{
     DensityDiffusion, DtCoefficients, LeavingPolicy, Model, Physics, search_radius,
@@ -43,6 +45,13 @@ pub struct Setup<const D: usize> {
     /// Every value that was not written in the case file, as (key, value used).
     pub defaults: Vec<(String, String)>,
     pub warnings: Vec<String>,
+    /// Each `[[geometry]]` entry's particles and lattice spacing (after fluid overlaps
+    /// are resolved).
+    pub lattices: Vec<Lattice>,
+    /// Where each plane wall face lies, measured on the particles, against the case file.
+    pub faces: Vec<FacePlacement>,
+    /// The solid regions of the walls (behind their no-slip planes).
+    pub walls: Vec<Region<D>>,
     /// Estimated memory of the run, bytes.
     pub memory_bytes: usize,
 }
@@ -63,7 +72,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     let mut warnings = Vec::new();
     let (dp, h) = discretisation(&mut cx, f)?;
     let kernel = KernelConsts::new(D, h);
-    let (dmin, dmax, periodic) = domain::<D>(&cx, f)?;
+    let (given_domain, periodic) = domain::<D>(&cx, f)?;
     let (gravity, body_force) = forces::<D>(&mut cx, f)?;
     let names = fluid_names(&cx, f)?;
     let boundary = boundary(&mut cx, f, dp, h)?;
@@ -72,14 +81,37 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         dp,
         thickness: boundary.thickness,
         layers: boundary.layers,
-        domain: (dmin, dmax),
+        domain: given_domain,
         periodic,
         fluids: &names,
     };
     let mut pieces = pieces(&cx, &f.geometry, &frame)?;
     check_wall_overlap(&cx, &pieces, dp)?;
-    warnings.extend(off_lattice_warnings::<D>(case, dp, &periodic));
+    let faces = faces::placements(&pieces, &periodic);
+    let walls: Vec<Region<D>> = pieces
+        .iter()
+        .filter(|p| p.kind == Kind::WALL)
+        .flat_map(|p| p.solid.iter().cloned())
+        .collect();
+    let (dmin, dmax) = match given_domain {
+        Some(d) => d,
+        None => {
+            let d = bounding_domain(&pieces, &periodic, 2.0 * h);
+            cx.defaults
+                .push(("domain.min".into(), format!("{:?}", d.0)));
+            cx.defaults
+                .push(("domain.max".into(), format!("{:?}", d.1)));
+            d
+        }
+    };
+    for i in walls_outside(&pieces, (&dmin, &dmax), &periodic) {
+        warnings.push(format!(
+            "{}: wall particles of geometry[{i}] lie outside the domain: fluid that reaches them is removed as having left it (without [domain] min and max the domain holds every wall, plus 2h)",
+            case.path.display()
+        ));
+    }
     resolve_overlaps(&mut pieces);
+    let lattices = faces::lattices(&pieces);
     let fluid_count: usize = pieces
         .iter()
         .filter(|p| p.kind == Kind::FLUID)
@@ -108,7 +140,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         dp,
         &mut warnings,
     )?;
-    let particles = particles::<D>(&pieces, &fluids, &up, g_norm, dp);
+    let particles = particles::<D>(&pieces, &fluids, &up, g_norm);
     let space = space(&cx, &particles, dmin, dmax, periodic, h)?;
     let physics = physics(&mut cx, f, gravity, body_force, diffusion, boundary.clamp)?;
     let max_fraction = cx.default_f64("leaving.max_fraction", f.leaving.max_fraction, 0.05);
@@ -135,6 +167,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         gauges,
         defaults: cx.defaults,
         warnings,
+        lattices,
+        faces,
+        walls,
         memory_bytes: total * bytes_per_particle,
     })
 }
@@ -152,12 +187,20 @@ fn discretisation(cx: &mut Ctx, f: &CaseFile) -> Result<(f64, f64), CaseError> {
     Ok((dp, h_factor * dp))
 }
 
-/// The domain and its periodic axes.
-fn domain<const D: usize>(
-    cx: &Ctx,
-    f: &CaseFile,
-) -> Result<(Vector<D>, Vector<D>, [bool; D]), CaseError> {
-    let (dmin, dmax) = cx.ordered_box::<D>("domain", &f.domain.min, &f.domain.max)?;
+/// The domain the case file gives (if any) and its periodic axes.
+type Domain<const D: usize> = (Option<(Vector<D>, Vector<D>)>, [bool; D]);
+
+fn domain<const D: usize>(cx: &Ctx, f: &CaseFile) -> Result<Domain<D>, CaseError> {
+    let given = match (&f.domain.min, &f.domain.max) {
+        (Some(min), Some(max)) => Some(cx.ordered_box::<D>("domain", min, max)?),
+        (None, None) => None,
+        _ => {
+            return Err(cx.err(
+                "domain",
+                "give both min and max, or neither (the geometry's bounds plus 2h)",
+            ));
+        }
+    };
     let mut periodic = [false; D];
     for (i, a) in f.domain.periodic.iter().enumerate() {
         let k = axis_index(a, D).ok_or_else(|| {
@@ -171,8 +214,7 @@ fn domain<const D: usize>(
         })?;
         periodic[k] = true;
     }
-
-    Ok((dmin, dmax, periodic))
+    Ok((given, periodic))
 }
 
 /// Gravity and the body force.
@@ -412,7 +454,6 @@ fn particles<const D: usize>(
     fluids: &[Fluid],
     up: &Vector<D>,
     g_norm: f64,
-    dp: f64,
 ) -> Particles {
     let mut particles = Particles::new(D);
     if fluids.iter().any(|f| f.rheology.needs_shear_rate()) {
@@ -423,12 +464,14 @@ fn particles<const D: usize>(
     let c = particles.core;
     let mut i = 0;
     for (piece, p) in pieces.iter().enumerate() {
+        let half_cell_up: f64 = (0..D).map(|k| 0.5 * (up[k] * p.spacing[k]).abs()).sum();
         let top = p
             .points
             .iter()
             .map(|x| dot(x, up))
             .fold(f64::NEG_INFINITY, f64::max)
-            + 0.5 * dp;
+            + half_cell_up;
+        let volume: f64 = p.spacing.iter().product();
         let mat = &fluids[p.fluid as usize];
         for x in &p.points {
             let fl = &mut particles.fields;
@@ -445,7 +488,7 @@ fn particles<const D: usize>(
                 mat.rho0
             };
             fl.scalar_mut(c.rho)[i] = rho;
-            fl.scalar_mut(c.m)[i] = mat.rho0 * dp.powi(D as i32);
+            fl.scalar_mut(c.m)[i] = mat.rho0 * volume;
             fl.scalar_mut(c.t)[i] = mat.temperature;
             fl.ints_mut(c.id)[i] = i as u32;
             fl.ints_mut(c.kind)[i] = p.kind;

@@ -4,6 +4,7 @@
 pub mod build;
 mod context;
 pub mod error;
+pub mod faces;
 mod pieces;
 mod rheology;
 pub mod schema;

@@ -1,12 +1,13 @@
-//! The geometry of a case as pieces: the particles of each primitive (on a lattice at dp/2
-//! from its surfaces), the regions where other fluid is removed, the overlap checks and the
-//! resolution of overlapping fluid.
+//! The geometry of a case as pieces: the particles of each primitive (on a lattice half a
+//! cell from its surfaces, fitted to its faces), the regions where other fluid is removed,
+//! the overlap checks and the resolution of overlapping fluid.
 
-use super::Case;
 use super::context::{AXES, Ctx, axis_index};
 use super::error::CaseError;
 use super::schema::Shape;
-use crate::geometry::{Region, face, fill, tank_face, tank_outer, tank_walls};
+use crate::geometry::{
+    Region, face, fill, fitted_spacing, spacing, tank_face, tank_outer, tank_walls,
+};
 use crate::particles::Kind;
 use crate::vector::{Vector, dot, norm};
 use std::collections::HashMap;
@@ -16,6 +17,8 @@ pub(super) struct Piece<const D: usize> {
     pub(super) kind: u32,
     pub(super) fluid: u32,
     pub(super) points: Vec<Vector<D>>,
+    /// The lattice spacing along each axis: a particle's volume is their product.
+    pub(super) spacing: Vector<D>,
     /// Region where fluid from other primitives is removed.
     pub(super) solid: Vec<Region<D>>,
     /// A fluid piece's region: it replaces fluid of earlier pieces there.
@@ -50,6 +53,7 @@ impl<const D: usize> Piece<D> {
             kind: Kind::FLUID,
             fluid,
             points: fill(&region, dp, None),
+            spacing: spacing(&region, dp),
             solid: vec![],
             fills: Some(region),
             surface: Surface::None,
@@ -62,6 +66,7 @@ impl<const D: usize> Piece<D> {
             kind: Kind::WALL,
             fluid: 0,
             points: fill(&region, dp, thickness),
+            spacing: spacing(&region, dp),
             solid: vec![region.clone()],
             fills: None,
             surface: Surface::Of(region),
@@ -75,7 +80,8 @@ pub(super) struct Frame<'a, const D: usize> {
     /// Wall thickness: the layers that cover the kernel support.
     pub(super) thickness: f64,
     pub(super) layers: u32,
-    pub(super) domain: (Vector<D>, Vector<D>),
+    /// The domain the case file gives, if any.
+    pub(super) domain: Option<(Vector<D>, Vector<D>)>,
     pub(super) periodic: [bool; D],
     pub(super) fluids: &'a FluidNames<'a>,
 }
@@ -83,8 +89,9 @@ pub(super) struct Frame<'a, const D: usize> {
 impl<const D: usize> Frame<'_, D> {
     fn inside_domain(&self, lo: &Vector<D>, hi: &Vector<D>) -> bool {
         let eps = 1e-9 * self.dp;
-        let (dmin, dmax) = &self.domain;
-        (0..D).all(|k| lo[k] >= dmin[k] - eps && hi[k] <= dmax[k] + eps)
+        self.domain.is_none_or(|(dmin, dmax)| {
+            (0..D).all(|k| lo[k] >= dmin[k] - eps && hi[k] <= dmax[k] + eps)
+        })
     }
 }
 
@@ -128,7 +135,6 @@ fn piece<const D: usize>(
 ) -> Result<Piece<D>, CaseError> {
     let key = key.to_string();
     let (dp, thickness, layers, periodic) = (g.dp, g.thickness, g.layers, g.periodic);
-    let (dmin, dmax) = g.domain;
     let eps = 1e-9 * dp;
     Ok(match shape {
         Shape::FluidBox { min, max, fluid } => {
@@ -141,7 +147,10 @@ fn piece<const D: usize>(
         }
         Shape::WallBox { min, max } => {
             let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
-            if (0..D).any(|k| periodic[k] && (lo[k] < dmin[k] - eps || hi[k] > dmax[k] + eps)) {
+            let beyond = |(dmin, dmax): (Vector<D>, Vector<D>)| {
+                (0..D).any(|k| periodic[k] && (lo[k] < dmin[k] - eps || hi[k] > dmax[k] + eps))
+            };
+            if g.domain.is_some_and(beyond) {
                 return Err(cx.err(
                     &key,
                     "wall box extends beyond the period of a periodic axis",
@@ -231,7 +240,7 @@ fn tank<const D: usize>(
     max: &[f64],
     walls: &[String],
 ) -> Result<Piece<D>, CaseError> {
-    let (thickness, dp, periodic) = (g.thickness, g.dp, g.periodic);
+    let (layers, dp, periodic) = (g.layers as usize, g.dp, g.periodic);
     let (lo, hi) = cx.ordered_box::<D>(key, min, max)?;
     if !g.inside_domain(&lo, &hi) {
         return Err(cx.err(key, "tank lies outside the domain"));
@@ -263,8 +272,10 @@ fn tank<const D: usize>(
             faces[k].1 = true
         }
     }
-    let (olo, ohi) = tank_outer(&lo, &hi, &faces, thickness);
-    let points = tank_walls(&lo, &hi, &faces, thickness, dp);
+    let spacing = fitted_spacing(&lo, &hi, dp);
+    let depth = spacing.map(|s| layers as f64 * s);
+    let (olo, ohi) = tank_outer(&lo, &hi, &faces, &depth);
+    let points = tank_walls(&lo, &hi, &faces, layers, dp);
     // Fluid is removed from the wall layers: the outer box minus the inner one.
     let mut solid = Vec::new();
     for k in 0..D {
@@ -284,6 +295,7 @@ fn tank<const D: usize>(
         kind: Kind::WALL,
         fluid: 0,
         points,
+        spacing,
         solid,
         fills: None,
         surface: Surface::Tank { min: lo, max: hi },
@@ -331,40 +343,45 @@ pub(super) fn resolve_overlaps<const D: usize>(pieces: &mut [Piece<D>]) {
     }
 }
 
-/// Boxes (and periods) that are not a whole number of dp: their particles cannot all sit at
-/// dp/2 from both faces.
-pub(super) fn off_lattice_warnings<const D: usize>(
-    case: &Case,
-    dp: f64,
+/// The default domain: the bounding box of every piece's cells, grown by `margin` along the
+/// axes that are not periodic.
+pub(super) fn bounding_domain<const D: usize>(
+    pieces: &[Piece<D>],
     periodic: &[bool; D],
-) -> Vec<String> {
-    let f = &case.file;
-    // (key, min, max, axes to check)
-    type Span<'a, const D: usize> = (String, &'a [f64], &'a [f64], [bool; D]);
-    let mut spans: Vec<Span<D>> = vec![("domain".into(), &f.domain.min, &f.domain.max, *periodic)];
-    for (i, shape) in f.geometry.iter().enumerate() {
-        if let Shape::FluidBox { min, max, .. }
-        | Shape::WallBox { min, max }
-        | Shape::ObstacleBox { min, max }
-        | Shape::Tank { min, max, .. } = shape
-        {
-            spans.push((format!("geometry[{i}]"), min, max, [true; D]));
-        }
-    }
-    let mut out = Vec::new();
-    for (key, min, max, axes) in spans {
-        for k in (0..D).filter(|&k| axes[k]) {
-            let n = (max[k] - min[k]) / dp;
-            if (n - n.round()).abs() > 0.05 {
-                out.push(format!(
-                    "{}: {key} spans {n:.2} dp along {}: particles there do not sit at dp/2 from both faces",
-                    case.path.display(),
-                    AXES[k]
-                ));
+    margin: f64,
+) -> (Vector<D>, Vector<D>) {
+    let (mut lo, mut hi) = ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
+    for p in pieces {
+        for x in &p.points {
+            for k in 0..D {
+                lo[k] = lo[k].min(x[k] - 0.5 * p.spacing[k]);
+                hi[k] = hi[k].max(x[k] + 0.5 * p.spacing[k]);
             }
         }
     }
-    out
+    let grow = |k: usize| if periodic[k] { 0.0 } else { margin };
+    (
+        std::array::from_fn(|k| lo[k] - grow(k)),
+        std::array::from_fn(|k| hi[k] + grow(k)),
+    )
+}
+
+/// The wall pieces with particles outside the domain `[min, max]` along an axis that is not
+/// periodic: fluid that reaches them is removed before it meets the wall.
+pub(super) fn walls_outside<const D: usize>(
+    pieces: &[Piece<D>],
+    (min, max): (&Vector<D>, &Vector<D>),
+    periodic: &[bool; D],
+) -> Vec<usize> {
+    (0..pieces.len())
+        .filter(|&i| {
+            pieces[i].kind == Kind::WALL
+                && pieces[i]
+                    .points
+                    .iter()
+                    .any(|x| (0..D).any(|k| !periodic[k] && (x[k] < min[k] || x[k] > max[k])))
+        })
+        .collect()
 }
 
 /// Height of a set of lattice points along a direction, surfaces included.

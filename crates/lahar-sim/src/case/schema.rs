@@ -9,6 +9,7 @@ pub struct CaseFile {
     pub name: Option<String>,
     pub description: Option<String>,
     pub dimension: u32,
+    #[serde(default)]
     pub domain: DomainSpec,
     pub particles: ParticlesSpec,
     #[serde(rename = "fluid")]
@@ -38,11 +39,14 @@ pub struct CaseFile {
     pub gauges: Vec<GaugeSpec>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+/// The region fluid particles may occupy (they are removed once outside it). Without `min`
+/// and `max`, the bounding box of the geometry's particles grown by 2h (not along periodic
+/// axes, whose period is the geometry's length along them).
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DomainSpec {
-    pub min: Vec<f64>,
-    pub max: Vec<f64>,
+    pub min: Option<Vec<f64>>,
+    pub max: Option<Vec<f64>>,
     /// Axis names ("x", "y", "z") that wrap around.
     #[serde(default)]
     pub periodic: Vec<String>,
@@ -291,6 +295,9 @@ pub struct ProbeSpec {
     pub normal: Option<Vec<f64>>,
     /// Default 0.5 h when `normal` is given.
     pub offset: Option<f64>,
+    /// The fluid fraction below which the probe is dry and reads nothing (default 0.5, as
+    /// the gauges' level).
+    pub min_fraction: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

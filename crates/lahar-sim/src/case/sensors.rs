@@ -1,5 +1,5 @@
-//! Probes and gauges of a case: sensor points (moved into the fluid along a face normal)
-//! and vertical gauge lines.
+//! Probes and gauges of a case: sensor points (moved into the fluid along a face normal, with
+//! the fraction below which they are dry) and vertical gauge lines.
 
 use super::context::Ctx;
 use super::error::CaseError;
@@ -71,10 +71,18 @@ pub(super) fn build_probes<const D: usize>(
                 format!("probe point {point:?} lies outside the domain"),
             ));
         }
+        let min_fraction = cx.default_f64(&format!("{key}.min_fraction"), p.min_fraction, 0.5);
+        if !(0.0..=1.0).contains(&min_fraction) {
+            return Err(cx.err(
+                &format!("{key}.min_fraction"),
+                format!("must lie in [0, 1], found {min_fraction}"),
+            ));
+        }
         probes.push(Probe {
             name: p.name.clone(),
             sensor,
             point,
+            min_fraction,
         });
     }
     Ok(probes)

@@ -7,7 +7,7 @@ use std::io::{self, Read};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"LAHARCKP";
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// The clock and counters saved beside the fields.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,11 +16,20 @@ pub struct Clock {
     pub time: f64,
     pub step: u64,
     pub removed: u64,
+    /// Of those, how many leaked through walls (the rest left through open sides).
+    pub leaked: u64,
+    /// The most fluid particles behind the walls' no-slip planes at one diagnostics time so
+    /// far, and the deepest (m).
+    pub behind_walls: u64,
+    pub behind_depth: f64,
     /// Next due time of each output schedule, in the writer order of the run.
     pub schedules: Vec<f64>,
     /// Rows of each output series (and entries of the collection) written so far, so that a
     /// resumed run keeps exactly those.
     pub rows: Vec<u64>,
+    /// The probe and gauge readings kept to interpolate the next row: their time first,
+    /// then the values (empty when none are kept).
+    pub readings: Vec<f64>,
 }
 
 pub fn write(path: &Path, fields: &Fields, clock: &Clock) -> io::Result<()> {
@@ -31,6 +40,9 @@ pub fn write(path: &Path, fields: &Fields, clock: &Clock) -> io::Result<()> {
     b.extend_from_slice(&clock.time.to_le_bytes());
     b.extend_from_slice(&clock.step.to_le_bytes());
     b.extend_from_slice(&clock.removed.to_le_bytes());
+    b.extend_from_slice(&clock.leaked.to_le_bytes());
+    b.extend_from_slice(&clock.behind_walls.to_le_bytes());
+    b.extend_from_slice(&clock.behind_depth.to_le_bytes());
     b.extend_from_slice(&(clock.schedules.len() as u32).to_le_bytes());
     for s in &clock.schedules {
         b.extend_from_slice(&s.to_le_bytes());
@@ -38,6 +50,10 @@ pub fn write(path: &Path, fields: &Fields, clock: &Clock) -> io::Result<()> {
     b.extend_from_slice(&(clock.rows.len() as u32).to_le_bytes());
     for r in &clock.rows {
         b.extend_from_slice(&r.to_le_bytes());
+    }
+    b.extend_from_slice(&(clock.readings.len() as u32).to_le_bytes());
+    for v in &clock.readings {
+        b.extend_from_slice(&v.to_le_bytes());
     }
     b.extend_from_slice(&(fields.len() as u64).to_le_bytes());
     let real: Vec<_> = fields
@@ -128,11 +144,17 @@ pub fn read(path: &Path, fields: &mut Fields) -> io::Result<Clock> {
     let time = r.f64()?;
     let step = r.u64()?;
     let removed = r.u64()?;
+    let leaked = r.u64()?;
+    let behind_walls = r.u64()?;
+    let behind_depth = r.f64()?;
     let schedules = (0..r.u32()?)
         .map(|_| r.f64())
         .collect::<io::Result<Vec<_>>>()?;
     let rows = (0..r.u32()?)
         .map(|_| r.u64())
+        .collect::<io::Result<Vec<_>>>()?;
+    let readings = (0..r.u32()?)
+        .map(|_| r.f64())
         .collect::<io::Result<Vec<_>>>()?;
     let n = r.u64()? as usize;
     fields.resize(n);
@@ -190,7 +212,11 @@ pub fn read(path: &Path, fields: &mut Fields) -> io::Result<Clock> {
         time,
         step,
         removed,
+        leaked,
+        behind_walls,
+        behind_depth,
         schedules,
         rows,
+        readings,
     })
 }

@@ -1,5 +1,9 @@
-//! VTK XML unstructured grids (`.vtu`, appended raw binary) with one vertex cell per
-//! particle, and the `.pvd` collection that lists them by time. ParaView opens both.
+//! VTK XML unstructured grids (`.vtu`) with one vertex cell per particle, and the `.pvd`
+//! collection that lists them by time. The arrays are appended in base64, each block (its
+//! UInt64 byte count, then the data) encoded on its own as VTK's own writer does: raw
+//! appended data is valid VTK too, but meshio 5.3 rewrites raw offsets in place and mixes
+//! up arrays whenever a rewritten offset equals a later one (every particle count that is a
+//! multiple of 3). Base64 is read alike by VTK (ParaView, pyvista) and meshio.
 
 use crate::particles::Particles;
 use std::fmt::Write as _;
@@ -11,12 +15,14 @@ pub fn write(path: &Path, particles: &Particles, dim: usize, time: f64) -> std::
     let f = &particles.fields;
     let n = f.len();
     let mut xml = String::new();
-    let mut blob: Vec<u8> = Vec::new();
+    let mut blob = String::new();
     let mut arrays = String::new();
-    let append = |blob: &mut Vec<u8>, bytes: &[u8]| -> usize {
+    let append = |blob: &mut String, bytes: &[u8]| -> usize {
         let offset = blob.len();
-        blob.extend_from_slice(&(bytes.len() as u64).to_le_bytes());
-        blob.extend_from_slice(bytes);
+        let mut block = Vec::with_capacity(8 + bytes.len());
+        block.extend_from_slice(&(bytes.len() as u64).to_le_bytes());
+        block.extend_from_slice(bytes);
+        base64(&block, blob);
         offset
     };
     let padded = |data: &[f64], comps: usize| -> Vec<u8> {
@@ -81,13 +87,33 @@ pub fn write(path: &Path, particles: &Particles, dim: usize, time: f64) -> std::
       </Cells>
     </Piece>
   </UnstructuredGrid>
-  <AppendedData encoding="raw">
+  <AppendedData encoding="base64">
    _"#
     );
-    let mut bytes = xml.into_bytes();
-    bytes.extend_from_slice(&blob);
-    bytes.extend_from_slice(b"\n  </AppendedData>\n</VTKFile>\n");
-    super::atomic::write(path, &bytes)
+    xml.push_str(&blob);
+    xml.push_str("\n  </AppendedData>\n</VTKFile>\n");
+    super::atomic::write(path, xml.as_bytes())
+}
+
+/// Appends `bytes` to `out` in standard base64 (RFC 4648, with padding).
+fn base64(bytes: &[u8], out: &mut String) {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    out.reserve(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
+        let word = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            out.push(if k <= chunk.len() {
+                ALPHABET[(word >> (18 - 6 * k) & 63) as usize] as char
+            } else {
+                '='
+            });
+        }
+    }
 }
 
 /// The `.pvd` collection of snapshots, `(time, file name relative to the pvd)`.
@@ -103,4 +129,24 @@ pub fn write_collection(path: &Path, entries: &[(f64, String)]) -> std::io::Resu
     }
     s.push_str("  </Collection>\n</VTKFile>\n");
     super::atomic::write(path, s.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn base64_matches_rfc_4648_vectors() {
+        for (input, encoded) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            let mut out = String::new();
+            super::base64(input.as_bytes(), &mut out);
+            assert_eq!(out, encoded);
+        }
+    }
 }
