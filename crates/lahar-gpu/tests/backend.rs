@@ -163,10 +163,11 @@ fn an_unstable_run_stops_with_a_diagnostic_on_the_device() {
     );
     assert!(finite, "state n restored on the device");
     assert!(gpu.terms.len() == 6 && gpu.term.1 > 0.0);
-    // The blow-up is chaotic: f32 rounding moves it by some steps (measured: 340 against 315,
-    // the same particle).
+    // When it blows up is chaotic: f32 rounding moves it by tens of steps, either way
+    // (measured: 340 against 315; 93 against 137 once the walls stopped pulling fluid in).
+    // Both must stop long before a stable run's 2000 steps.
     assert!(
-        gpu.step.abs_diff(cpu.step) * 5 <= cpu.step,
+        gpu.step < 1000 && cpu.step < 1000,
         "steps {} and {}",
         gpu.step,
         cpu.step

@@ -133,6 +133,7 @@ fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
         (),
         (),
         (),
+        (),
         dim,
     ))
 }
@@ -149,6 +150,7 @@ fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, dim: u32) -> Strin
         state,
         grid,
         terms,
+        (),
         (),
         (),
         (),

@@ -11,16 +11,17 @@ pub fn adami_numerator<F: Float>(p_f: F, rho_f: F, accel_dot_r: F, w: F) -> F {
     (p_f + rho_f * accel_dot_r) * w
 }
 
-/// Wall pressure from the gathered sums: zero where no fluid is in reach, optionally clamped
-/// at zero (free surfaces: a wall must not suck fluid towards it).
+/// Wall pressure from the gathered sums: zero where no fluid is in reach, and never below
+/// `floor` (0 for free surfaces, where each contribution is clamped already; the suction
+/// floor in closed boxes).
 #[cube]
-pub fn adami_pressure<F: Float>(numerator: F, weight: F, clamp_negative: bool) -> F {
+pub fn adami_pressure<F: Float>(numerator: F, weight: F, floor: F) -> F {
     let mut p = F::new(0.0);
     if weight > F::new(0.0) {
         p = numerator / weight;
     }
-    if clamp_negative && p < F::new(0.0) {
-        p = F::new(0.0);
+    if p < floor {
+        p = floor;
     }
     p
 }

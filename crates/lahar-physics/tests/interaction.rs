@@ -85,3 +85,102 @@ fn a_neighbour_is_of_the_same_fluid_of_another_or_a_wall() {
     // A wall is a wall whatever fluid it was built with.
     assert_eq!(relation(1, WALL, 1), WALL_NEIGHBOUR);
 }
+
+/// A fluid particle in tension beside a wall of zero pressure: with wall pressures clamped
+/// (free surfaces) the pair's pressure term is zero, never a pull towards the wall; unclamped
+/// (closed boxes) the tension pulls, as it should there.
+#[test]
+fn a_wall_never_pulls_a_fluid_particle_in_tension_when_clamped() {
+    use lahar_physics::interaction::force::{ForceConsts, ForcePoint, force_pair, force_sums};
+    let point = |kind, p: f64| ForcePoint::<f64> {
+        v: V3::of(&[0.0, 0.0]),
+        v_viscous: V3::of(&[0.0, 0.0]),
+        rho: 1000.0 * (1.0 + p / 2.0e5),
+        p,
+        m: 0.1,
+        mu: 1e-3,
+        c: 20.0,
+        kind,
+        fluid: 0,
+        rho0: 1000.0,
+    };
+    let (fluid, wall) = (point(FLUID, -500.0), point(WALL, 0.0));
+    // The wall particle lies below the fluid particle: r = x_a - x_b points up.
+    let r = V3::of(&[0.0, 0.01]);
+    let pull = |clamp: u32| {
+        let k = ForceConsts::<f64> {
+            h: 0.013,
+            f_norm: 1.0,
+            support2: 4.0 * 0.013 * 0.013,
+            h2: 0.013 * 0.013,
+            diffusion: 0,
+            hydrostatic: 0,
+            delta_h_c0: 0.0,
+            rho0: 1000.0,
+            c0: 20.0,
+            artificial: 0,
+            alpha_h: 0.0,
+            gravity: V3::of(&[0.0, -9.81]),
+            several_fluids: false,
+            stiffness: 2.0e5,
+            gamma: 7.0,
+            clamp,
+        };
+        let mut s = force_sums(V3::of(&[0.0, 0.0]));
+        force_pair(&mut s, &fluid, &wall, r, dot(r, r, 2), &k, 2);
+        // Positive along r: pushed away from the wall.
+        dot(s.pressure, r, 2)
+    };
+    assert_eq!(pull(1), 0.0);
+    assert!(pull(0) < 0.0, "unclamped tension pulls: {}", pull(0));
+}
+
+/// A wall's pressure with one fluid neighbour in tension: clamped, that neighbour counts as 0
+/// (its contribution is clamped before the average, not after); unclamped, the average goes
+/// negative but never below the suction floor, the pressure at the least density allowed.
+#[test]
+fn a_wall_clamps_each_contribution_and_keeps_above_the_suction_floor() {
+    use lahar_physics::eos::{Eos, cole_pressure};
+    use lahar_physics::interaction::wall::{suction_floor, wall_pair, wall_pressure, wall_sums};
+    let eos = Eos::<f64> {
+        rho0: 1000.0,
+        stiffness: 2.0e5,
+        gamma: 7.0,
+    };
+    let wall = |clamp: u32, tension: f64| {
+        let mut s = wall_sums();
+        let none = V3::of(&[0.0, 0.0]);
+        for (p, x) in [(1000.0, 0.01), (tension, -0.01)] {
+            let r = V3::of(&[x, 0.0]);
+            wall_pair(
+                &mut s,
+                FLUID,
+                p,
+                1000.0,
+                none,
+                r,
+                dot(r, r, 2),
+                none,
+                0.013,
+                1.0,
+                clamp,
+                2,
+            );
+        }
+        wall_pressure(&s, suction_floor(&eos, clamp, 0.9))
+    };
+    // Two neighbours at equal weight: the mean of 1000 Pa and the clamped tension.
+    assert!(
+        (wall(1, -3000.0) - 500.0).abs() < 1e-9,
+        "{}",
+        wall(1, -3000.0)
+    );
+    assert!(
+        (wall(0, -3000.0) + 1000.0).abs() < 1e-9,
+        "{}",
+        wall(0, -3000.0)
+    );
+    let floor = cole_pressure(900.0, 1000.0, 2.0e5, 7.0);
+    assert_eq!(wall(0, -1.0e7), floor);
+    assert!(floor > -2.0e5);
+}

@@ -91,16 +91,19 @@ mod tests {
                     position,
                     velocity,
                 },
-                0.5,
+                0.25,
                 0.01,
             )
         };
-        // Through the slab, downwards.
+        // Through the slab, downwards, and slantwise.
         assert_eq!(left([0.5, -0.2], [0.0, -1.0]), Exit::ThroughWall);
+        assert_eq!(left([0.5, -0.2], [0.5, -1.0]), Exit::ThroughWall);
         // Falling past its end, beside it.
         assert_eq!(left([1.1, -0.2], [0.0, -1.0]), Exit::OpenSide);
-        // Up and away over the top.
+        // Up and away over the top: the line back stops short of the slab.
         assert_eq!(left([0.5, 0.3], [0.0, 1.0]), Exit::OpenSide);
+        // A splash that cleared the slab's end and fell beside it.
+        assert_eq!(left([1.1, -0.2], [0.3, -1.0]), Exit::OpenSide);
         assert_eq!(left([0.5, 0.3], [0.0, 0.0]), Exit::OpenSide);
     }
 }

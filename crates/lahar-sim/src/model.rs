@@ -57,6 +57,12 @@ pub struct Physics<const D: usize> {
 }
 
 impl<const D: usize> Physics<D> {
+    /// The least density a run allows, over the rest density: below it a fluid particle is
+    /// unstable, and a wall's pressure is not let below that density's (the suction floor).
+    pub fn min_density_ratio(&self) -> f64 {
+        (1.0 - self.max_density_deviation).max(0.0)
+    }
+
     /// Gravity plus the constant body force: the acceleration every fluid particle feels.
     pub fn external_acceleration(&self) -> Vector<D> {
         std::array::from_fn(|k| self.gravity[k] + self.body_force[k])

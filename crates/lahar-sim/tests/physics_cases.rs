@@ -139,6 +139,59 @@ fn still_water_keeps_its_hydrostatic_pressure() {
     assert_eq!(run.sim.removed, 0);
 }
 
+/// Water filling a closed box, walled on every face, with the wall-pressure clamp off (as the
+/// thermal and several-fluid cavities run): negative pressures are legitimate there, and the
+/// fluid stays still, no wall density reaches zero and no particle gets behind a wall.
+#[test]
+fn still_water_in_a_closed_box_with_the_clamp_off() {
+    let case = shipped_with(
+        "hydrostatic_2d",
+        &[
+            (
+                "walls = [\"x-\", \"x+\", \"y-\"]",
+                "walls = [\"x-\", \"x+\", \"y-\", \"y+\"]",
+            ),
+            ("max = [1.0, 0.5]", "max = [1.0, 1.0]"),
+            ("dp = 0.02", "dp = 0.04"),
+            ("[time]", "[boundary]\nclamp_pressure = false\n\n[time]"),
+        ],
+    );
+    let setup = setup::<2>(&case);
+    let walls = setup.walls.clone();
+    let mut run = lahar_sim::run::Run::quiet(setup, lahar_sim::backend::Cpu::default());
+    let scale = (9.81f64 * 1.0).sqrt();
+    let mut fastest = 0.0f64;
+    while run.sim.time < 1.0 {
+        run.sim.step().unwrap_or_else(|e| panic!("{e}"));
+        let m = &run.sim.model;
+        let (c, f) = (m.particles.core, &m.particles.fields);
+        let (v, rho, kind) = (f.vector::<2>(c.v), f.scalar(c.rho), f.ints(c.kind));
+        for i in 0..f.len() {
+            if kind[i] == Kind::WALL {
+                assert!(
+                    rho[i] > 0.0,
+                    "wall density {} at t = {}",
+                    rho[i],
+                    run.sim.time
+                );
+            } else if run.sim.time > 0.5 {
+                fastest = fastest.max(v[i][0].hypot(v[i][1]));
+            }
+        }
+    }
+    assert_eq!(run.sim.removed, 0);
+    let behind = lahar_sim::accounting::behind_walls(&walls, &run.sim.model);
+    assert_eq!(behind.count, 0, "{behind:?}");
+    assert!(
+        fastest < 0.02 * scale,
+        "fastest {fastest:.4} m/s over 0.5-1 s"
+    );
+    eprintln!(
+        "closed box, clamp off: fastest {:.4} sqrt(gH) over 0.5-1 s",
+        fastest / scale
+    );
+}
+
 #[test]
 fn an_unstable_run_stops_with_a_diagnostic() {
     // A time step 30 times the sound limit blows the dam break up within a few steps.

@@ -73,6 +73,8 @@ pub fn validate<const D: usize>(
     r.value("p_err_max", format!("{layer_error:.4}"));
     r.value("p_err_particle_max", format!("{worst_particle:.4}"));
     r.value("lost", run.sim.removed);
+    r.value("leaked_through_walls", run.fluid.through_wall);
+    r.value("most_behind_walls", run.fluid.behind_walls.count);
     r.value("through_wall", through_wall);
     r.value(
         "volume_drift",

@@ -107,7 +107,13 @@ pub fn validate(
     let mut r = Report::new(&case.name());
     r.value("dp", case.file.particles.dp);
     r.value("particles", run.sim.model.particles.len());
-    r.value("lost", run.sim.removed);
+    r.value("left_open_side", run.fluid.open_side);
+    r.value("leaked_through_walls", run.fluid.through_wall);
+    r.value("most_behind_walls", run.fluid.behind_walls.count);
+    r.value(
+        "deepest_behind_walls_dp",
+        format!("{:.3}", run.fluid.behind_walls.depth / run.sim.model.dp),
+    );
     let mut panels_h = Vec::new();
     let mut panels_p = Vec::new();
     for k in 1..=4 {

@@ -47,6 +47,7 @@ impl<R: Runtime> Gpu<R> {
             model.h() as f32,
             model.kernel.w_norm as f32,
             u32::from(model.physics.clamp_wall_pressure),
+            model.physics.min_density_ratio() as f32,
             D as u32,
         );
     }
@@ -83,6 +84,7 @@ impl<R: Runtime> Gpu<R> {
             u32::from(dd.is_some()),
             u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
             u32::from(model.physics.artificial_viscosity.is_some()),
+            u32::from(model.physics.clamp_wall_pressure),
             force::Rates::<f32>::bind(self),
             model.fluids.len() > 1,
             D as u32,

@@ -8,9 +8,9 @@ use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::{FLUID, WALL};
-use lahar_physics::eos::cole_density;
+use lahar_physics::eos::{Eos, cole_density};
 use lahar_physics::interaction::wall::{
-    WallSums, wall_mirror_velocity, wall_pair, wall_pressure, wall_sums,
+    WallSums, suction_floor, wall_mirror_velocity, wall_pair, wall_pressure, wall_sums,
 };
 use lahar_physics::vector::{V3, sub};
 
@@ -39,6 +39,7 @@ pub struct Home<F: Float> {
     pub accel: V3<F>,
     pub h: F,
     pub w_norm: F,
+    pub clamp: u32,
 }
 
 #[cube]
@@ -67,6 +68,7 @@ impl<F: Real> Gather<F> for Particles<F> {
                 home.accel,
                 home.h,
                 home.w_norm,
+                home.clamp,
                 dim,
             );
         }
@@ -74,7 +76,7 @@ impl<F: Real> Gather<F> for Particles<F> {
 }
 
 /// `external` is gravity plus the body force (length `dim`), `clamp` (1) keeps wall
-/// pressures non-negative.
+/// pressures non-negative, `min_density_ratio` sets the suction floor when they are not.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn wall<F: Real>(
@@ -84,6 +86,7 @@ pub fn wall<F: Real>(
     h: F,
     w_norm: F,
     clamp: u32,
+    min_density_ratio: F,
     #[comptime] dim: u32,
 ) {
     let w = ABSOLUTE_POS;
@@ -96,6 +99,7 @@ pub fn wall<F: Real>(
             ),
             h,
             w_norm,
+            clamp,
         };
         let mut sums = wall_sums::<F>();
         walk::<F, Particles<F>>(
@@ -107,10 +111,15 @@ pub fn wall<F: Real>(
             grid,
             dim,
         );
-        let pw = wall_pressure::<F>(&sums, clamp);
-        s.p[w] = pw;
         let m = s.fluid[w] as usize;
-        s.rho[w] = cole_density::<F>(pw, s.rho0[m], s.stiffness[m], s.gamma[m]);
+        let eos = Eos::<F> {
+            rho0: s.rho0[m],
+            stiffness: s.stiffness[m],
+            gamma: s.gamma[m],
+        };
+        let pw = wall_pressure::<F>(&sums, suction_floor::<F>(&eos, clamp, min_density_ratio));
+        s.p[w] = pw;
+        s.rho[w] = cole_density::<F>(pw, eos.rho0, eos.stiffness, eos.gamma);
         let mirror = wall_mirror_velocity::<F>(&sums, load::<F>(&s.v, w, dim), dim);
         store::<F>(&mut s.v_mirror, w, mirror, dim);
     }

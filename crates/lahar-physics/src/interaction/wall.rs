@@ -2,8 +2,17 @@
 //! from its fluid neighbours the sums that give its pressure (extrapolated with the
 //! acceleration `g - a_w`), and the Shepard mean fluid velocity that gives its no-slip
 //! mirror velocity `2 v_w - <v_f>`.
+//!
+//! Walls never attract in free-surface flows: each neighbour's extrapolated pressure is
+//! clamped at zero before it is averaged (GPUSPH's order: one fluid particle in tension
+//! cannot lower the wall's pressure below what its other neighbours give), and the fluid
+//! particle's own negative pressure is left out of its wall pairs (`force_pair`). In closed
+//! boxes negative pressures are legitimate and nothing is clamped, but a wall's pressure never
+//! falls below the suction floor, the pressure of the least density the run allows
+//! (`suction_floor`), so that its density stays positive.
 
 use crate::codes::FLUID;
+use crate::eos::{Eos, cole_pressure};
 use crate::kernel::wendland_w;
 use crate::math::Real;
 use crate::vector::{V3, add_scaled, dot, zero};
@@ -29,7 +38,7 @@ pub fn wall_sums<F: Float>() -> WallSums<F> {
 }
 
 /// Neighbour `b`'s contribution to a wall particle's sums (fluid neighbours only);
-/// `accel` is `g - a_w`.
+/// `accel` is `g - a_w`; `clamp` (1) keeps the contribution's pressure non-negative.
 #[cube]
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -44,21 +53,43 @@ pub fn wall_pair<F: Real>(
     accel: V3<F>,
     h: F,
     w_norm: F,
+    clamp: u32,
     #[comptime] dim: u32,
 ) {
     if kind_b == FLUID {
         let w = wendland_w::<F>(F::sqrt_of(r2) / h, w_norm);
-        s.numerator += adami_numerator::<F>(p_b, rho_b, dot::<F>(accel, r, dim), w);
+        let mut part = adami_numerator::<F>(p_b, rho_b, dot::<F>(accel, r, dim), w);
+        if clamp == 1u32 && part < F::new(0.0) {
+            part = F::new(0.0);
+        }
+        s.numerator += part;
         s.weight += w;
         add_scaled::<F>(&mut s.velocity, w, v_b, dim);
     }
 }
 
-/// The wall's pressure from its sums (clamped at zero when `clamp` is 1).
+/// The wall's pressure from its sums, not below `floor`.
 #[cube]
 #[inline(always)]
-pub fn wall_pressure<F: Float>(s: &WallSums<F>, clamp: u32) -> F {
-    adami_pressure::<F>(s.numerator, s.weight, clamp == 1u32)
+pub fn wall_pressure<F: Float>(s: &WallSums<F>, floor: F) -> F {
+    adami_pressure::<F>(s.numerator, s.weight, floor)
+}
+
+/// The lowest pressure a wall of fluid `eos` may take: 0 when clamped, else the pressure at
+/// `min_density_ratio` times the rest density (the least density the run allows).
+#[cube]
+#[inline(always)]
+pub fn suction_floor<F: Real>(eos: &Eos<F>, clamp: u32, min_density_ratio: F) -> F {
+    let mut floor = F::new(0.0);
+    if clamp == 0u32 {
+        floor = cole_pressure::<F>(
+            min_density_ratio * eos.rho0,
+            eos.rho0,
+            eos.stiffness,
+            eos.gamma,
+        );
+    }
+    floor
 }
 
 /// The wall's no-slip mirror velocity from its own velocity `v_w` and its sums.

@@ -7,7 +7,9 @@ use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
 use crate::passes::gather::Walker;
 use lahar_physics::eos::cole_density;
-use lahar_physics::interaction::wall::{wall_mirror_velocity, wall_pair, wall_pressure, wall_sums};
+use lahar_physics::interaction::wall::{
+    suction_floor, wall_mirror_velocity, wall_pair, wall_pressure, wall_sums,
+};
 use lahar_physics::vector::{V3, sub};
 use rayon::prelude::*;
 
@@ -26,6 +28,7 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     let k = m.kernel;
     let g = V3::of(&m.physics.external_acceleration());
     let clamp = u32::from(m.physics.clamp_wall_pressure);
+    let min_ratio = m.physics.min_density_ratio();
     p.par_iter_mut()
         .zip(rho.par_iter_mut())
         .zip(vm.par_chunks_exact_mut(D))
@@ -48,12 +51,13 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                     accel,
                     k.h,
                     k.w_norm,
+                    clamp,
                     D as u32,
                 );
             }
-            *p_w = wall_pressure(&s, clamp);
-            let mat = &m.fluids[fluid[w] as usize];
-            *rho_w = cole_density(*p_w, mat.rho0, mat.stiffness(), mat.gamma);
+            let eos = m.fluids[fluid[w] as usize].eos();
+            *p_w = wall_pressure(&s, suction_floor(&eos, clamp, min_ratio));
+            *rho_w = cole_density(*p_w, eos.rho0, eos.stiffness, eos.gamma);
             vm_w.copy_from_slice(&wall_mirror_velocity(&s, V3::of(&v[w]), D as u32).to::<D>());
         });
     let f = &mut model.particles.fields;
