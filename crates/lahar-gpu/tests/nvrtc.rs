@@ -156,7 +156,6 @@ fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, dim: u32) -> Strin
         (),
         (),
         (),
-        (),
         out,
         several_fluids,
         dim,

@@ -86,55 +86,6 @@ fn a_neighbour_is_of_the_same_fluid_of_another_or_a_wall() {
     assert_eq!(relation(1, WALL, 1), WALL_NEIGHBOUR);
 }
 
-/// A fluid particle in tension beside a wall of zero pressure: with wall pressures clamped
-/// (free surfaces) the pair's pressure term is zero, never a pull towards the wall; unclamped
-/// (closed boxes) the tension pulls, as it should there.
-#[test]
-fn a_wall_never_pulls_a_fluid_particle_in_tension_when_clamped() {
-    use lahar_physics::interaction::force::{ForceConsts, ForcePoint, force_pair, force_sums};
-    let point = |kind, p: f64| ForcePoint::<f64> {
-        v: V3::of(&[0.0, 0.0]),
-        v_viscous: V3::of(&[0.0, 0.0]),
-        rho: 1000.0 * (1.0 + p / 2.0e5),
-        p,
-        m: 0.1,
-        mu: 1e-3,
-        c: 20.0,
-        kind,
-        fluid: 0,
-        rho0: 1000.0,
-    };
-    let (fluid, wall) = (point(FLUID, -500.0), point(WALL, 0.0));
-    // The wall particle lies below the fluid particle: r = x_a - x_b points up.
-    let r = V3::of(&[0.0, 0.01]);
-    let pull = |clamp: u32| {
-        let k = ForceConsts::<f64> {
-            h: 0.013,
-            f_norm: 1.0,
-            support2: 4.0 * 0.013 * 0.013,
-            h2: 0.013 * 0.013,
-            diffusion: 0,
-            hydrostatic: 0,
-            delta_h_c0: 0.0,
-            rho0: 1000.0,
-            c0: 20.0,
-            artificial: 0,
-            alpha_h: 0.0,
-            gravity: V3::of(&[0.0, -9.81]),
-            several_fluids: false,
-            stiffness: 2.0e5,
-            gamma: 7.0,
-            clamp,
-        };
-        let mut s = force_sums(V3::of(&[0.0, 0.0]));
-        force_pair(&mut s, &fluid, &wall, r, dot(r, r, 2), &k, 2);
-        // Positive along r: pushed away from the wall.
-        dot(s.pressure, r, 2)
-    };
-    assert_eq!(pull(1), 0.0);
-    assert!(pull(0) < 0.0, "unclamped tension pulls: {}", pull(0));
-}
-
 /// A wall's pressure with one fluid neighbour in tension: clamped, that neighbour counts as 0
 /// (its contribution is clamped before the average, not after); unclamped, the average goes
 /// negative but never below the suction floor, the pressure at the least density allowed.

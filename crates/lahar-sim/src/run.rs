@@ -108,6 +108,8 @@ pub struct FluidAccount {
     pub open_side: usize,
     pub through_wall: usize,
     pub behind_walls: BehindWalls,
+    /// The particle spacing, the unit depths are told in.
+    pub dp: f64,
 }
 
 impl fmt::Display for FluidAccount {
@@ -115,8 +117,11 @@ impl fmt::Display for FluidAccount {
         write!(
             f,
             "{} fluid particles left through open sides of the domain, {} leaked through walls; \
-             at most {} lay behind a wall's no-slip plane at once, the deepest {:.3} m in",
-            self.open_side, self.through_wall, self.behind_walls.count, self.behind_walls.depth
+             at most {} lay behind a wall's no-slip plane at once, the deepest {:.3} dp in",
+            self.open_side,
+            self.through_wall,
+            self.behind_walls.count,
+            self.behind_walls.depth / self.dp
         )
     }
 }
@@ -132,13 +137,17 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
     pub fn quiet(setup: Setup<D>, backend: B) -> Self {
         let mut sim = Simulation::new(setup.model, backend);
         sim.initial_limits();
+        let dp = sim.model.dp;
         Run {
             sim,
             settings: setup.run,
             probes: setup.probes,
             gauges: setup.gauges,
             walls: setup.walls,
-            fluid: FluidAccount::default(),
+            fluid: FluidAccount {
+                dp,
+                ..FluidAccount::default()
+            },
             stop_at_step: None,
             outputs: None,
         }
@@ -193,6 +202,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         sim.removed = clock.removed as usize;
         sim.backend.restore_neighbours(&mut sim.model);
         sim.initial_limits();
+        let dp = sim.model.dp;
         let mut run = Run {
             sim,
             settings: setup.run,
@@ -206,6 +216,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                     count: clock.behind_walls as usize,
                     depth: clock.behind_depth,
                 },
+                dp,
             },
             stop_at_step: None,
             outputs: None,

@@ -84,7 +84,6 @@ impl<R: Runtime> Gpu<R> {
             u32::from(dd.is_some()),
             u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
             u32::from(model.physics.artificial_viscosity.is_some()),
-            u32::from(model.physics.clamp_wall_pressure),
             force::Rates::<f32>::bind(self),
             model.fluids.len() > 1,
             D as u32,

@@ -126,7 +126,6 @@ pub fn force<F: Real>(
     diffusion: u32,
     hydrostatic: u32,
     artificial: u32,
-    clamp: u32,
     out: &mut Rates<F>,
     #[comptime] several_fluids: bool,
     #[comptime] dim: u32,
@@ -152,7 +151,6 @@ pub fn force<F: Real>(
                 several_fluids,
                 stiffness: terms.stiffness[fa],
                 gamma: terms.gamma[fa],
-                clamp,
             },
         };
         let mut sums = force_sums::<F>(load::<F>(&terms.external, 0usize, dim));

@@ -57,9 +57,6 @@ pub struct ForceConsts<F: Float> {
     /// The stiffness `B` and exponent `gamma` of the particle's fluid.
     pub stiffness: F,
     pub gamma: F,
-    /// Wall pressures are clamped (free surfaces): the particle's own negative pressure is
-    /// then left out of its wall pairs, so that a wall never pulls it in.
-    pub clamp: u32,
 }
 
 /// The terms of one particle's rates, summed over its neighbours.
@@ -141,13 +138,9 @@ pub fn force_pair<F: Real>(
             s.diffusion +=
                 pair::density_diffusion::<F>(k.delta_h_c0, a.rho, b.rho, hydro, b.m / b.rho, fab);
         }
-        let mut p_a = a.p;
-        if rel == WALL_NEIGHBOUR && k.clamp == 1u32 && p_a < F::new(0.0) {
-            p_a = F::new(0.0);
-        }
         add_scaled::<F>(
             &mut s.pressure,
-            pair::pressure::<F>(m_b, p_a, a.rho, b.p, rho_b, fab),
+            pair::pressure::<F>(m_b, a.p, a.rho, b.p, rho_b, fab),
             r,
             dim,
         );

@@ -5,11 +5,13 @@
 //!
 //! Walls never attract in free-surface flows: each neighbour's extrapolated pressure is
 //! clamped at zero before it is averaged (GPUSPH's order: one fluid particle in tension
-//! cannot lower the wall's pressure below what its other neighbours give), and the fluid
-//! particle's own negative pressure is left out of its wall pairs (`force_pair`). In closed
-//! boxes negative pressures are legitimate and nothing is clamped, but a wall's pressure never
-//! falls below the suction floor, the pressure of the least density the run allows
-//! (`suction_floor`), so that its density stays positive.
+//! cannot lower the wall's pressure below what its other neighbours give). A fluid particle's
+//! own pressure stays in its wall pairs: there it balances the same pressure's pull towards
+//! its fluid neighbours (the two halves of a truncated-kernel sum), and leaving it out pushes
+//! a particle in tension off the wall (SPHERIC Test 2 then tore its run-up off the far wall
+//! and stopped at 0.87 s). In closed boxes negative pressures are legitimate and nothing is
+//! clamped, but a wall's pressure never falls below the suction floor, the pressure of the
+//! least density the run allows (`suction_floor`), so that its density stays positive.
 
 use crate::codes::FLUID;
 use crate::eos::{Eos, cole_pressure};

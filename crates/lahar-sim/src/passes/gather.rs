@@ -154,6 +154,5 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         several_fluids: model.fluids.len() > 1,
         stiffness: mat.stiffness(),
         gamma: mat.gamma,
-        clamp: u32::from(phys.clamp_wall_pressure),
     }
 }
