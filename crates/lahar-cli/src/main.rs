@@ -305,7 +305,14 @@ fn run_dim<const D: usize>(
     });
     bar.finish();
     match ended? {
-        Ended::Reached => eprintln!("{}", bar.summary(run.sim.time, run.sim.step, &run.fluid)),
+        Ended::Reached => eprintln!(
+            "{}",
+            bar.summary(
+                run.sim.time,
+                run.sim.step,
+                &run.fluid.describe(run.sim.model.dp)
+            )
+        ),
         Ended::Interrupted => eprintln!(
             "interrupted at t = {:.6} s; continue with `lahar resume {}`",
             run.sim.time,

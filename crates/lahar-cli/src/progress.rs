@@ -88,7 +88,7 @@ impl Progress {
     }
 
     /// The end-of-run line: time, steps, speed, and where the fluid went (`fluid`).
-    pub fn summary(&self, t: f64, steps: u64, fluid: &impl std::fmt::Display) -> String {
+    pub fn summary(&self, t: f64, steps: u64, fluid: &str) -> String {
         let wall = self.start.elapsed().as_secs_f64();
         format!(
             "done: t = {t:.4} s, {steps} steps, wall {}, time ratio {}; {fluid} (removed.csv lists each particle removed)",

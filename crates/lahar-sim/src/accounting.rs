@@ -8,6 +8,7 @@ use crate::backend::Departure;
 use crate::geometry::Region;
 use crate::model::Model;
 use crate::particles::Kind;
+use crate::space::Space;
 use crate::vector::{Vector, norm};
 
 /// How a removed particle left.
@@ -47,6 +48,23 @@ pub fn exit<const D: usize>(walls: &[Region<D>], d: &Departure<D>, reach: f64, s
     } else {
         Exit::OpenSide
     }
+}
+
+/// How far a particle that leaked through a wall may travel before it is outside the domain:
+/// the widest gap between the walls and the domain's bounds.
+pub fn exit_reach<const D: usize>(walls: &[Region<D>], space: &Space<D>) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
+    for w in walls {
+        let (a, b) = w.bounds();
+        for k in 0..D {
+            lo[k] = lo[k].min(a[k]);
+            hi[k] = hi[k].max(b[k]);
+        }
+    }
+    (0..D)
+        .filter(|&k| !space.periodic[k] && lo[k] <= hi[k])
+        .map(|k| (lo[k] - space.min[k]).max(space.max[k] - hi[k]))
+        .fold(0.0, f64::max)
 }
 
 /// Fluid particles inside a wall's solid region (behind its no-slip plane): how many, and

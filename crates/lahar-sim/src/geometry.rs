@@ -154,17 +154,22 @@ pub fn lattice_dims<const D: usize>(min: &Vector<D>, max: &Vector<D>, dp: f64) -
     std::array::from_fn(|k| ((max[k] - min[k]) / dp - 1e-9).round().max(0.0) as usize)
 }
 
-/// The spacing along each axis of the lattice fitted to the box `[min, max]`: its length
-/// over its number of cells (dp along an axis too short for one).
-pub fn fitted_spacing<const D: usize>(min: &Vector<D>, max: &Vector<D>, dp: f64) -> Vector<D> {
+/// The lattice fitted to the box `[min, max]`: its number of cells along each axis, and the
+/// spacing, the box's length over that number (dp along an axis too short for one cell).
+pub fn fitted_lattice<const D: usize>(
+    min: &Vector<D>,
+    max: &Vector<D>,
+    dp: f64,
+) -> ([usize; D], Vector<D>) {
     let dims = lattice_dims(min, max, dp);
-    std::array::from_fn(|k| {
+    let spacing = std::array::from_fn(|k| {
         if dims[k] == 0 {
             dp
         } else {
             (max[k] - min[k]) / dims[k] as f64
         }
-    })
+    });
+    (dims, spacing)
 }
 
 /// Calls `each` for the points of the product of per-axis coordinates, axis 0 fastest.
@@ -194,7 +199,7 @@ pub fn for_each_lattice_point<const D: usize>(
     dp: f64,
     each: impl FnMut(Vector<D>),
 ) {
-    let (dims, s) = (lattice_dims(min, max, dp), fitted_spacing(min, max, dp));
+    let (dims, s) = fitted_lattice(min, max, dp);
     let coords = std::array::from_fn(|k| centres(min[k], s[k], dims[k]).collect());
     for_each_product(&coords, each);
 }
@@ -203,7 +208,7 @@ pub fn for_each_lattice_point<const D: usize>(
 /// for round shapes (their curved surfaces cannot all sit half a cell from the lattice).
 pub fn spacing<const D: usize>(region: &Region<D>, dp: f64) -> Vector<D> {
     match region {
-        Region::Box { min, max } => fitted_spacing(min, max, dp),
+        Region::Box { min, max } => fitted_lattice(min, max, dp).1,
         _ => [dp; D],
     }
 }
@@ -249,7 +254,7 @@ pub fn tank_walls<const D: usize>(
     layers: usize,
     dp: f64,
 ) -> Vec<Vector<D>> {
-    let (dims, s) = (lattice_dims(min, max, dp), fitted_spacing(min, max, dp));
+    let (dims, s) = fitted_lattice(min, max, dp);
     let coords: [Vec<f64>; D] = std::array::from_fn(|k| {
         let below = if walls[k].0 { layers } else { 0 };
         let above = if walls[k].1 { layers } else { 0 };

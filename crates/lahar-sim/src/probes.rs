@@ -73,46 +73,40 @@ impl<const D: usize> Probe<D> {
     }
 }
 
-/// Each probe's pressure and velocity components, in the order of the CSV columns; NaN (an
-/// empty cell) where the probe is dry.
-pub fn probe_values<const D: usize, B: Backend<D> + ?Sized>(
+/// What the probes and gauges read at the current state, from one sampling of all their
+/// points: each probe's pressure and velocity components (NaN, an empty cell, where the
+/// probe is dry), then each gauge's level, in the order of the CSV columns.
+pub fn readings<const D: usize, B: Backend<D> + ?Sized>(
     backend: &B,
     model: &Model<D>,
     probes: &[Probe<D>],
+    gauges: &[Gauge<D>],
 ) -> Vec<f64> {
-    let points: Vec<_> = probes.iter().map(Probe::sample_point).collect();
-    let samples = backend.sample(model, &points);
-    probes
+    let lines: Vec<Vec<Vector<D>>> = gauges.iter().map(Gauge::points).collect();
+    let points: Vec<SamplePoint<D>> = probes
         .iter()
-        .zip(samples)
+        .map(Probe::sample_point)
+        .chain(lines.iter().flatten().copied().map(SamplePoint::at))
+        .collect();
+    let samples = backend.sample(model, &points);
+    let (at_probes, mut on_lines) = samples.split_at(probes.len());
+    let mut out: Vec<f64> = probes
+        .iter()
+        .zip(at_probes)
         .flat_map(|(p, s)| {
             let wet = s.fraction >= p.min_fraction;
             std::iter::once(s.pressure)
                 .chain(s.velocity)
                 .map(move |v| if wet { v } else { f64::NAN })
         })
-        .collect()
-}
-
-/// Each gauge's level.
-pub fn gauge_levels<const D: usize, B: Backend<D> + ?Sized>(
-    backend: &B,
-    model: &Model<D>,
-    gauges: &[Gauge<D>],
-) -> Vec<f64> {
-    gauges
-        .iter()
-        .map(|g| {
-            let points = g.points();
-            let at: Vec<_> = points.iter().copied().map(SamplePoint::at).collect();
-            let fractions: Vec<f64> = backend
-                .sample(model, &at)
-                .iter()
-                .map(|s| s.fraction)
-                .collect();
-            g.level(&points, &fractions)
-        })
-        .collect()
+        .collect();
+    for (g, line) in gauges.iter().zip(&lines) {
+        let (here, rest) = on_lines.split_at(line.len());
+        on_lines = rest;
+        let fractions: Vec<f64> = here.iter().map(|s| s.fraction).collect();
+        out.push(g.level(line, &fractions));
+    }
+    out
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -11,7 +11,7 @@ use crate::backend::{Backend, Cpu};
 use crate::case::{self, Case};
 use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
-use crate::probes::{gauge_levels, probe_values};
+use crate::probes::readings;
 use crate::run::Run;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -185,7 +185,6 @@ fn row<const D: usize>(run: &Run<D, Cpu<D>>) -> Vec<f64> {
         max_rho,
         sim.backend.sorts as f64,
     ];
-    out.extend(probe_values(&sim.backend, m, &run.probes));
-    out.extend(gauge_levels(&sim.backend, m, &run.gauges));
+    out.extend(readings(&sim.backend, m, &run.probes, &run.gauges));
     out
 }

@@ -7,16 +7,15 @@
 //! interpolated linearly between the readings of the steps on either side of each row's time,
 //! so that they never depend on `probe_interval` (nor shorten a step).
 
-use crate::accounting::{BehindWalls, Exit, behind_walls, exit};
+use crate::accounting::{BehindWalls, Exit, behind_walls, exit, exit_reach};
 use crate::backend::Backend;
 use crate::case::{Case, RunSettings, Setup};
 use crate::geometry::Region;
 use crate::output::checkpoint::{self, Clock};
 use crate::output::csv::CsvSeries;
 use crate::output::vtu;
-use crate::probes::{Gauge, Probe, gauge_levels, probe_values};
+use crate::probes::{self, Gauge, Probe};
 use crate::simulation::{Failure, Simulation, StepInfo};
-use crate::space::Space;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -108,20 +107,18 @@ pub struct FluidAccount {
     pub open_side: usize,
     pub through_wall: usize,
     pub behind_walls: BehindWalls,
-    /// The particle spacing, the unit depths are told in.
-    pub dp: f64,
 }
 
-impl fmt::Display for FluidAccount {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
+impl FluidAccount {
+    /// The account in words, depths in units of `dp`.
+    pub fn describe(&self, dp: f64) -> String {
+        format!(
             "{} fluid particles left through open sides of the domain, {} leaked through walls; \
              at most {} lay behind a wall's no-slip plane at once, the deepest {:.3} dp in",
             self.open_side,
             self.through_wall,
             self.behind_walls.count,
-            self.behind_walls.depth / self.dp
+            self.behind_walls.depth / dp
         )
     }
 }
@@ -137,17 +134,13 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
     pub fn quiet(setup: Setup<D>, backend: B) -> Self {
         let mut sim = Simulation::new(setup.model, backend);
         sim.initial_limits();
-        let dp = sim.model.dp;
         Run {
             sim,
             settings: setup.run,
             probes: setup.probes,
             gauges: setup.gauges,
             walls: setup.walls,
-            fluid: FluidAccount {
-                dp,
-                ..FluidAccount::default()
-            },
+            fluid: FluidAccount::default(),
             stop_at_step: None,
             outputs: None,
         }
@@ -202,7 +195,6 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         sim.removed = clock.removed as usize;
         sim.backend.restore_neighbours(&mut sim.model);
         sim.initial_limits();
-        let dp = sim.model.dp;
         let mut run = Run {
             sim,
             settings: setup.run,
@@ -216,7 +208,6 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                     count: clock.behind_walls as usize,
                     depth: clock.behind_depth,
                 },
-                dp,
             },
             stop_at_step: None,
             outputs: None,
@@ -389,14 +380,6 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         Ok(())
     }
 
-    /// Each probe's values, then each gauge's level, at the current state.
-    fn readings(&self) -> Vec<f64> {
-        let (backend, model) = (&self.sim.backend, &self.sim.model);
-        let mut values = probe_values(backend, model, &self.probes);
-        values.extend(gauge_levels(backend, model, &self.gauges));
-        values
-    }
-
     /// Writes a row for each probe time reached, interpolated between the readings of the
     /// previous step and those of now. Readings are taken at every step: a step may be
     /// longer than twice the previous one, so no rule of thumb tells which step's readings
@@ -406,7 +389,12 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             return;
         }
         let t = self.sim.time;
-        let now = self.readings();
+        let now = probes::readings(
+            &self.sim.backend,
+            &self.sim.model,
+            &self.probes,
+            &self.gauges,
+        );
         while o.probe.due(t) {
             let at = o.probe.next;
             let values = match &o.before {
@@ -584,23 +572,6 @@ fn diagnostics_header(limit_names: &[&str]) -> String {
         "t,step,dt,limit,limit_particle{limits},kinetic_energy,fluid_particles,removed,volume,\
          left_open_side,left_through_wall,behind_walls,behind_walls_depth_dp"
     )
-}
-
-/// How far a particle that leaked through a wall may travel before it is outside the domain:
-/// the widest gap between the walls and the domain's bounds.
-fn exit_reach<const D: usize>(walls: &[Region<D>], space: &Space<D>) -> f64 {
-    let (mut lo, mut hi) = ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
-    for w in walls {
-        let (a, b) = w.bounds();
-        for k in 0..D {
-            lo[k] = lo[k].min(a[k]);
-            hi[k] = hi[k].max(b[k]);
-        }
-    }
-    (0..D)
-        .filter(|&k| !space.periodic[k] && lo[k] <= hi[k])
-        .map(|k| (lo[k] - space.min[k]).max(space.max[k] - hi[k]))
-        .fold(0.0, f64::max)
 }
 
 /// The columns of `removed.csv`.

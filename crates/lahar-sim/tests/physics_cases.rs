@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
-use lahar_sim::probes::{gauge_levels, probe_values};
+use lahar_sim::probes::readings;
 use lahar_sim::simulation::Failure;
 
 #[test]
@@ -315,7 +315,7 @@ fn a_gauge_reads_the_water_level() {
     let run = quiet::<2>(&case);
     let g = &run.gauges[0];
     // Near the floor the kernel is cut by the wall; the level must not read as dry there.
-    let level = gauge_levels(&run.sim.backend, &run.sim.model, &run.gauges)[0];
+    let level = readings(&run.sim.backend, &run.sim.model, &[], &run.gauges)[0];
     assert!(
         (level - 0.5).abs() < 0.25 * run.sim.model.dp,
         "level {level} for 0.5 m of water"
@@ -342,7 +342,7 @@ fn a_floor_sensor_reads_the_floor_pressure_and_a_dry_probe_reads_nothing() {
         dry.sensor = dry.point;
         run.probes.push(dry);
         let read = |run: &CpuRun<D>| {
-            let values = probe_values(&run.sim.backend, &run.sim.model, &run.probes);
+            let values = readings(&run.sim.backend, &run.sim.model, &run.probes, &[]);
             assert!(values[1 + D..].iter().all(|v| v.is_nan()), "{values:?}");
             values[0]
         };

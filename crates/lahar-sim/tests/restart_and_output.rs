@@ -388,8 +388,8 @@ fn removed_fluid_is_listed_with_how_it_left() {
     v[splash] = [0.3, 1.0];
     run.advance(0.01, &AtomicBool::new(false), |_, _| {})
         .unwrap();
-    assert_eq!(run.fluid.open_side, 1, "{}", run.fluid);
-    assert_eq!(run.fluid.through_wall, 1, "{}", run.fluid);
+    assert_eq!(run.fluid.open_side, 1, "{:?}", run.fluid);
+    assert_eq!(run.fluid.through_wall, 1, "{:?}", run.fluid);
     let removed = std::fs::read_to_string(dir.join("removed.csv")).unwrap();
     let rows: Vec<&str> = removed.lines().collect();
     assert_eq!(rows[0], "t,id,x,y,vx,vy,exit");

@@ -146,20 +146,6 @@ pub fn box_span(case: &Case, axis: usize) -> Option<(f64, f64)> {
         .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
 }
 
-/// The extent along `axis` of the case's fluid boxes (a channel's gap).
-pub fn fluid_span(case: &Case, axis: usize) -> Option<f64> {
-    use lahar_sim::case::schema::Shape;
-    case.file
-        .geometry
-        .iter()
-        .filter_map(|s| match s {
-            Shape::FluidBox { min, max, .. } => Some((*min.get(axis)?, *max.get(axis)?)),
-            _ => None,
-        })
-        .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
-        .map(|(lo, hi)| hi - lo)
-}
-
 /// Sets the period of axis `axis` to `length`: the domain's `max` and every geometry `max`
 /// that sat on the old period move with it (flows that depend only on the other axes).
 pub fn with_period(

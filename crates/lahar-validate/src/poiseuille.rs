@@ -219,9 +219,8 @@ pub fn validate<const D: usize>(
     mut on_step: impl FnMut(f64, f64),
 ) -> ValidationResult {
     let mut profiles = Vec::new();
+    let gap = plates(&case::build::<D>(case)?.model).1;
     for &across in resolutions {
-        let gap = crate::fluid_span(case, D - 1)
-            .ok_or_else(|| format!("{}: no fluid box across the channel", case.path.display()))?;
         let c = narrowest::<D>(&with_replaced(case, "dp", gap / across as f64)?)?;
         let p = profile_at::<D>(&c, &dir.join(format!("n{across}")), ctl, &mut on_step)?;
         let e = p.errors;

@@ -6,7 +6,7 @@ use super::context::{AXES, Ctx, axis_index};
 use super::error::CaseError;
 use super::schema::Shape;
 use crate::geometry::{
-    Region, face, fill, fitted_spacing, spacing, tank_face, tank_outer, tank_walls,
+    Region, face, fill, fitted_lattice, spacing, tank_face, tank_outer, tank_walls,
 };
 use crate::particles::Kind;
 use crate::vector::{Vector, dot, norm};
@@ -272,7 +272,7 @@ fn tank<const D: usize>(
             faces[k].1 = true
         }
     }
-    let spacing = fitted_spacing(&lo, &hi, dp);
+    let spacing = fitted_lattice(&lo, &hi, dp).1;
     let depth = spacing.map(|s| layers as f64 * s);
     let (olo, ohi) = tank_outer(&lo, &hi, &faces, &depth);
     let points = tank_walls(&lo, &hi, &faces, layers, dp);
