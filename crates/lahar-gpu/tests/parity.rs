@@ -405,3 +405,54 @@ fn every_kernel_binds_what_its_pass_declares() {
         assert_eq!(bound, declared(pass), "pass {}", pass.name);
     }
 }
+
+/// Probes and gauges on lavapipe read what the CPU reads, from a moving, compressed state:
+/// pressures carried to wall sensors, velocities, dry probes (NaN on both) and gauge levels.
+#[test]
+fn probe_and_gauge_readings_match_the_cpu() {
+    for name in ["dam_break_2d", "hydrostatic_2d"] {
+        let case = shipped(name);
+        let setup = case::build::<2>(&case).unwrap();
+        let (model, _) = cpu_state::<2>(&case);
+        let mut probes = setup.probes.clone();
+        // A probe above the water, dry on both backends.
+        let mut dry = probes[0].clone();
+        dry.point[1] = 0.99;
+        dry.sensor = dry.point;
+        probes.push(dry);
+        let mut cpu = Cpu::default();
+        let mut on_cpu = model.clone();
+        cpu.restore_neighbours(&mut on_cpu);
+        let mut gpu = lavapipe();
+        let mut on_gpu = model.clone();
+        Backend::<2>::restore_neighbours(&mut gpu, &mut on_gpu);
+        let read = |b: &dyn Backend<2>, m: &Model<2>| {
+            lahar_sim::probes::readings(b, m, &probes, &setup.gauges)
+        };
+        let (a, b) = (read(&cpu, &on_cpu), read(&gpu, &on_gpu));
+        // A pressure column is the first of each probe's 1 + D; f32 carries the EOS to about
+        // 2e-6 of B (as in the EOS parity), the other columns to a few f32 roundings.
+        let pressure = |j: usize| j < 3 * probes.len() && j.is_multiple_of(3);
+        let others = (0..a.len())
+            .filter(|&j| !pressure(j) && a[j].is_finite())
+            .fold(0.0f64, |m, j| m.max(a[j].abs()));
+        let stiffness = model.fluids[0].stiffness();
+        for (j, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(x.is_nan(), y.is_nan(), "{name}: column {j}: {a:?} vs {b:?}");
+            let bar = if pressure(j) {
+                2e-6 * stiffness
+            } else {
+                1e-5 * others
+            };
+            assert!(
+                x.is_nan() || (x - y).abs() < bar,
+                "{name}: column {j}: {x} vs {y} (bar {bar:.2e})"
+            );
+        }
+        eprintln!("{name}: {} readings within their bars", a.len());
+        assert!(
+            a[a.len() - 1 - setup.gauges.len()].is_nan(),
+            "{name}: the dry probe"
+        );
+    }
+}
