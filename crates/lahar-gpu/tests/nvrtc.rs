@@ -13,7 +13,9 @@ use cubecl::wgpu::WgpuRuntime;
 use lahar_gpu::backend::Gpu;
 use lahar_gpu::bind::Named;
 use lahar_gpu::kernels::cells::Grid;
-use lahar_gpu::kernels::{eos, force, integrate, probes, reduce, sort, step, viscosity, wall};
+use lahar_gpu::kernels::{
+    correction, eos, force, integrate, probes, reduce, sort, step, viscosity, wall,
+};
 use lahar_sim::backend::Backend;
 use std::path::PathBuf;
 use std::sync::OnceLock;
@@ -156,6 +158,7 @@ fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, dim: u32) -> Strin
         (),
         (),
         (),
+        (),
         out,
         several_fluids,
         dim,
@@ -188,6 +191,25 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
             (),
             (),
             viscous,
+            dim,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (state, grid, matrices) = (
+        correction::State::<f32>::register(correction::State::<f32>::bind(gpu), &mut l),
+        Grid::<f32>::register(gpu.cells(), &mut l),
+        correction::Matrices::<f32>::register(correction::Matrices::<f32>::bind(gpu), &mut l),
+    );
+    out.push((
+        format!("correction_{dim}d"),
+        cuda_source(correction::correction::Correction::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            state,
+            grid,
+            (),
+            (),
+            matrices,
             dim,
         )),
     ));

@@ -8,7 +8,7 @@ use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
-use lahar_sim::passes::declare::{EOS, FORCE, Pass, VISCOSITY, WALL};
+use lahar_sim::passes::declare::{CORRECTION, EOS, FORCE, Pass, VISCOSITY, WALL};
 
 mod common;
 
@@ -153,19 +153,78 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
         force_parity::<2>(name, &shipped(name));
     }
     force_parity::<3>("hydrostatic_3d", &shipped("hydrostatic_3d"));
+    // The correction applied to each particle's fluid pairs.
+    force_parity::<2>(
+        "dam_break_2d corrected",
+        &corrected(&shipped("dam_break_2d")),
+    );
+    force_parity::<3>(
+        "hydrostatic_3d corrected",
+        &corrected(&shipped("hydrostatic_3d")),
+    );
     // Oil in a tank whose walls were built as water's: each wall shows the oil its density.
     let water_tank = shipped("hydrostatic_2d");
     let oil = water_tank
         .source
         .replacen(
-            "[artificial_viscosity]",
-            "[[fluid]]\nname = \"oil\"\nrho0 = 800.0\nkinematic_viscosity = 1.0e-6\n\n[artificial_viscosity]",
+            "[time]",
+            "[[fluid]]\nname = \"oil\"\nrho0 = 800.0\nkinematic_viscosity = 1.0e-6\n\n[time]",
             1,
         )
         .replace("fluid = \"water\"", "fluid = \"oil\"");
     let oil = Case::parse(&water_tank.path, oil).unwrap();
     assert_eq!(oil.file.fluids[1].name, "oil");
     force_parity::<2>("oil in water walls", &oil);
+}
+
+/// `case` with the kernel-gradient correction on.
+fn corrected(case: &Case) -> Case {
+    let source = case
+        .source
+        .replacen("[particles]", "[particles]\nkernel_correction = true", 1);
+    Case::parse(&case.path, source).unwrap()
+}
+
+/// The correction matrices of a moving, compressed state: complete neighbourhoods (about
+/// `I / 0.974` at 1.3 dp), walls, and the blend to the identity at the free surface. Returns
+/// how many fluid particles were corrected by more than 1 % and how many left alone.
+fn correction_parity<const D: usize>(name: &str) -> (usize, usize) {
+    let (model, _) = cpu_state::<D>(&corrected(&shipped(name)));
+    let (cpu, gpu) = after_pass(&model, &CORRECTION);
+    let c = model.particles.core;
+    let width = lahar_physics::matrix::upper_len(D);
+    let (l_cpu, l_gpu) = (
+        cpu.particles.fields.scalar(c.correction),
+        gpu.particles.fields.scalar(c.correction),
+    );
+    let kinds = cpu.particles.fields.ints(c.kind);
+    let (mut worst, mut blended, mut corrected) = (0.0f64, 0, 0);
+    for i in (0..model.particles.len()).filter(|&i| kinds[i] == Kind::FLUID) {
+        for k in 0..width {
+            worst = worst.max((l_gpu[i * width + k] - l_cpu[i * width + k]).abs());
+        }
+        match l_cpu[i * width] {
+            1.0 => blended += 1,
+            x if x > 1.01 => corrected += 1,
+            _ => {}
+        }
+    }
+    eprintln!("{name}: max |dL| = {worst:.3e}; {corrected} corrected, {blended} left alone");
+    // Sums of order 1 from f32 positions, which carry ~1e-5 of r_ab. Measured: 2.0e-5
+    // (dam break), 1.8e-6 (3-D tank).
+    assert!(
+        worst < 1e-4,
+        "{name}: correction matrices differ by {worst:e}"
+    );
+    (corrected, blended)
+}
+
+#[test]
+fn correction_kernel_matches_the_cpu_pass_in_2d_and_3d() {
+    let (corrected, alone) = correction_parity::<2>("dam_break_2d");
+    assert!(corrected > 0 && alone > 0, "the dam break tests no blend");
+    let (corrected, _) = correction_parity::<3>("hydrostatic_3d");
+    assert!(corrected > 0, "the 3-D tank corrects nothing");
 }
 
 fn wall_parity<const D: usize>(name: &str) {
@@ -358,7 +417,7 @@ fn viscosity_kernel_matches_the_cpu_pass_in_2d_and_3d() {
 /// constant tables), so a declaration cannot drift from what the device reads and writes.
 #[test]
 fn every_kernel_binds_what_its_pass_declares() {
-    use lahar_gpu::kernels::{eos, force, probes, reduce, step, viscosity, wall};
+    use lahar_gpu::kernels::{correction, eos, force, probes, reduce, step, viscosity, wall};
     use lahar_sim::passes::declare::{DT, LISTS_CHECK, SAMPLE, STABILITY, SUMMARY};
     use std::collections::BTreeSet;
     let mut registry = lahar_sim::particles::Particles::new(3);
@@ -377,7 +436,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     };
     let declared =
         |p: &Pass| -> BTreeSet<&'static str> { p.reads.iter().chain(p.writes).copied().collect() };
-    let cases: [(&Pass, BTreeSet<&str>); 9] = [
+    let cases: [(&Pass, BTreeSet<&str>); 10] = [
         (
             &EOS,
             fields(&[eos::State::<f32>::NAMES, eos::Pressure::<f32>::NAMES]),
@@ -388,6 +447,13 @@ fn every_kernel_binds_what_its_pass_declares() {
             fields(&[
                 viscosity::State::<f32>::NAMES,
                 viscosity::Viscous::<f32>::NAMES,
+            ]),
+        ),
+        (
+            &CORRECTION,
+            fields(&[
+                correction::State::<f32>::NAMES,
+                correction::Matrices::<f32>::NAMES,
             ]),
         ),
         (

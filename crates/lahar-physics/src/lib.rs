@@ -7,6 +7,7 @@ pub mod eos;
 pub mod interaction;
 pub mod kernel;
 pub mod math;
+pub mod matrix;
 pub mod pair;
 pub mod rheology;
 pub mod timestep;

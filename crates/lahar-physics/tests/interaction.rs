@@ -1,9 +1,13 @@
 //! The interaction layer's host calls: vectors of a 2-D case keep a zero third component,
-//! the velocity gradient's correction inverts its matrix, and the rules of what a neighbour is.
+//! the velocity gradient's correction inverts its matrix, the kernel-gradient correction
+//! makes a lattice gradient exact, and the rules of what a neighbour is.
 
 use lahar_physics::codes::{FLUID, WALL};
-use lahar_physics::interaction::gradient::{GradientSums, M3, shear_rate_of, velocity_gradient};
+use lahar_physics::interaction::correction::{corrected, correction_matrix, correction_pair};
+use lahar_physics::interaction::gradient::{GradientSums, shear_rate_of, velocity_gradient};
 use lahar_physics::interaction::{OTHER_FLUID, SAME_FLUID, WALL_NEIGHBOUR, relation};
+use lahar_physics::kernel::{KernelConsts, wendland_f};
+use lahar_physics::matrix::{M3, zero_matrix};
 use lahar_physics::vector::{V3, add_scaled, dot, sub};
 
 #[test]
@@ -134,4 +138,83 @@ fn a_wall_clamps_each_contribution_and_keeps_above_the_suction_floor() {
     let floor = cole_pressure(900.0, 1000.0, 2.0e5, 7.0);
     assert_eq!(wall(0, -1.0e7), floor);
     assert!(floor > -2.0e5);
+}
+
+/// The kernel-gradient sum `sum_b V_b (f_b - f_a) grad_a W_ab` of the linear field
+/// `f = 3 x - 2 y` on a square lattice at h = 1.3 dp, around a particle whose neighbours fill
+/// the lattice below height `top` (all of them for `top` infinite), with and without the
+/// correction matrix; and that matrix.
+fn lattice_gradient(top: f64) -> ([f64; 2], [f64; 2], M3<f64>) {
+    let (dp, h) = (0.1, 0.13);
+    let k = KernelConsts::new(2, h);
+    let field = |x: f64, y: f64| 3.0 * x - 2.0 * y;
+    let neighbours: Vec<V3<f64>> = (-3i32..=3)
+        .flat_map(|i| (-3i32..=3).map(move |j| (i, j)))
+        .filter(|&(i, j)| (i, j) != (0, 0) && j as f64 * dp <= top)
+        .map(|(i, j)| V3 {
+            x: -(i as f64) * dp,
+            y: -(j as f64) * dp,
+            z: 0.0,
+        })
+        .collect();
+    let vol = dp * dp;
+    let mut moment = zero_matrix();
+    for r in &neighbours {
+        correction_pair(
+            &mut moment,
+            vol,
+            *r,
+            dot(*r, *r, 2),
+            k.support2(),
+            h,
+            k.f_norm,
+            2,
+        );
+    }
+    let l = correction_matrix(&moment, 2);
+    let (mut raw, mut fixed) = ([0.0; 2], [0.0; 2]);
+    for r in &neighbours {
+        let f = wendland_f(dot(*r, *r, 2).sqrt() / h, k.f_norm);
+        let df = field(-r.x, -r.y) * vol * f;
+        let c = corrected(&l, *r, 2);
+        for (out, d) in [(&mut raw, *r), (&mut fixed, c)] {
+            out[0] += df * d.x;
+            out[1] += df * d.y;
+        }
+    }
+    (raw, fixed, l)
+}
+
+/// At the paper's h = 1.3 dp the lattice gradient is 2.6 % short; corrected, it is exact. A
+/// particle above the fluid's surface (a splash) has too incomplete a neighbourhood to
+/// correct: its matrix is the identity. The top row is barely corrected, the next one more.
+#[test]
+fn the_kernel_correction_makes_the_lattice_gradient_exact_and_leaves_a_surface_alone() {
+    let (raw, fixed, l) = lattice_gradient(f64::INFINITY);
+    assert!((raw[0] / 3.0 - 0.974).abs() < 0.002, "raw {raw:?}");
+    assert!((raw[1] / -2.0 - 0.974).abs() < 0.002, "raw {raw:?}");
+    assert!(
+        (fixed[0] - 3.0).abs() < 1e-12 && (fixed[1] + 2.0).abs() < 1e-12,
+        "{fixed:?}"
+    );
+    assert!(
+        (l.x.x - 1.0 / 0.974).abs() < 0.002 && l.x.y.abs() < 1e-12,
+        "{l:?}"
+    );
+    let (_, _, above) = lattice_gradient(-0.1);
+    assert_eq!(
+        above.to::<2>(),
+        [[1.0, 0.0], [0.0, 1.0]],
+        "a row above the fluid"
+    );
+    let (_, _, surface) = lattice_gradient(0.0);
+    assert!(
+        surface.y.y > 1.0 && surface.y.y < 1.05,
+        "the top row: {surface:?}"
+    );
+    let (_, _, below) = lattice_gradient(0.1);
+    assert!(
+        below.y.y > 1.05 && below.y.y < 1.5,
+        "one row down: {below:?}"
+    );
 }

@@ -1,8 +1,9 @@
 //! Honest accounting of the fluid: where each particle that left the domain went out, and
-//! how far fluid has got into the walls. A fluid particle removed outside the domain either
-//! left through an open side (over the top of an open tank's walls, or where no wall bounds
-//! the domain) or leaked through a wall; one still inside the domain may lie behind a wall's
-//! no-slip plane (inside the wall's solid region), which the wall treatment should prevent.
+//! how far fluid has got into the walls. A fluid particle removed outside the domain left
+//! through an open side (where no wall bounds the domain), went over the top of a wall (a
+//! splash out of an open tank) or leaked through a wall; one still inside the domain may lie
+//! behind a wall's no-slip plane (inside the wall's solid region), which the wall treatment
+//! should prevent.
 
 use crate::backend::Departure;
 use crate::geometry::Region;
@@ -14,7 +15,11 @@ use crate::vector::{Vector, norm};
 /// How a removed particle left.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Exit {
+    /// Where no wall bounds the domain (the top of the domain above a tank, an open end).
     OpenSide,
+    /// Over the top of a wall: a splash out of an open tank.
+    OverWall,
+    /// Through a wall: a leak.
     ThroughWall,
 }
 
@@ -22,29 +27,56 @@ impl Exit {
     pub fn name(self) -> &'static str {
         match self {
             Exit::OpenSide => "open_side",
+            Exit::OverWall => "over_wall",
             Exit::ThroughWall => "through_wall",
         }
     }
 }
 
-/// How `d` left: through a wall when the line back from where it was removed, against its
-/// velocity, crosses a wall's solid within `reach`. A particle in free flight moves on a
-/// parabola, which lies below the tangent line at any of its points: a splash that cleared the
-/// top of a wall keeps the line back clear of the wall too.
-pub fn exit<const D: usize>(walls: &[Region<D>], d: &Departure<D>, reach: f64, step: f64) -> Exit {
+/// How `d` left, judged by the line back from where it was removed, against its velocity,
+/// over `reach`: through a wall when that line crosses a wall's solid; over a wall when it
+/// passes above one (within the wall's extent across `gravity`, above its top) and `d` was
+/// removed beside the walls, above none (a particle removed above the tank, say through the
+/// top of the domain, left through an open side); else through an open side. A particle in free flight moves on a parabola, which lies below the tangent
+/// line at any of its points: a splash that cleared the top of a wall keeps the line back
+/// clear of the wall too, and above it.
+pub fn exit<const D: usize>(
+    walls: &[Region<D>],
+    d: &Departure<D>,
+    reach: f64,
+    step: f64,
+    gravity: &Vector<D>,
+) -> Exit {
     let speed = norm(&d.velocity);
     if speed == 0.0 {
         return Exit::OpenSide;
     }
     let back: Vector<D> = d.velocity.map(|v| -v / speed);
-    let samples = (reach / step).ceil() as usize;
-    let crosses = (0..=samples).any(|j| {
+    let line = (0..=(reach / step).ceil() as usize).map(|j| {
         let s = j as f64 * step;
-        let x: Vector<D> = std::array::from_fn(|k| d.position[k] + s * back[k]);
-        walls.iter().any(|w| w.contains(&x))
+        std::array::from_fn::<f64, D, _>(|k| d.position[k] + s * back[k])
     });
-    if crosses {
-        Exit::ThroughWall
+    if line.clone().any(|x| walls.iter().any(|w| w.contains(&x))) {
+        return Exit::ThroughWall;
+    }
+    // Up is against the strongest component of gravity.
+    let up = (0..D)
+        .filter(|&k| gravity[k] != 0.0)
+        .max_by(|&a, &b| gravity[a].abs().total_cmp(&gravity[b].abs()));
+    let over = |x: &Vector<D>, w: &Region<D>| {
+        up.is_some_and(|u| {
+            let (lo, hi) = w.bounds();
+            let above = if gravity[u] < 0.0 {
+                x[u] > hi[u]
+            } else {
+                x[u] < lo[u]
+            };
+            above && (0..D).all(|k| k == u || (lo[k] <= x[k] && x[k] <= hi[k]))
+        })
+    };
+    let above_a_wall = |x: &Vector<D>| walls.iter().any(|w| over(x, w));
+    if !above_a_wall(&d.position) && line.into_iter().any(|x| above_a_wall(&x)) {
+        Exit::OverWall
     } else {
         Exit::OpenSide
     }
@@ -96,7 +128,7 @@ mod tests {
 
     #[test]
     fn a_particle_is_judged_by_the_line_back_along_its_velocity() {
-        // A wall slab below z = 0 and x in [0, 1].
+        // A wall slab below z = 0 and x in [0, 1], gravity down.
         let walls = [Region::Box {
             min: [0.0, -0.1],
             max: [1.0, 0.0],
@@ -111,6 +143,7 @@ mod tests {
                 },
                 0.25,
                 0.01,
+                &[0.0, -9.81],
             )
         };
         // Through the slab, downwards, and slantwise.
@@ -118,10 +151,13 @@ mod tests {
         assert_eq!(left([0.5, -0.2], [0.5, -1.0]), Exit::ThroughWall);
         // Falling past its end, beside it.
         assert_eq!(left([1.1, -0.2], [0.0, -1.0]), Exit::OpenSide);
-        // Up and away over the top: the line back stops short of the slab.
+        // Up and away above the slab: removed above it, through an open top.
         assert_eq!(left([0.5, 0.3], [0.0, 1.0]), Exit::OpenSide);
-        // A splash that cleared the slab's end and fell beside it.
-        assert_eq!(left([1.1, -0.2], [0.3, -1.0]), Exit::OpenSide);
+        // A splash that cleared the slab's end and fell beside it: the line back rises over
+        // the slab's top.
+        assert_eq!(left([1.1, -0.2], [0.5, -1.0]), Exit::OverWall);
+        // Beyond the slab's end, never above it.
+        assert_eq!(left([1.3, 0.3], [0.0, 1.0]), Exit::OpenSide);
         assert_eq!(left([0.5, 0.3], [0.0, 0.0]), Exit::OpenSide);
     }
 }

@@ -5,7 +5,7 @@ use crate::diagnostics::{self, Summary};
 use crate::model::Model;
 use crate::neighbours::{self, NeighbourList};
 use crate::particles::Kind;
-use crate::passes::declare::{EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
+use crate::passes::declare::{CORRECTION, EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
 use crate::passes::gather::Walker;
 use crate::passes::{
     self,
@@ -392,6 +392,7 @@ impl<const D: usize> Backend<D> for Cpu<D> {
             EOS => passes::eos::run(model),
             WALL => passes::wall::run(model, nl),
             VISCOSITY => passes::viscosity::run(model, nl),
+            CORRECTION => passes::correction::run(model, nl),
             FORCE => passes::force::run(model, nl),
             _ => match self.further.iter().find(|p| p.declaration() == *pass) {
                 Some(further) => further.run(model, nl),

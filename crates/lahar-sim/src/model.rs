@@ -51,6 +51,8 @@ pub struct Physics<const D: usize> {
     pub artificial_viscosity: Option<f64>,
     /// Clamp extrapolated wall pressures at zero (free surfaces).
     pub clamp_wall_pressure: bool,
+    /// Renormalise kernel gradients (`lahar_physics::interaction::correction`).
+    pub kernel_correction: bool,
     pub dt: DtCoefficients,
     /// Largest |rho/rho0 - 1| before the run is stopped as unstable.
     pub max_density_deviation: f64,

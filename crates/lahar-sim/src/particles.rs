@@ -2,6 +2,7 @@
 
 use crate::fields::{Fields, IntId, RealId, Role};
 use lahar_physics::codes;
+use lahar_physics::matrix::upper_len;
 
 /// What a particle is. Stored as the `kind` integer field.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,6 +35,8 @@ pub struct Core {
     pub a: RealId,
     pub drho: RealId,
     pub v_mirror: RealId,
+    /// A fluid particle's kernel-gradient correction matrix, its upper triangle by rows.
+    pub correction: RealId,
     pub x_n: RealId,
     /// Positions when the neighbour lists were last built: they decide the next rebuild and
     /// let a restart rebuild the very same lists.
@@ -84,6 +87,7 @@ impl Particles {
             a: f.add_real("acceleration", dim, Role::Derived),
             drho: f.add_real("density_rate", 1, Role::Derived),
             v_mirror: f.add_real("wall_velocity", dim, Role::Scratch),
+            correction: f.add_real("correction", upper_len(dim), Role::Scratch),
             x_n: f.add_real("position_n", dim, Role::Scratch),
             x_built: f.add_real("position_at_list_build", dim, Role::Internal),
             v_n: f.add_real("velocity_n", dim, Role::Scratch),

@@ -105,6 +105,7 @@ pub struct Run<const D: usize, B: Backend<D>> {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FluidAccount {
     pub open_side: usize,
+    pub over_wall: usize,
     pub through_wall: usize,
     pub behind_walls: BehindWalls,
 }
@@ -113,9 +114,11 @@ impl FluidAccount {
     /// The account in words, depths in units of `dp`.
     pub fn describe(&self, dp: f64) -> String {
         format!(
-            "{} fluid particles left through open sides of the domain, {} leaked through walls; \
-             at most {} lay behind a wall's no-slip plane at once, the deepest {:.3} dp in",
+            "{} fluid particles left through open sides of the domain, {} over the top of a wall, \
+             {} leaked through walls; at most {} lay behind a wall's no-slip plane at once, the \
+             deepest {:.3} dp in",
             self.open_side,
+            self.over_wall,
             self.through_wall,
             self.behind_walls.count,
             self.behind_walls.depth / dp
@@ -202,7 +205,8 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             gauges: setup.gauges,
             walls: setup.walls,
             fluid: FluidAccount {
-                open_side: clock.removed as usize - clock.leaked as usize,
+                open_side: (clock.removed - clock.leaked - clock.over_wall) as usize,
+                over_wall: clock.over_wall as usize,
                 through_wall: clock.leaked as usize,
                 behind_walls: BehindWalls {
                     count: clock.behind_walls as usize,
@@ -293,7 +297,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         &mut self,
         until: f64,
         stop: &AtomicBool,
-        mut on_step: impl FnMut(&Self, &StepInfo),
+        mut on_step: impl FnMut(&mut Self, &StepInfo),
     ) -> Result<Ended, RunError> {
         let until = until.min(self.settings.end_time);
         let step_limit = self.stop_at_step.unwrap_or(u64::MAX);
@@ -333,9 +337,16 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         let step = 0.25 * dp;
         let t = self.sim.time;
         for d in departures {
-            let how = exit(&self.walls, &d, reach, step);
+            let how = exit(
+                &self.walls,
+                &d,
+                reach,
+                step,
+                &self.sim.model.physics.gravity,
+            );
             match how {
                 Exit::OpenSide => self.fluid.open_side += 1,
+                Exit::OverWall => self.fluid.over_wall += 1,
                 Exit::ThroughWall => self.fluid.through_wall += 1,
             }
             if let Some(csv) = listed.as_deref_mut() {
@@ -462,12 +473,13 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             None => row.push_str(&",".repeat(3 + self.sim.backend.limit_names().len())),
         }
         row.push_str(&format!(
-            ",{:.9e},{},{},{:.9e},{},{},{},{:.4}",
+            ",{:.9e},{},{},{:.9e},{},{},{},{},{:.4}",
             s.kinetic_energy,
             s.fluid_particles,
             self.sim.removed,
             s.volume,
             self.fluid.open_side,
+            self.fluid.over_wall,
             self.fluid.through_wall,
             behind.count,
             behind.depth / self.sim.model.dp
@@ -518,6 +530,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             step: self.sim.step,
             removed: self.sim.removed as u64,
             leaked: self.fluid.through_wall as u64,
+            over_wall: self.fluid.over_wall as u64,
             behind_walls: self.fluid.behind_walls.count as u64,
             behind_depth: self.fluid.behind_walls.depth,
             schedules,
@@ -570,7 +583,7 @@ fn diagnostics_header(limit_names: &[&str]) -> String {
     let limits: String = limit_names.iter().map(|n| format!(",dt_{n}")).collect();
     format!(
         "t,step,dt,limit,limit_particle{limits},kinetic_energy,fluid_particles,removed,volume,\
-         left_open_side,left_through_wall,behind_walls,behind_walls_depth_dp"
+         left_open_side,left_over_wall,left_through_wall,behind_walls,behind_walls_depth_dp"
     )
 }
 

@@ -1,4 +1,4 @@
-//! Conservation and determinism: exact momentum balance in an isolated periodic box,
+//! Conservation and determinism: momentum balance in an isolated periodic box,
 //! bit-identical results at any thread count, mirror symmetry of a symmetric case.
 
 mod common;
@@ -43,9 +43,14 @@ fn noise(seed: &mut u64) -> f64 {
     ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
 }
 
-#[test]
-fn momentum_is_conserved_in_an_isolated_periodic_box() {
-    let case = inline(PERIODIC_BOX).unwrap();
+/// The momentum drift over 50 steps of the periodic box with random velocities and
+/// densities, over the sum of `m |v|`, with the kernel-gradient correction on or off.
+fn momentum_drift(correct: bool) -> f64 {
+    let source = PERIODIC_BOX.replace(
+        "dp = 0.01",
+        &format!("dp = 0.01\nkernel_correction = {correct}"),
+    );
+    let case = inline(&source).unwrap();
     let mut run = quiet::<2>(&case);
     let c = run.sim.model.particles.core;
     let mut seed = 7;
@@ -69,16 +74,28 @@ fn momentum_is_conserved_in_an_isolated_periodic_box() {
     };
     steps(&mut run, 50);
     let after = summary(&run.sim.model);
-    for k in 0..2 {
-        let drift = (after.momentum[k] - before.momentum[k]).abs();
-        assert!(
-            drift < 1e-12 * scale,
-            "momentum {k} drifted by {drift:e} (scale {scale:e})"
-        );
-    }
     assert_eq!(after.fluid_particles, before.fluid_particles);
     // The flow did something: the test would not notice a solver that never moves.
     assert!((after.kinetic_energy - before.kinetic_energy).abs() > 1e-6 * before.kinetic_energy);
+    (0..2)
+        .map(|k| (after.momentum[k] - before.momentum[k]).abs() / scale)
+        .fold(0.0, f64::max)
+}
+
+/// Uncorrected, every pair force is equal and opposite: momentum is kept to round-off. The
+/// correction, applied to each particle's own sums, is not conservative: in this box, shaken
+/// at Mach 0.6 into disorder, it drifts by 1.3e-3 of the momentum scale in 50 steps
+/// (measured); the bar is 5e-3.
+#[test]
+fn momentum_is_conserved_in_an_isolated_periodic_box() {
+    let exact = momentum_drift(false);
+    assert!(exact < 1e-12, "uncorrected: momentum drifted by {exact:e}");
+    let corrected = momentum_drift(true);
+    eprintln!("momentum drift over 50 steps: {exact:.2e} uncorrected, {corrected:.2e} corrected");
+    assert!(
+        corrected < 5e-3,
+        "corrected: momentum drifted by {corrected:e}"
+    );
 }
 
 fn run_with_threads(threads: usize) -> lahar_sim::particles::Particles {

@@ -4,7 +4,8 @@
 mod common;
 
 use common::*;
-use lahar_physics::interaction::gradient::{M3, shear_rate_of};
+use lahar_physics::interaction::gradient::shear_rate_of;
+use lahar_physics::matrix::M3;
 use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::materials::Parameter;
 use lahar_sim::particles::Kind;

@@ -68,15 +68,20 @@ impl<'a> Control<'a> {
     }
 }
 
+/// A run as the validations make it.
+pub type ValidationRun<const D: usize> = Run<D, Box<dyn Backend<D>>>;
+
 /// Runs a case to its end in `dir`, resuming from a checkpoint there when one exists (so a
 /// long validation survives interruption), with checkpoints every `checkpoint_every`.
+/// `on_step` sees the run after each step (its time and end time for progress; the state for
+/// measurements over time).
 pub fn run_to_end<const D: usize>(
     case: &Case,
     dir: &Path,
     checkpoint_every: Option<f64>,
     ctl: &Control,
-    mut on_step: impl FnMut(f64, f64),
-) -> Result<Run<D, Box<dyn Backend<D>>>, Box<dyn std::error::Error>> {
+    mut on_step: impl FnMut(&mut ValidationRun<D>),
+) -> Result<ValidationRun<D>, Box<dyn std::error::Error>> {
     let setup = case::build::<D>(case)?;
     let backend = backend::make::<D>(ctl.backends)?;
     let mut run = if dir.join("checkpoint.bin").is_file() && dir.join("case.toml").is_file() {
@@ -94,7 +99,7 @@ pub fn run_to_end<const D: usize>(
     };
     let end = run.settings.end_time;
     match run
-        .advance(end, ctl.stop, |r, _| on_step(r.sim.time, end))
+        .advance(end, ctl.stop, |r, _| on_step(r))
         .map_err(|e: RunError| e.to_string())?
     {
         Ended::Reached => Ok(run),

@@ -144,14 +144,16 @@ pub fn profile_at<const D: usize>(
     case: &Case,
     dir: &Path,
     ctl: &Control,
-    on_step: impl FnMut(f64, f64),
+    mut on_step: impl FnMut(f64, f64),
 ) -> Result<Profile, Box<dyn std::error::Error>> {
     let setup = case::build::<D>(case)?;
     let z = D - 1;
     let (lo, gap) = plates(&setup.model);
     let analytic = Analytic::of_model(&setup.model);
     let checkpoint_every = (setup.run.end_time / 20.0).max(setup.run.vtu_interval);
-    let run = run_to_end::<D>(case, dir, Some(checkpoint_every), ctl, on_step)?;
+    let run = run_to_end::<D>(case, dir, Some(checkpoint_every), ctl, |r| {
+        on_step(r.sim.time, r.settings.end_time)
+    })?;
     let steadiness = steadiness(
         &std::fs::read_to_string(dir.join("diagnostics.csv"))?,
         STEADY_FRACTION * run.sim.time,

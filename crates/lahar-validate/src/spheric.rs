@@ -95,11 +95,13 @@ pub fn validate(
     reference: &Path,
     dir: &Path,
     ctl: &Control,
-    on_step: impl FnMut(f64, f64),
+    mut on_step: impl FnMut(f64, f64),
 ) -> ValidationResult {
     let exp_path = reference.join(REFERENCE_FILE);
     let exp = Table::read(&exp_path)?;
-    let run = run_to_end::<3>(case, dir, Some(0.1), ctl, on_step)?;
+    let run = run_to_end::<3>(case, dir, Some(0.1), ctl, |r| {
+        on_step(r.sim.time, r.settings.end_time)
+    })?;
     let end = run.settings.end_time.min(6.0);
     let probes = Table::read(&dir.join("probes.csv"))?;
     let gauges = Table::read(&dir.join("gauges.csv"))?;
@@ -108,6 +110,7 @@ pub fn validate(
     r.value("dp", case.file.particles.dp);
     r.value("particles", run.sim.model.particles.len());
     r.value("left_open_side", run.fluid.open_side);
+    r.value("left_over_walls", run.fluid.over_wall);
     r.value("leaked_through_walls", run.fluid.through_wall);
     r.value("most_behind_walls", run.fluid.behind_walls.count);
     r.value(

@@ -69,6 +69,23 @@ impl<R: Runtime> Gpu<R> {
         );
     }
 
+    pub(super) fn correction<const D: usize>(&self, model: &Model<D>) {
+        if !model.physics.kernel_correction {
+            return;
+        }
+        correction::correction::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            correction::State::<f32>::bind(self),
+            self.grid(&self.cell_start),
+            model.h() as f32,
+            model.kernel.f_norm as f32,
+            correction::Matrices::<f32>::bind(self),
+            D as u32,
+        );
+    }
+
     pub(super) fn force<const D: usize>(&self, model: &Model<D>) {
         let dd = model.physics.density_diffusion;
         force::force::launch::<f32, R>(
@@ -84,6 +101,7 @@ impl<R: Runtime> Gpu<R> {
             u32::from(dd.is_some()),
             u32::from(dd.is_some_and(|d| d.hydrostatic_correction)),
             u32::from(model.physics.artificial_viscosity.is_some()),
+            u32::from(model.physics.kernel_correction),
             force::Rates::<f32>::bind(self),
             model.fluids.len() > 1,
             D as u32,

@@ -15,7 +15,9 @@ mod resort;
 
 pub use further::{GpuPass, Launch};
 
-use crate::kernels::{cells, eos, force, integrate, probes, reduce, sort, step, viscosity, wall};
+use crate::kernels::{
+    cells, correction, eos, force, integrate, probes, reduce, sort, step, viscosity, wall,
+};
 use crate::materials::RheologyTables;
 use cubecl::prelude::*;
 use cubecl::server::Handle;
@@ -26,7 +28,7 @@ use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
-use lahar_sim::passes::declare::{EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
+use lahar_sim::passes::declare::{CORRECTION, EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
 use lahar_sim::passes::gather::force_consts;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
 use lahar_sim::probes::{Sample, SamplePoint};
@@ -405,6 +407,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             EOS => self.eos(),
             WALL => self.wall(model),
             VISCOSITY => self.viscosity(model),
+            CORRECTION => self.correction(model),
             FORCE => self.force(model),
             _ => match self.further.iter().find(|p| p.declaration() == *pass) {
                 Some(further) => further.run(self, &Launch::of(model)),

@@ -6,6 +6,7 @@
 //! Vectors are stored with stride `dim`; the third component of a 2-D case reads as zero.
 
 use cubecl::prelude::*;
+use lahar_physics::matrix::{M3, symmetric, zero_matrix};
 use lahar_physics::vector::{V3, dot};
 
 /// A pass's view of the particles as one interaction reads them: `pair` loads candidate `b`
@@ -66,6 +67,47 @@ pub fn load<F: Float>(a: &Array<F>, i: usize, #[comptime] dim: u32) -> V3<F> {
         x: component::<F>(a, i, 0u32, dim),
         y: component::<F>(a, i, 1u32, dim),
         z: component::<F>(a, i, 2u32, dim),
+    }
+}
+
+/// Particle `i`'s symmetric matrix, stored as its upper triangle by rows
+/// (`lahar_physics::matrix`).
+#[cube]
+pub fn load_upper<F: Float>(a: &Array<F>, i: usize, #[comptime] dim: u32) -> M3<F> {
+    let mut m = zero_matrix::<F>();
+    if dim == 3 {
+        let base = i * 6;
+        m.x.x = a[base];
+        m.x.y = a[base + 1];
+        m.x.z = a[base + 2];
+        m.y.y = a[base + 3];
+        m.y.z = a[base + 4];
+        m.z.z = a[base + 5];
+    } else {
+        let base = i * 3;
+        m.x.x = a[base];
+        m.x.y = a[base + 1];
+        m.y.y = a[base + 2];
+    }
+    symmetric::<F>(&m, dim)
+}
+
+/// Writes particle `i`'s symmetric matrix as its upper triangle by rows.
+#[cube]
+pub fn store_upper<F: Float>(a: &mut Array<F>, i: usize, m: &M3<F>, #[comptime] dim: u32) {
+    if dim == 3 {
+        let base = i * 6;
+        a[base] = m.x.x;
+        a[base + 1] = m.x.y;
+        a[base + 2] = m.x.z;
+        a[base + 3] = m.y.y;
+        a[base + 4] = m.y.z;
+        a[base + 5] = m.z.z;
+    } else {
+        let base = i * 3;
+        a[base] = m.x.x;
+        a[base + 1] = m.x.y;
+        a[base + 2] = m.y.y;
     }
 }
 

@@ -2,7 +2,7 @@
 //! acceleration of `lahar_physics::interaction::force`, gathered by [`walk`] in the CPU
 //! lists' order.
 
-use super::cells::{Gather, Grid, load, store, walk};
+use super::cells::{Gather, Grid, load, load_upper, store, walk};
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
@@ -11,6 +11,7 @@ use lahar_physics::interaction::force::{
     ForceConsts, ForcePoint, ForceSums, acceleration, density_rate, force_pair, force_sums,
 };
 use lahar_physics::interaction::{in_support, lends_mirror_velocity};
+use lahar_physics::matrix::identity;
 use lahar_physics::vector::V3;
 
 bound! {
@@ -24,6 +25,7 @@ bound! {
         m: F = "mass",
         mu: F = "viscosity",
         cs: F = "sound_speed",
+        l: F = "correction",
         kind: u32 = "kind",
         fluid: u32 = "fluid",
         rho0_of: F = "rho0",
@@ -60,11 +62,13 @@ pub struct Home<F: Float> {
     pub consts: ForceConsts<F>,
 }
 
-/// Particle `i`; its fluid's `rho0` only where the case has several fluids.
+/// Particle `i`; its fluid's `rho0` only where the case has several fluids, its correction
+/// matrix only where `correct` (a home particle of a case that corrects).
 #[cube]
 fn point<F: Float>(
     s: &State<F>,
     i: usize,
+    correct: u32,
     #[comptime] several_fluids: bool,
     #[comptime] dim: u32,
 ) -> ForcePoint<F> {
@@ -77,6 +81,10 @@ fn point<F: Float>(
     if several_fluids {
         rho0 = s.rho0_of[s.fluid[i] as usize];
     }
+    let mut l = identity::<F>();
+    if correct == 1u32 {
+        l = load_upper::<F>(&s.l, i, dim);
+    }
     ForcePoint::<F> {
         v,
         v_viscous,
@@ -88,6 +96,7 @@ fn point<F: Float>(
         kind: s.kind[i],
         fluid: s.fluid[i],
         rho0,
+        l,
     }
 }
 
@@ -106,13 +115,13 @@ impl<F: Real> Gather<F> for State<F> {
     ) {
         // Cut before loading: most candidates of the 3^D cells lie beyond the support.
         if in_support::<F>(r2, home.consts.support2) {
-            let pb = point::<F>(this, b, home.consts.several_fluids, dim);
+            let pb = point::<F>(this, b, 0u32, home.consts.several_fluids, dim);
             force_pair::<F>(sums, &home.point, &pb, r, r2, &home.consts, dim);
         }
     }
 }
 
-/// `diffusion`, `hydrostatic` and `artificial` are 0 or 1; `alpha` is the artificial
+/// `diffusion`, `hydrostatic`, `artificial` and `correct` are 0 or 1; `alpha` is the artificial
 /// viscosity's alpha; `several_fluids` whether the case has more than one fluid.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
@@ -126,6 +135,7 @@ pub fn force<F: Real>(
     diffusion: u32,
     hydrostatic: u32,
     artificial: u32,
+    correct: u32,
     out: &mut Rates<F>,
     #[comptime] several_fluids: bool,
     #[comptime] dim: u32,
@@ -134,7 +144,7 @@ pub fn force<F: Real>(
     if a < s.rho.len() && s.kind[a] == FLUID {
         let fa = s.fluid[a] as usize;
         let home = Home::<F> {
-            point: point::<F>(s, a, several_fluids, dim),
+            point: point::<F>(s, a, correct, several_fluids, dim),
             consts: ForceConsts::<F> {
                 h,
                 f_norm,
@@ -151,6 +161,7 @@ pub fn force<F: Real>(
                 several_fluids,
                 stiffness: terms.stiffness[fa],
                 gamma: terms.gamma[fa],
+                correct,
             },
         };
         let mut sums = force_sums::<F>(load::<F>(&terms.external, 0usize, dim));

@@ -2,6 +2,7 @@
 //! the device's sort, reductions and per-step checks.
 
 pub mod cells;
+pub mod correction;
 pub mod eos;
 pub mod force;
 pub mod integrate;

@@ -3,10 +3,12 @@
 //! artificial viscosity, gravity and body force), gathered term by term so that an
 //! instability can be traced to the term that produced it.
 
+use super::correction::corrected;
 use super::{SAME_FLUID, WALL_NEIGHBOUR, in_support, relation};
 use crate::eos::cole_density;
 use crate::kernel::wendland_f;
 use crate::math::Real;
+use crate::matrix::M3;
 use crate::pair;
 use crate::vector::{V3, add, add_scaled, dot, sub, zero};
 use cubecl::prelude::*;
@@ -27,6 +29,9 @@ pub struct ForcePoint<F: Float> {
     /// `rho0` of the particle's fluid (of the fluid a wall was built with), loaded only
     /// where walls serve several fluids (else unused).
     pub rho0: F,
+    /// The kernel-gradient correction matrix (`interaction::correction`) of a home particle
+    /// in a case that corrects (else unused).
+    pub l: M3<F>,
 }
 
 /// The constants of the interaction for a particle of one fluid. Flags are 0 or 1.
@@ -57,6 +62,8 @@ pub struct ForceConsts<F: Float> {
     /// The stiffness `B` and exponent `gamma` of the particle's fluid.
     pub stiffness: F,
     pub gamma: F,
+    /// Whether kernel gradients are corrected (`interaction::correction`).
+    pub correct: u32,
 }
 
 /// The terms of one particle's rates, summed over its neighbours.
@@ -123,9 +130,14 @@ pub fn force_pair<F: Real>(
             rho_b = seen.0;
             m_b = seen.1;
         }
+        // The kernel gradient `F_ab r_ab`, corrected by `a`'s matrix in fluid pairs.
+        let mut dir = r;
+        if k.correct == 1u32 && rel != WALL_NEIGHBOUR {
+            dir = corrected::<F>(&a.l, r, dim);
+        }
         let v_ab = sub::<F>(a.v, b.v, dim);
         let v_dot_r = dot::<F>(v_ab, r, dim);
-        s.continuity += pair::continuity::<F>(m_b, v_dot_r, fab);
+        s.continuity += pair::continuity::<F>(m_b, dot::<F>(v_ab, dir, dim), fab);
         if k.diffusion == 1u32 && rel == SAME_FLUID {
             let mut hydro = F::new(0.0);
             if k.hydrostatic == 1u32 {
@@ -141,7 +153,7 @@ pub fn force_pair<F: Real>(
         add_scaled::<F>(
             &mut s.pressure,
             pair::pressure::<F>(m_b, a.p, a.rho, b.p, rho_b, fab),
-            r,
+            dir,
             dim,
         );
         // A wall lends the fluid particle its own viscosity and sound speed.

@@ -1,5 +1,6 @@
 //! The neighbour interactions, each written once: the body of every gather over neighbours
-//! (force, Adami wall extrapolation, velocity gradient, probe sampling) as a `#[cube]` pair
+//! (force, Adami wall extrapolation, kernel-gradient correction, velocity gradient, probe
+//! sampling) as a `#[cube]` pair
 //! function over plain values, which the CPU walker (over neighbour lists, in f64) and the GPU
 //! walker (over the 3^D cells, in f32) call unchanged. A walker hands each candidate neighbour
 //! `b` with `r = x_a - x_b` and `r2 = |r|^2`; the body applies its own cut-off, so a candidate
@@ -8,6 +9,7 @@
 //! The rules of what neighbour `b` is to particle `a` live here too ([`relation`],
 //! [`lends_mirror_velocity`]).
 
+pub mod correction;
 pub mod force;
 pub mod gradient;
 pub mod sample;

@@ -567,12 +567,18 @@ fn physics<const D: usize>(
         0.3,
     );
     cx.positive("stability.max_density_deviation", max_dev)?;
+    let kernel_correction = f.particles.kernel_correction.unwrap_or_else(|| {
+        cx.defaults
+            .push(("particles.kernel_correction".into(), "false".into()));
+        false
+    });
     Ok(Physics {
         gravity,
         body_force,
         density_diffusion,
         artificial_viscosity: (alpha > 0.0).then_some(alpha),
         clamp_wall_pressure: clamp,
+        kernel_correction,
         dt,
         max_density_deviation: max_dev,
     })

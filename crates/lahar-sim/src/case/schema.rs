@@ -58,6 +58,8 @@ pub struct ParticlesSpec {
     pub dp: f64,
     /// h / dp (default 1.3).
     pub h_factor: Option<f64>,
+    /// Whether kernel gradients are corrected (renormalised; default false).
+    pub kernel_correction: Option<bool>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

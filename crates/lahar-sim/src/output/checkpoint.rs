@@ -7,7 +7,9 @@ use std::io::{self, Read};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"LAHARCKP";
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
+/// The oldest format this build reads: version 3 lacks `over_wall` (read as 0).
+pub const OLDEST_VERSION: u32 = 3;
 
 /// The clock and counters saved beside the fields.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,8 +18,10 @@ pub struct Clock {
     pub time: f64,
     pub step: u64,
     pub removed: u64,
-    /// Of those, how many leaked through walls (the rest left through open sides).
+    /// Of those, how many leaked through walls, and how many went over the top of a wall
+    /// (the rest left through open sides).
     pub leaked: u64,
+    pub over_wall: u64,
     /// The most fluid particles behind the walls' no-slip planes at one diagnostics time so
     /// far, and the deepest (m).
     pub behind_walls: u64,
@@ -41,6 +45,7 @@ pub fn write(path: &Path, fields: &Fields, clock: &Clock) -> io::Result<()> {
     b.extend_from_slice(&clock.step.to_le_bytes());
     b.extend_from_slice(&clock.removed.to_le_bytes());
     b.extend_from_slice(&clock.leaked.to_le_bytes());
+    b.extend_from_slice(&clock.over_wall.to_le_bytes());
     b.extend_from_slice(&clock.behind_walls.to_le_bytes());
     b.extend_from_slice(&clock.behind_depth.to_le_bytes());
     b.extend_from_slice(&(clock.schedules.len() as u32).to_le_bytes());
@@ -135,9 +140,9 @@ pub fn read(path: &Path, fields: &mut Fields) -> io::Result<Clock> {
         return Err(bad("wrong magic bytes"));
     }
     let version = r.u32()?;
-    if version != FORMAT_VERSION {
+    if !(OLDEST_VERSION..=FORMAT_VERSION).contains(&version) {
         return Err(bad(&format!(
-            "format version {version}, this build reads {FORMAT_VERSION}"
+            "format version {version}, this build reads {OLDEST_VERSION} to {FORMAT_VERSION}"
         )));
     }
     let dim = r.u32()?;
@@ -145,6 +150,7 @@ pub fn read(path: &Path, fields: &mut Fields) -> io::Result<Clock> {
     let step = r.u64()?;
     let removed = r.u64()?;
     let leaked = r.u64()?;
+    let over_wall = if version >= 4 { r.u64()? } else { 0 };
     let behind_walls = r.u64()?;
     let behind_depth = r.f64()?;
     let schedules = (0..r.u32()?)
@@ -213,6 +219,7 @@ pub fn read(path: &Path, fields: &mut Fields) -> io::Result<Clock> {
         step,
         removed,
         leaked,
+        over_wall,
         behind_walls,
         behind_depth,
         schedules,

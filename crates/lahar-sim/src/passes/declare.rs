@@ -75,6 +75,16 @@ pub const VISCOSITY: Pass = Pass {
     limits: &[],
 };
 
+/// Each fluid particle's kernel-gradient correction matrix, from its neighbours' volumes
+/// (the walls' after the wall pass).
+pub const CORRECTION: Pass = Pass {
+    name: "correction",
+    shape: Shape::Gather,
+    reads: &["position", "density", "mass", "kind"],
+    writes: &["correction"],
+    limits: &[],
+};
+
 pub const FORCE: Pass = Pass {
     name: "force",
     shape: Shape::Gather,
@@ -87,6 +97,7 @@ pub const FORCE: Pass = Pass {
         "mass",
         "viscosity",
         "sound_speed",
+        "correction",
         "kind",
         "fluid",
     ],
@@ -147,5 +158,5 @@ pub const SUMMARY: Pass = Pass {
     limits: &[],
 };
 
-/// One force evaluation, in order.
-pub const EVALUATION: [Pass; 4] = [EOS, WALL, VISCOSITY, FORCE];
+/// One force evaluation, in order. The first three are what output shows.
+pub const EVALUATION: [Pass; 5] = [EOS, WALL, VISCOSITY, CORRECTION, FORCE];

@@ -10,6 +10,7 @@ use crate::space::Space;
 use crate::vector::{Vector, dot};
 use lahar_physics::interaction::force::{ForceConsts, ForcePoint};
 use lahar_physics::interaction::lends_mirror_velocity;
+use lahar_physics::matrix::{M3, identity, upper_len};
 use lahar_physics::vector::V3;
 
 /// Candidates `b` with `r = x_a - x_b` (nearest image) and `r2 = |r|^2`.
@@ -76,6 +77,8 @@ pub struct HostParticles<'a, const D: usize> {
     pub m: &'a [f64],
     pub mu: &'a [f64],
     pub c: &'a [f64],
+    /// Correction matrices, `upper_len(D)` values per particle.
+    pub l: &'a [f64],
     pub kind: &'a [u32],
     pub fluid: &'a [u32],
     pub fluids: &'a [Fluid],
@@ -93,6 +96,7 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             m: f.scalar(c.m),
             mu: f.scalar(c.mu),
             c: f.scalar(c.c),
+            l: f.scalar(c.correction),
             kind: f.ints(c.kind),
             fluid: f.ints(c.fluid),
             fluids: &model.fluids,
@@ -110,9 +114,11 @@ impl<'a, const D: usize> HostParticles<'a, D> {
     }
 
     /// Particle `i` as the force interaction reads it; its fluid's `rho0` only where the
-    /// case has `SEVERAL` fluids (a constant, so that a single-fluid loop carries none of it).
+    /// case has `SEVERAL` fluids (a constant, so that a single-fluid loop carries none of it),
+    /// its correction matrix only where `correct` (a home particle of a case that corrects).
     #[inline(always)]
-    pub fn force_point<const SEVERAL: bool>(&self, i: usize) -> ForcePoint<f64> {
+    pub fn force_point<const SEVERAL: bool>(&self, i: usize, correct: bool) -> ForcePoint<f64> {
+        let n = upper_len(D);
         ForcePoint {
             v: V3::of(&self.v[i]),
             v_viscous: self.viscous_velocity(i),
@@ -127,6 +133,11 @@ impl<'a, const D: usize> HostParticles<'a, D> {
                 self.fluids[self.fluid[i] as usize].rho0
             } else {
                 0.0
+            },
+            l: if correct {
+                M3::of_upper::<D>(&self.l[n * i..n * (i + 1)])
+            } else {
+                identity()
             },
         }
     }
@@ -154,5 +165,6 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         several_fluids: model.fluids.len() > 1,
         stiffness: mat.stiffness(),
         gamma: mat.gamma,
+        correct: u32::from(phys.kernel_correction),
     }
 }

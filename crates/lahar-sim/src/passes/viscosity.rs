@@ -7,9 +7,10 @@ use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
 use crate::passes::gather::{HostParticles, Walker};
 use lahar_physics::interaction::gradient::{
-    M3, gradient_pair, gradient_sums, shear_rate_of, velocity_gradient,
+    gradient_pair, gradient_sums, shear_rate_of, velocity_gradient,
 };
 use lahar_physics::interaction::in_support;
+use lahar_physics::matrix::M3;
 use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
