@@ -39,7 +39,10 @@
 //! not (dp 0.05: layer error 3.5 % against 1.2 % uncorrected; dp 0.025: a time-mean flow of
 //! 10 % of sqrt(g H), growing), nor in a closed 2-D box with the clamp off (0.14 m/s after
 //! 0.5 s, against a bar of 0.06), and in the dam breaks it lets fluid deeper behind the
-//! no-slip planes (2-D: 21 particles at once, 2.2 dp deep, against 2 and 0.12 dp).
+//! no-slip planes (2-D: 21 particles at once, 2.2 dp deep, against 2 and 0.12 dp). The 3-D
+//! error is an offset, not a gradient error: every layer of the corrected column lies
+//! 3.0-3.6 % of rho g H below hydrostatic (about rho g 0.35 dp of tension held by the
+//! partly corrected surface layers), where the uncorrected one is 0.3-1.2 % above.
 
 use super::in_support;
 use crate::kernel::wendland_f;
