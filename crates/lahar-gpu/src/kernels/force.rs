@@ -11,7 +11,7 @@ use lahar_physics::interaction::force::{
     ForceConsts, ForcePoint, ForceSums, acceleration, density_rate, force_pair, force_sums,
 };
 use lahar_physics::interaction::{in_support, lends_mirror_velocity};
-use lahar_physics::matrix::identity;
+use lahar_physics::matrix::{M3, identity};
 use lahar_physics::vector::V3;
 
 bound! {
@@ -55,20 +55,19 @@ bound! {
     }
 }
 
-/// The home particle and its fluid's constants.
+/// The home particle, its correction matrix and its fluid's constants.
 #[derive(CubeType)]
 pub struct Home<F: Float> {
     pub point: ForcePoint<F>,
+    pub l: M3<F>,
     pub consts: ForceConsts<F>,
 }
 
-/// Particle `i`; its fluid's `rho0` only where the case has several fluids, its correction
-/// matrix only where `correct` (a home particle of a case that corrects).
+/// Particle `i`; its fluid's `rho0` only where the case has several fluids.
 #[cube]
 fn point<F: Float>(
     s: &State<F>,
     i: usize,
-    correct: u32,
     #[comptime] several_fluids: bool,
     #[comptime] dim: u32,
 ) -> ForcePoint<F> {
@@ -81,10 +80,6 @@ fn point<F: Float>(
     if several_fluids {
         rho0 = s.rho0_of[s.fluid[i] as usize];
     }
-    let mut l = identity::<F>();
-    if correct == 1u32 {
-        l = load_upper::<F>(&s.l, i, dim);
-    }
     ForcePoint::<F> {
         v,
         v_viscous,
@@ -96,7 +91,6 @@ fn point<F: Float>(
         kind: s.kind[i],
         fluid: s.fluid[i],
         rho0,
-        l,
     }
 }
 
@@ -115,8 +109,8 @@ impl<F: Real> Gather<F> for State<F> {
     ) {
         // Cut before loading: most candidates of the 3^D cells lie beyond the support.
         if in_support::<F>(r2, home.consts.support2) {
-            let pb = point::<F>(this, b, 0u32, home.consts.several_fluids, dim);
-            force_pair::<F>(sums, &home.point, &pb, r, r2, &home.consts, dim);
+            let pb = point::<F>(this, b, home.consts.several_fluids, dim);
+            force_pair::<F>(sums, &home.point, &pb, &home.l, r, r2, &home.consts, dim);
         }
     }
 }
@@ -143,8 +137,13 @@ pub fn force<F: Real>(
     let a = ABSOLUTE_POS;
     if a < s.rho.len() && s.kind[a] == FLUID {
         let fa = s.fluid[a] as usize;
+        let mut l = identity::<F>();
+        if correct == 1u32 {
+            l = load_upper::<F>(&s.l, a, dim);
+        }
         let home = Home::<F> {
-            point: point::<F>(s, a, correct, several_fluids, dim),
+            point: point::<F>(s, a, several_fluids, dim),
+            l,
             consts: ForceConsts::<F> {
                 h,
                 f_norm,

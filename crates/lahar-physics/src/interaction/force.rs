@@ -29,9 +29,6 @@ pub struct ForcePoint<F: Float> {
     /// `rho0` of the particle's fluid (of the fluid a wall was built with), loaded only
     /// where walls serve several fluids (else unused).
     pub rho0: F,
-    /// The kernel-gradient correction matrix (`interaction::correction`) of a home particle
-    /// in a case that corrects (else unused).
-    pub l: M3<F>,
 }
 
 /// The constants of the interaction for a particle of one fluid. Flags are 0 or 1.
@@ -108,13 +105,16 @@ pub fn wall_seen_by<F: Real>(a: &ForcePoint<F>, b: &ForcePoint<F>, k: &ForceCons
     (rho, m)
 }
 
-/// Neighbour `b`'s contribution to fluid particle `a`'s sums.
+/// Neighbour `b`'s contribution to fluid particle `a`'s sums; `l_a` is `a`'s kernel-gradient
+/// correction matrix (`interaction::correction`), unused where the case does not correct.
 #[cube]
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn force_pair<F: Real>(
     s: &mut ForceSums<F>,
     a: &ForcePoint<F>,
     b: &ForcePoint<F>,
+    l_a: &M3<F>,
     r: V3<F>,
     r2: F,
     k: &ForceConsts<F>,
@@ -133,7 +133,7 @@ pub fn force_pair<F: Real>(
         // The kernel gradient `F_ab r_ab`, corrected by `a`'s matrix in fluid pairs.
         let mut dir = r;
         if k.correct == 1u32 && rel != WALL_NEIGHBOUR {
-            dir = corrected::<F>(&a.l, r, dim);
+            dir = corrected::<F>(l_a, r, dim);
         }
         let v_ab = sub::<F>(a.v, b.v, dim);
         let v_dot_r = dot::<F>(v_ab, r, dim);

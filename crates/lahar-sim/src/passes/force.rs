@@ -28,13 +28,14 @@ fn sums_of<const D: usize, const SEVERAL: bool>(
         several_fluids: SEVERAL,
         ..*consts
     };
-    let home = particles.force_point::<SEVERAL>(a, consts.correct == 1);
+    let home = particles.force_point::<SEVERAL>(a);
+    let l_a = particles.correction(a, consts.correct == 1);
     let mut s = force_sums(external);
     for (b, r, r2) in walker.listed(nl, a) {
         // Cut before loading: a listed particle beyond the support costs no loads.
         if in_support(r2, consts.support2) {
-            let pb = particles.force_point::<SEVERAL>(b, false);
-            force_pair(&mut s, &home, &pb, r, r2, consts, D as u32)
+            let pb = particles.force_point::<SEVERAL>(b);
+            force_pair(&mut s, &home, &pb, &l_a, r, r2, consts, D as u32)
         }
     }
     s

@@ -114,11 +114,9 @@ impl<'a, const D: usize> HostParticles<'a, D> {
     }
 
     /// Particle `i` as the force interaction reads it; its fluid's `rho0` only where the
-    /// case has `SEVERAL` fluids (a constant, so that a single-fluid loop carries none of it),
-    /// its correction matrix only where `correct` (a home particle of a case that corrects).
+    /// case has `SEVERAL` fluids (a constant, so that a single-fluid loop carries none of it).
     #[inline(always)]
-    pub fn force_point<const SEVERAL: bool>(&self, i: usize, correct: bool) -> ForcePoint<f64> {
-        let n = upper_len(D);
+    pub fn force_point<const SEVERAL: bool>(&self, i: usize) -> ForcePoint<f64> {
         ForcePoint {
             v: V3::of(&self.v[i]),
             v_viscous: self.viscous_velocity(i),
@@ -134,11 +132,16 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             } else {
                 0.0
             },
-            l: if correct {
-                M3::of_upper::<D>(&self.l[n * i..n * (i + 1)])
-            } else {
-                identity()
-            },
+        }
+    }
+
+    /// Particle `i`'s kernel-gradient correction matrix where `correct`, else the identity.
+    pub fn correction(&self, i: usize, correct: bool) -> M3<f64> {
+        let n = upper_len(D);
+        if correct {
+            M3::of_upper::<D>(&self.l[n * i..n * (i + 1)])
+        } else {
+            identity()
         }
     }
 }
