@@ -14,7 +14,7 @@ use lahar_gpu::backend::Gpu;
 use lahar_gpu::bind::Named;
 use lahar_gpu::kernels::cells::Grid;
 use lahar_gpu::kernels::{
-    correction, eos, force, integrate, probes, reduce, sort, step, viscosity, wall,
+    correction, eos, force, integrate, probes, reduce, shifting, sort, step, viscosity, wall,
 };
 use lahar_sim::backend::Backend;
 use std::path::PathBuf;
@@ -91,10 +91,11 @@ fn compiles(name: &str, source: &str) {
     eprintln!("{name}: compiled for {}", ARCHITECTURES.join(", "));
 }
 
-/// A lavapipe backend holding a shipped case, whose buffers give the launch arguments (a
-/// scalar argument's compilation argument is `()`: its value does not shape the kernel).
+/// A lavapipe backend holding a shipped case, shifting on so that its fields exist, whose
+/// buffers give the launch arguments (a scalar argument's compilation argument is `()`: its
+/// value does not shape the kernel).
 fn backend<const D: usize>(case: &str) -> Gpu<WgpuRuntime> {
-    let mut model = lahar_sim::case::build::<D>(&common::shipped(case))
+    let mut model = lahar_sim::case::build::<D>(&common::shifted(&common::shipped(case)))
         .unwrap()
         .model;
     let mut gpu = common::lavapipe();
@@ -215,6 +216,27 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
             (),
             (),
             matrices,
+            dim,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (state, grid, shifts) = (
+        shifting::State::<f32>::register(shifting::State::<f32>::bind(gpu), &mut l),
+        Grid::<f32>::register(gpu.cells(), &mut l),
+        shifting::Shifts::<f32>::register(shifting::Shifts::<f32>::bind(gpu), &mut l),
+    );
+    out.push((
+        format!("shifting_{dim}d"),
+        cuda_source(shifting::shifting::Shifting::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            state,
+            grid,
+            (),
+            (),
+            (),
+            (),
+            shifts,
             dim,
         )),
     ));
@@ -366,6 +388,30 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
         >::new(
             st, c(), x, x32, xn, vn, v, kind, axes, (), dim
         )),
+    ));
+    let (st, mut l) = launcher();
+    let shifted =
+        shifting::Shifted::<f64, f32>::register(shifting::Shifted::<f64, f32>::bind(gpu), &mut l);
+    let axes = integrate::Axes::<f64>::register(
+        integrate::AxesLaunch::new(
+            gpu.named("position"),
+            gpu.named("position"),
+            gpu.named("kind"),
+        ),
+        &mut l,
+    );
+    out.push((
+        format!("apply_shift_{dim}d"),
+        cuda_source(
+            shifting::apply_shift::ApplyShift::<f64, f32, WgpuRuntime>::new(
+                st,
+                c(),
+                shifted,
+                axes,
+                (),
+                dim,
+            ),
+        ),
     ));
     let (st, mut l) = launcher();
     let (x, kind, old_cell, grid, lo, hi, new_cell, moved) = (

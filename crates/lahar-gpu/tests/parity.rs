@@ -8,7 +8,7 @@ use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
-use lahar_sim::passes::declare::{CORRECTION, EOS, FORCE, Pass, VISCOSITY, WALL};
+use lahar_sim::passes::declare::{CORRECTION, EOS, FORCE, Pass, SHIFTING, VISCOSITY, WALL};
 
 mod common;
 
@@ -315,6 +315,94 @@ fn wall_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     wall_parity::<3>("hydrostatic_3d");
 }
 
+/// The corrector of a shifting case on both backends from the same moving, compressed state:
+/// the shifts and their carried changes (per unit `U dt`), and the positions, velocities and
+/// densities they leave. Returns how many fluid particles shifted and how many did not.
+fn shifting_parity<const D: usize>(name: &str) -> (usize, usize) {
+    let (model, _) = cpu_state::<D>(&common::shifted(&shipped(name)));
+    let dt = 1.0e-3;
+    let mut on_cpu = model.clone();
+    let mut cpu = Cpu::default();
+    cpu.restore_neighbours(&mut on_cpu);
+    cpu.save_state(&mut on_cpu);
+    cpu.corrector(&mut on_cpu, dt);
+    let mut on_gpu = model.clone();
+    let mut gpu = lavapipe();
+    Backend::<D>::restore_neighbours(&mut gpu, &mut on_gpu);
+    Backend::<D>::save_state(&mut gpu, &mut on_gpu);
+    gpu.corrector(&mut on_gpu, dt);
+    gpu.sync_host(&mut on_gpu);
+    let (c, s) = (model.particles.core, model.particles.shift.unwrap());
+    let kinds = model.particles.fields.ints(c.kind);
+    let fluid: Vec<usize> = (0..model.particles.len())
+        .filter(|&i| kinds[i] == Kind::FLUID)
+        .collect();
+    // The largest difference of a field over the fluid particles, and its largest value.
+    let worst = |id: lahar_sim::fields::RealId| -> (f64, f64) {
+        let (a, b) = (
+            &on_cpu.particles.fields.real[id.0],
+            &on_gpu.particles.fields.real[id.0],
+        );
+        let comps = a.comps;
+        let (mut diff, mut scale) = (0.0f64, 0.0f64);
+        for &i in &fluid {
+            for k in i * comps..(i + 1) * comps {
+                diff = diff.max((a.data[k] - b.data[k]).abs());
+                scale = scale.max(a.data[k].abs());
+            }
+        }
+        (diff, scale)
+    };
+    let step = on_cpu.physics.shifting.unwrap().velocity * dt;
+    let v_scale = worst(c.v).1;
+    // What each field's step adds besides its shifted change: f32 velocities carry 1e-7 of
+    // themselves into `dt v`, f32 densities 1e-7 of rho.
+    let rounding = [
+        1e-6 * dt * v_scale,
+        1e-6 * v_scale,
+        1e-6 * model.fluids[0].rho0,
+    ];
+    for (((what, id), field), rounding) in [
+        ("shift", s.dr),
+        ("carried velocity", s.velocity),
+        ("carried density", s.density),
+    ]
+    .into_iter()
+    .zip([c.x, c.v, c.rho])
+    .zip(rounding)
+    {
+        let (diff, scale) = worst(id);
+        let (after, _) = worst(field);
+        eprintln!(
+            "{name}: {what}: max difference {diff:.3e} of {scale:.3e}; after the step {after:.3e}, of a shifted change up to {:.3e}",
+            step * scale
+        );
+        // From f32 positions, which carry ~1e-5 of r_ab, into sums that cancel to a tenth
+        // or less of their terms on the lattice.
+        assert!(diff < 1e-3 * scale, "{name}: {what} differs by {diff:e}");
+        assert!(
+            after < 1e-3 * step * scale + rounding,
+            "{name}: after the step, what the {what} changes differs by {after:e}"
+        );
+    }
+    let dr = on_cpu.particles.fields.vector::<D>(s.dr);
+    let shifted = fluid.iter().filter(|&&i| dr[i] != [0.0; D]).count();
+    (shifted, fluid.len() - shifted)
+}
+
+#[test]
+fn shifting_kernels_match_the_cpu_pass_and_corrector_in_2d_and_3d() {
+    for (shifted, still) in [
+        shifting_parity::<2>("dam_break_2d"),
+        shifting_parity::<3>("hydrostatic_3d"),
+    ] {
+        assert!(
+            shifted > 0 && still > 0,
+            "{shifted} shifted, {still} left alone: both rules must be met"
+        );
+    }
+}
+
 #[test]
 fn device_positions_keep_nanometre_steps_and_wrap_into_the_period() {
     use lahar_gpu::kernels::integrate::{AxesLaunch, advance_positions};
@@ -432,11 +520,14 @@ fn viscosity_kernel_matches_the_cpu_pass_in_2d_and_3d() {
 /// constant tables), so a declaration cannot drift from what the device reads and writes.
 #[test]
 fn every_kernel_binds_what_its_pass_declares() {
-    use lahar_gpu::kernels::{correction, eos, force, probes, reduce, step, viscosity, wall};
+    use lahar_gpu::kernels::{
+        correction, eos, force, probes, reduce, shifting, step, viscosity, wall,
+    };
     use lahar_sim::passes::declare::{DT, LISTS_CHECK, SAMPLE, STABILITY, SUMMARY};
     use std::collections::BTreeSet;
     let mut registry = lahar_sim::particles::Particles::new(3);
     registry.enable_shear_rate();
+    registry.enable_shift();
     let is_field = |n: &str| {
         registry.fields.real.iter().any(|f| f.name == n)
             || registry.fields.int.iter().any(|f| f.name == n)
@@ -451,7 +542,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     };
     let declared =
         |p: &Pass| -> BTreeSet<&'static str> { p.reads.iter().chain(p.writes).copied().collect() };
-    let cases: [(&Pass, BTreeSet<&str>); 10] = [
+    let cases: [(&Pass, BTreeSet<&str>); 11] = [
         (
             &EOS,
             fields(&[eos::State::<f32>::NAMES, eos::Pressure::<f32>::NAMES]),
@@ -474,6 +565,13 @@ fn every_kernel_binds_what_its_pass_declares() {
         (
             &FORCE,
             fields(&[force::State::<f32>::NAMES, force::Rates::<f32>::NAMES]),
+        ),
+        (
+            &SHIFTING,
+            fields(&[
+                shifting::State::<f32>::NAMES,
+                shifting::Shifts::<f32>::NAMES,
+            ]),
         ),
         // The reduction's key, the id, is bound beside the limit's inputs.
         (&DT, fields(&[step::Limited::<f32>::NAMES, &["id"]])),

@@ -431,3 +431,126 @@ fn the_force_interaction_measures_the_kernel_moment_where_the_neighbourhood_is_c
     assert!((moment - 0.9739).abs() < 1e-4, "{moment}");
     assert_eq!(measure(0), (0.0, 0.0), "a free surface");
 }
+
+/// Particle shifting on a square lattice at h = 1.3 dp: a particle inside the fluid moves
+/// towards a gap (the neighbour at +x a little further out, or missing), one with a complete
+/// lattice does not move (its density and velocity carried along a shift to first order),
+/// and one in the top row of a free surface or on a wall (the rows
+/// below it wall particles) stays where it is.
+#[test]
+fn an_inner_particle_shifts_into_a_gap_and_a_surface_particle_stays() {
+    use lahar_physics::interaction::shifting::{
+        SURFACE_MOMENT, ShiftConsts, carried_density, carried_velocity, shift, shift_pair,
+        shift_sums, surface_moment,
+    };
+    use lahar_physics::kernel::wendland_w;
+    let (dp, h) = (0.1, 0.13);
+    let k = KernelConsts::new(2, h);
+    let consts = ShiftConsts {
+        h,
+        support2: k.support2(),
+        w_norm: k.w_norm,
+        f_norm: k.f_norm,
+        w_dp: wendland_w(dp / h, k.w_norm),
+    };
+    // The lattice neighbours `kind(i, j)` gives (none where it gives `None`), the one at +x
+    // moved `out` of a cell further out, in the density `1000 + 10 x` and the velocity
+    // `(0.5 y, -0.2 x)`: the shift, the surface moment, and the carried density and velocity.
+    let sums = |kind: &dyn Fn(i32, i32) -> Option<u32>, out: f64| {
+        let mut s = shift_sums();
+        let still = V3 {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+        };
+        for (i, j) in (-3i32..=3).flat_map(|i| (-3i32..=3).map(move |j| (i, j))) {
+            let Some(kind) = kind(i, j).filter(|_| (i, j) != (0, 0)) else {
+                continue;
+            };
+            let stretch = if (i, j) == (1, 0) { 1.0 + out } else { 1.0 };
+            let r = V3 {
+                x: -(i as f64) * dp * stretch,
+                y: -(j as f64) * dp,
+                z: 0.0,
+            };
+            let (x, y) = (-r.x, -r.y);
+            let v = V3 {
+                x: 0.5 * y,
+                y: -0.2 * x,
+                z: 0.0,
+            };
+            shift_pair(
+                &mut s,
+                0,
+                1000.0,
+                still,
+                kind,
+                0,
+                1000.0 + 10.0 * x,
+                v,
+                dp * dp,
+                r,
+                dot(r, r, 2),
+                &consts,
+                2,
+            );
+        }
+        s
+    };
+    let shifted = |kind: &dyn Fn(i32, i32) -> Option<u32>, out: f64| -> ([f64; 2], f64) {
+        let s = sums(kind, out);
+        (shift(&s, h, 2).to::<2>(), surface_moment(&s, 2))
+    };
+    let fluid = |_, _| Some(FLUID);
+    // The carried fields follow the shift to first order, short by the lattice's moment.
+    let s = sums(&fluid, 0.0);
+    let dr = V3 {
+        x: 0.01,
+        y: -0.02,
+        z: 0.0,
+    };
+    let drho = carried_density(&s, dr, 2) / (10.0 * dr.x);
+    let dv = carried_velocity(&s, dr, 2);
+    let (dvx, dvy) = (dv.x / (0.5 * dr.y), dv.y / (-0.2 * dr.x));
+    for (what, ratio) in [("density", drho), ("velocity x", dvx), ("velocity y", dvy)] {
+        assert!(
+            (ratio - 0.974).abs() < 0.002,
+            "carried {what}: {ratio} of dr . grad"
+        );
+    }
+    let (full, moment) = shifted(&fluid, 0.0);
+    assert!(full[0].abs() < 1e-12 && full[1].abs() < 1e-12, "{full:?}");
+    assert!((moment - 0.974).abs() < 0.002, "inside: moment {moment}");
+    for (what, kind, out) in [
+        (
+            "a neighbour further out",
+            &fluid as &dyn Fn(i32, i32) -> Option<u32>,
+            0.02,
+        ),
+        (
+            "a neighbour missing",
+            &|i, j| Some(FLUID).filter(|_| (i, j) != (1, 0)),
+            0.0,
+        ),
+    ] {
+        let (gap, moment) = shifted(kind, out);
+        assert!(moment >= SURFACE_MOMENT as f64, "{what}: moment {moment}");
+        assert!(
+            gap[0] > 0.0 && gap[1].abs() < 1e-12,
+            "{what}: not towards the gap: {gap:?}"
+        );
+    }
+    let surface = |_, j| Some(FLUID).filter(|_| j <= 0);
+    let wall = |_, j| Some(if j < 0 { WALL } else { FLUID });
+    for (what, kind) in [
+        (
+            "at a free surface",
+            &surface as &dyn Fn(i32, i32) -> Option<u32>,
+        ),
+        ("on a wall", &wall),
+    ] {
+        let (stays, moment) = shifted(kind, 0.02);
+        assert!(moment < 0.6, "{what}: moment {moment}");
+        assert_eq!(stays, [0.0, 0.0], "{what}");
+    }
+}

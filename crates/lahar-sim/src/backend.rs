@@ -5,7 +5,7 @@ use crate::diagnostics::{self, Summary};
 use crate::model::Model;
 use crate::neighbours::{self, NeighbourList};
 use crate::particles::Kind;
-use crate::passes::declare::{CORRECTION, EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
+use crate::passes::declare::{CORRECTION, EOS, EVALUATION, FORCE, Pass, SHIFTING, VISCOSITY, WALL};
 use crate::passes::gather::Walker;
 use crate::passes::{
     self,
@@ -394,6 +394,7 @@ impl<const D: usize> Backend<D> for Cpu<D> {
             VISCOSITY => passes::viscosity::run(model, nl),
             CORRECTION => passes::correction::run(model, nl),
             FORCE => passes::force::run(model, nl),
+            SHIFTING => passes::shifting::run(model, nl),
             _ => match self.further.iter().find(|p| p.declaration() == *pass) {
                 Some(further) => further.run(model, nl),
                 None => panic!("the CPU backend runs no pass `{}`", pass.name),
@@ -432,6 +433,12 @@ impl<const D: usize> Backend<D> for Cpu<D> {
     fn corrector(&mut self, model: &mut Model<D>, dt: f64) {
         self.timings
             .time(INTEGRATE, || passes::integrate::corrector(model, dt));
+        if let Some(shifting) = model.physics.shifting {
+            self.run_pass(model, &SHIFTING);
+            self.timings.time(INTEGRATE, || {
+                passes::shifting::apply(model, shifting.velocity * dt)
+            });
+        }
     }
 
     fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {

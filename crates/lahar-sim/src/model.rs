@@ -51,6 +51,13 @@ pub struct ArtificialViscosity {
     pub wall_normal_only: bool,
 }
 
+/// Delta-plus particle shifting (Sun et al. 2017): `velocity` is the `U` of its coefficient
+/// `4 h U dt`, the flow's reference speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shifting {
+    pub velocity: f64,
+}
+
 /// The physics terms and their parameters. An absent term is `None` and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Physics<const D: usize> {
@@ -66,6 +73,8 @@ pub struct Physics<const D: usize> {
     /// Divide the kernel gradient by its moment measured on the particles at each force
     /// evaluation (`lahar_physics::interaction::force::packing`).
     pub measured_gradient: bool,
+    /// Particle shifting after each step (`lahar_physics::interaction::shifting`).
+    pub shifting: Option<Shifting>,
     pub dt: DtCoefficients,
     /// Largest |rho/rho0 - 1| before the run is stopped as unstable.
     pub max_density_deviation: f64,

@@ -74,6 +74,17 @@ pub struct Particles {
     pub integrated: Vec<Integrated>,
     /// Shear rate, registered only when some fluid's viscosity depends on it.
     pub shear_rate: Option<RealId>,
+    /// Particle shifting's per-step changes, registered only when the case shifts.
+    pub shift: Option<Shift>,
+}
+
+/// A fluid particle's shift and the changes of its carried fields, per unit `U dt`
+/// (`lahar_physics::interaction::shifting`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shift {
+    pub dr: RealId,
+    pub density: RealId,
+    pub velocity: RealId,
 }
 
 impl Particles {
@@ -122,6 +133,7 @@ impl Particles {
             core,
             integrated,
             shear_rate: None,
+            shift: None,
         }
     }
 
@@ -130,6 +142,17 @@ impl Particles {
         *self
             .shear_rate
             .get_or_insert_with(|| self.fields.add_real("shear_rate", 1, Role::Derived))
+    }
+
+    /// Registers particle shifting's fields, once.
+    pub fn enable_shift(&mut self) -> Shift {
+        let dim = self.fields.real[self.core.x.0].comps;
+        let f = &mut self.fields;
+        *self.shift.get_or_insert_with(|| Shift {
+            dr: f.add_real("shift", dim, Role::Scratch),
+            density: f.add_real("shift_density", 1, Role::Scratch),
+            velocity: f.add_real("shift_velocity", dim, Role::Scratch),
+        })
     }
 
     pub fn len(&self) -> usize {

@@ -124,6 +124,41 @@ impl<R: Runtime> Gpu<R> {
         }
     }
 
+    /// The shifting pass; nothing where the case does not shift.
+    pub(super) fn shifting<const D: usize>(&self, model: &Model<D>) {
+        if model.particles.shift.is_none() {
+            return;
+        }
+        let k = lahar_sim::passes::shifting::consts(model);
+        shifting::shifting::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            shifting::State::<f32>::bind(self),
+            self.grid(&self.cell_start),
+            k.h as f32,
+            k.w_norm as f32,
+            k.f_norm as f32,
+            k.w_dp as f32,
+            shifting::Shifts::<f32>::bind(self),
+            D as u32,
+        );
+    }
+
+    /// Moves the fluid particles by `step = U dt` times their shifts.
+    pub(super) fn apply_shift<const D: usize>(&self, step: f64) {
+        let k = self.consts();
+        shifting::apply_shift::launch::<f64, f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            shifting::Shifted::<f64, f32>::bind(self),
+            integrate::AxesLaunch::new(k.lo64.arg(), k.period64.arg(), k.periodic.arg()),
+            step,
+            D as u32,
+        );
+    }
+
     /// `field = saved + step * rate` for each integrated pair, fluid particles only.
     pub(super) fn advance_pairs<const D: usize>(&self, model: &Model<D>, step: f64) {
         let c = model.particles.core;

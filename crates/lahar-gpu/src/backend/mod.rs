@@ -16,7 +16,7 @@ mod resort;
 pub use further::{GpuPass, Launch};
 
 use crate::kernels::{
-    cells, correction, eos, force, integrate, probes, reduce, sort, step, viscosity, wall,
+    cells, correction, eos, force, integrate, probes, reduce, shifting, sort, step, viscosity, wall,
 };
 use crate::materials::RheologyTables;
 use cubecl::prelude::*;
@@ -28,7 +28,9 @@ use lahar_sim::diagnostics::Summary;
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
-use lahar_sim::passes::declare::{CORRECTION, EOS, EVALUATION, FORCE, Pass, VISCOSITY, WALL};
+use lahar_sim::passes::declare::{
+    CORRECTION, EOS, EVALUATION, FORCE, Pass, SHIFTING, VISCOSITY, WALL,
+};
 use lahar_sim::passes::gather::force_consts;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
 use lahar_sim::probes::{Sample, SamplePoint};
@@ -409,6 +411,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             VISCOSITY => self.viscosity(model),
             CORRECTION => self.correction(model),
             FORCE => self.force(model),
+            SHIFTING => self.shifting(model),
             _ => match self.further.iter().find(|p| p.declaration() == *pass) {
                 Some(further) => further.run(self, &Launch::of(model)),
                 None => panic!("the GPU backend runs no pass `{}`", pass.name),
@@ -453,6 +456,12 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         self.advance_pairs(model, dt);
         self.advance_positions(model, dt);
         self.timed(backend::INTEGRATE, start);
+        if let Some(shifting) = model.physics.shifting {
+            self.run_pass(model, &SHIFTING);
+            let start = Instant::now();
+            self.apply_shift::<D>(shifting.velocity * dt);
+            self.timed(backend::INTEGRATE, start);
+        }
     }
 
     /// The terms on the host, in f64, from the device's state (`find_unstable` brought the

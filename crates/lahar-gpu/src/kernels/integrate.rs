@@ -47,6 +47,20 @@ pub struct Axes<P: Float> {
     pub periodic: Array<u32>,
 }
 
+/// Coordinate `p` on axis `k`, wrapped into the period where the axis is periodic.
+#[cube]
+pub fn wrapped<P: Float>(p: P, axes: &Axes<P>, k: usize) -> P {
+    let mut p = p;
+    if axes.periodic[k] == 1u32 {
+        if p >= axes.min[k] + axes.period[k] {
+            p -= axes.period[k];
+        } else if p < axes.min[k] {
+            p += axes.period[k];
+        }
+    }
+    p
+}
+
 /// `x = x^n + step (v^n + v) / 2`, then wrapped into the period; `x32` receives the f32 copy.
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
@@ -65,15 +79,11 @@ pub fn advance_positions<P: Float + CubeElement, F: Float + CubeElement>(
     if i < kind.len() && kind[i] == FLUID {
         for k in 0..dim {
             let j = i * dim as usize + k as usize;
-            let ku = k as usize;
-            let mut p = xn[j] + step * P::cast_from((vn[j] + v[j]) * F::new(0.5));
-            if axes.periodic[ku] == 1u32 {
-                if p >= axes.min[ku] + axes.period[ku] {
-                    p -= axes.period[ku];
-                } else if p < axes.min[ku] {
-                    p += axes.period[ku];
-                }
-            }
+            let p = wrapped::<P>(
+                xn[j] + step * P::cast_from((vn[j] + v[j]) * F::new(0.5)),
+                axes,
+                k as usize,
+            );
             x[j] = p;
             x32[j] = F::cast_from(p);
         }

@@ -8,6 +8,7 @@ pub mod force;
 pub mod integrate;
 pub mod probes;
 pub mod reduce;
+pub mod shifting;
 pub mod sort;
 pub mod step;
 pub mod viscosity;

@@ -21,6 +21,11 @@ pub fn shipped_at(name: &str, dp: f64) -> Case {
     case
 }
 
+/// `case` with particle shifting on, at its default strength.
+pub fn shifted(case: &Case) -> Case {
+    Case::parse(&case.path, format!("{}\n[shifting]\n", case.source)).unwrap()
+}
+
 /// The GPU backend on Mesa's lavapipe.
 pub fn lavapipe() -> Gpu<WgpuRuntime> {
     Gpu::new(WgpuRuntime::client(&WgpuDevice::Cpu), "wgpu")

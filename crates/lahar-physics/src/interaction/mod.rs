@@ -13,6 +13,7 @@ pub mod correction;
 pub mod force;
 pub mod gradient;
 pub mod sample;
+pub mod shifting;
 pub mod wall;
 
 use crate::codes::WALL;

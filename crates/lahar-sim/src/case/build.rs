@@ -17,7 +17,7 @@ use super::sizing::{GIB, available_memory, bytes_per_particle, estimate_count};
 use crate::geometry::Region;
 use crate::materials::Fluid;
 use crate::model::{
-    ArtificialViscosity, DensityDiffusion, DtCoefficients, LeavingPolicy, Model, Physics,
+    ArtificialViscosity, DensityDiffusion, DtCoefficients, LeavingPolicy, Model, Physics, Shifting,
     search_radius,
 };
 use crate::particles::{Kind, Particles};
@@ -141,9 +141,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         dp,
         &mut warnings,
     )?;
-    let particles = particles::<D>(&pieces, &fluids, &up, g_norm);
+    let mut particles = particles::<D>(&pieces, &fluids, &up, g_norm);
     let space = space(&cx, &particles, dmin, dmax, periodic, h)?;
-    let physics = physics(
+    let mut physics = physics(
         &mut cx,
         f,
         gravity,
@@ -152,6 +152,10 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         boundary.clamp,
         measured_gradient,
     )?;
+    physics.shifting = shifting(&mut cx, f, &fluids)?;
+    if physics.shifting.is_some() {
+        particles.enable_shift();
+    }
     let max_fraction = cx.default_f64("leaving.max_fraction", f.leaving.max_fraction, 0.05);
     cx.non_negative("leaving.max_fraction", max_fraction)?;
     let run = run_settings(&mut cx, f)?;
@@ -556,6 +560,18 @@ fn space<const D: usize>(
     })
 }
 
+/// Particle shifting where the case has a `[shifting]` section; its `U` by default the speed
+/// the fastest fluid's sound speed was chosen for, `c0 / 10`.
+fn shifting(cx: &mut Ctx, f: &CaseFile, fluids: &[Fluid]) -> Result<Option<Shifting>, CaseError> {
+    let Some(spec) = &f.shifting else {
+        return Ok(None);
+    };
+    let fastest = fluids.iter().map(|fl| fl.c0).fold(0.0, f64::max);
+    let velocity = cx.default_f64("shifting.velocity", spec.velocity, fastest / 10.0);
+    cx.positive("shifting.velocity", velocity)?;
+    Ok(Some(Shifting { velocity }))
+}
+
 /// The physics terms and their parameters.
 fn physics<const D: usize>(
     cx: &mut Ctx,
@@ -622,6 +638,7 @@ fn physics<const D: usize>(
         clamp_wall_pressure: clamp,
         kernel_correction,
         measured_gradient,
+        shifting: None,
         dt,
         max_density_deviation: max_dev,
     })

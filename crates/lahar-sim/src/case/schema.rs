@@ -31,6 +31,8 @@ pub struct CaseFile {
     pub leaving: LeavingSpec,
     #[serde(default)]
     pub stability: StabilitySpec,
+    /// Delta-plus particle shifting; off without the section.
+    pub shifting: Option<ShiftingSpec>,
     #[serde(rename = "geometry")]
     pub geometry: Vec<Shape>,
     #[serde(default, rename = "probe")]
@@ -238,6 +240,14 @@ pub struct ArtificialViscositySpec {
 pub enum WallDissipation {
     Normal,
     All,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShiftingSpec {
+    /// The reference speed `U` of the shift's coefficient `4 h U dt`; default the speed the
+    /// fastest fluid's sound speed was chosen for, `c0 / 10`.
+    pub velocity: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -160,5 +160,16 @@ pub const SUMMARY: Pass = Pass {
     limits: &[],
 };
 
+/// Particle shifting after the corrector, where the case shifts: each fluid particle's shift
+/// and the first-order changes of its density and velocity along it, per unit `U dt` (the
+/// integrator applies them).
+pub const SHIFTING: Pass = Pass {
+    name: "shifting",
+    shape: Shape::Gather,
+    reads: &["position", "velocity", "density", "mass", "kind", "fluid"],
+    writes: &["shift", "shift_density", "shift_velocity"],
+    limits: &[],
+};
+
 /// One force evaluation, in order. The first three are what output shows.
 pub const EVALUATION: [Pass; 5] = [EOS, WALL, VISCOSITY, CORRECTION, FORCE];

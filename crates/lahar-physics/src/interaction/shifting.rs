@@ -1,0 +1,168 @@
+//! Particle shifting (Sun et al. 2017, delta-plus-SPH): after each step a fluid particle moves
+//! by `dr = -4 h U dt sum_b V_b (1 + R (W_ab / W(dp))^4) grad W_ab` (their
+//! `-CFL Ma (2h)^2 sum ...` with `CFL Ma = U dt / h`), towards where its neighbours are
+//! sparser, and the fields it carries follow to first order (`rho += dr . grad rho`,
+//! `v += (grad v) dr`). The `R` term keeps pairs from closing in (tensile instability). Walls
+//! count in the shift, so a particle is never shifted towards one.
+//!
+//! Only particles inside the fluid shift. A particle is in the surface zone where its fluid's
+//! kernel moment `M = sum_b V_b (-F_ab) r_ab (x) r_ab` (fluid neighbours only) is short along
+//! the normal `n` of its fluid's kernel sum, `n . M n` below [`SURFACE_MOMENT`] (or `tr M / dim`
+//! where there is no normal): the Rayleigh-quotient form of the eigenvalue test of Marrone et al.
+//! (2010) that Sun et al. use. At 1.3 dp a 2-D lattice gives 0.974 inside, 0.90 one row below a
+//! free surface, 0.75 beside a missing neighbour, 0.49 in the top row and on a wall. In the
+//! surface zone nothing shifts. Measured in `hydrostatic_2d` (10 s at `U = c0 / 10`; layer
+//! error, time-mean flow in sqrt(g H), kinetic energy over the last second; 0.66 %, 0.12 %,
+//! 0.030 J without shifting): Sun's rule, the shift's part along the surface kept in the zone,
+//! stirred still water (7.1 %, 9.2 %, 0.94 J); this rule 2.3 %, 2.0 %, 0.28 J, and at
+//! `U = 0.05` m/s 0.79 %, 0.27 %, 0.0027 J. With walls in the moment, so that particles on walls
+//! shift too, 12 particles leaked through the floor within 10 s at `U = 0.05` m/s.
+//!
+//! The pair sums are taken at a unit `U dt`; [`shift`] scales by `4 h`, and the integrator
+//! multiplies the shift and its carried changes (linear in `dr`) by `U dt`.
+
+use super::{SAME_FLUID, in_support, relation};
+use crate::codes::FLUID;
+use crate::kernel::{wendland_f, wendland_w};
+use crate::math::Real;
+use crate::matrix::{M3, add_moment, row_times, symmetric, zero_matrix};
+use crate::vector::{V3, add_scaled, dot, scaled, sub, zero};
+use cubecl::prelude::*;
+
+/// `R` and the exponent of the anti-clustering term (Sun et al. 2017).
+pub const ANTI_CLUSTERING: f32 = 0.2;
+/// Below this kernel moment along its surface normal a particle is in the surface zone.
+pub const SURFACE_MOMENT: f32 = 0.7;
+
+/// The sums a particle's shift and its carried fields' gradients take.
+#[derive(CubeType, CubeTypeMut, Clone, Copy, Debug, PartialEq)]
+pub struct ShiftSums<F: Float> {
+    /// `sum_b V_b (1 + R (W_ab / W(dp))^4) grad W_ab`.
+    pub shift: V3<F>,
+    /// `sum_b V_b grad W_ab` over the particle's fluid neighbours (the normal of its kernel sum).
+    pub first: V3<F>,
+    /// The kernel moment over its fluid neighbours (upper triangle).
+    pub moment: M3<F>,
+    /// `sum_b V_b (rho_b - rho_a) grad W_ab` and `sum_b V_b (v_b - v_a) (x) grad W_ab` (rows
+    /// by velocity component), over the particle's own fluid.
+    pub density: V3<F>,
+    pub velocity: M3<F>,
+}
+
+#[cube]
+#[inline(always)]
+pub fn shift_sums<F: Float>() -> ShiftSums<F> {
+    ShiftSums::<F> {
+        shift: zero::<F>(),
+        first: zero::<F>(),
+        moment: zero_matrix::<F>(),
+        density: zero::<F>(),
+        velocity: zero_matrix::<F>(),
+    }
+}
+
+/// The constants of the shifting interaction: the kernel's, and `W(dp)`.
+#[derive(CubeType, CubeTypeMut, Clone, Copy, Debug)]
+pub struct ShiftConsts<F: Float> {
+    pub h: F,
+    pub support2: F,
+    pub w_norm: F,
+    pub f_norm: F,
+    pub w_dp: F,
+}
+
+/// Neighbour `b`'s contribution to fluid particle `a`'s sums: `vol_b = m_b / rho_b`.
+#[cube]
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn shift_pair<F: Real>(
+    s: &mut ShiftSums<F>,
+    fluid_a: u32,
+    rho_a: F,
+    v_a: V3<F>,
+    kind_b: u32,
+    fluid_b: u32,
+    rho_b: F,
+    v_b: V3<F>,
+    vol_b: F,
+    r: V3<F>,
+    r2: F,
+    k: &ShiftConsts<F>,
+    #[comptime] dim: u32,
+) {
+    if in_support::<F>(r2, k.support2) {
+        let q = F::sqrt_of(r2) / k.h;
+        let w = wendland_w::<F>(q, k.w_norm);
+        let vf = vol_b * wendland_f::<F>(q, k.f_norm);
+        let ratio = w / k.w_dp;
+        let ratio2 = ratio * ratio;
+        let anti = F::new(1.0) + F::new(ANTI_CLUSTERING) * ratio2 * ratio2;
+        add_scaled::<F>(&mut s.shift, vf * anti, r, dim);
+        if kind_b == FLUID {
+            add_scaled::<F>(&mut s.first, vf, r, dim);
+            add_moment::<F>(&mut s.moment, F::new(0.0) - vf, r, dim);
+        }
+        if relation(fluid_a, kind_b, fluid_b) == SAME_FLUID {
+            add_scaled::<F>(&mut s.density, vf * (rho_b - rho_a), r, dim);
+            let dv = sub::<F>(v_b, v_a, dim);
+            add_scaled::<F>(&mut s.velocity.x, vf * dv.x, r, dim);
+            add_scaled::<F>(&mut s.velocity.y, vf * dv.y, r, dim);
+            if dim == 3 {
+                add_scaled::<F>(&mut s.velocity.z, vf * dv.z, r, dim);
+            }
+        }
+    }
+}
+
+/// The kernel moment along the particle's surface normal (`tr M / dim` without one).
+#[cube]
+#[inline(always)]
+pub fn surface_moment<F: Real>(s: &ShiftSums<F>, #[comptime] dim: u32) -> F {
+    let m = symmetric::<F>(&s.moment, dim);
+    let mut least = m.x.x + m.y.y;
+    if dim == 3 {
+        least += m.z.z;
+    }
+    least /= F::new(dim as f32);
+    let g2 = dot::<F>(s.first, s.first, dim);
+    if g2 > F::new(0.0) {
+        let mut mg = zero::<F>();
+        row_times::<F>(&mut mg, s.first, &m, dim);
+        least = F::min(least, dot::<F>(mg, s.first, dim) / g2);
+    }
+    least
+}
+
+/// The shift `dr` per unit `U dt` from the sums: the whole of it inside the fluid, none in the
+/// surface zone.
+#[cube]
+#[inline(always)]
+pub fn shift<F: Real>(s: &ShiftSums<F>, h: F, #[comptime] dim: u32) -> V3<F> {
+    let mut dr = zero::<F>();
+    if surface_moment::<F>(s, dim) >= F::new(SURFACE_MOMENT) {
+        dr = scaled::<F>(F::new(-4.0) * h, s.shift, dim);
+    }
+    dr
+}
+
+/// The first-order change of a carried scalar along `dr`: `dr . grad f`.
+#[cube]
+#[inline(always)]
+pub fn carried_density<F: Float>(s: &ShiftSums<F>, dr: V3<F>, #[comptime] dim: u32) -> F {
+    dot::<F>(dr, s.density, dim)
+}
+
+/// The first-order change of the velocity along `dr`: `(grad v) dr`.
+#[cube]
+#[inline(always)]
+pub fn carried_velocity<F: Float>(s: &ShiftSums<F>, dr: V3<F>, #[comptime] dim: u32) -> V3<F> {
+    let mut z = F::new(0.0);
+    if dim == 3 {
+        z = dot::<F>(s.velocity.z, dr, dim);
+    }
+    V3::<F> {
+        x: dot::<F>(s.velocity.x, dr, dim),
+        y: dot::<F>(s.velocity.y, dr, dim),
+        z,
+    }
+}
