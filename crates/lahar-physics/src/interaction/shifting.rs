@@ -5,12 +5,14 @@
 //! `v += (grad v) dr`). The `R` term keeps pairs from closing in (tensile instability). Walls
 //! count in the shift, so a particle is never shifted towards one.
 //!
-//! Only particles inside the fluid shift. A particle is in the surface zone where its fluid's
-//! kernel moment `M = sum_b V_b (-F_ab) r_ab (x) r_ab` (fluid neighbours only) is short along
-//! the normal `n` of its fluid's kernel sum, `n . M n` below [`SURFACE_MOMENT`] (or `tr M / dim`
-//! where there is no normal): the Rayleigh-quotient form of the eigenvalue test of Marrone et al.
-//! (2010) that Sun et al. use. At 1.3 dp a 2-D lattice gives 0.974 inside, 0.90 one row below a
-//! free surface, 0.75 beside a missing neighbour, 0.49 in the top row and on a wall. In the
+//! Only particles inside the fluid shift. A particle is in the surface zone where its own fluid's
+//! kernel moment `M = sum_b V_b (-F_ab) r_ab (x) r_ab` (neighbours of the same fluid only, so an
+//! interface with another fluid is a surface too) is short: `min(n . M n, tr M / dim)` below
+//! [`SURFACE_MOMENT`], `n` the normal of its fluid's kernel sum (the trace alone where there is no
+//! normal). It is the Rayleigh-quotient form of the eigenvalue test of Marrone et al. (2010) that
+//! Sun et al. use. On a 2-D lattice at 1.3 dp with the plain kernel it gives 0.974 inside, 0.90 one
+//! row below a free surface, 0.75 beside a missing neighbour, 0.49 in the top row and on a wall;
+//! runs use the normalised kernel (`Model::kernel`), on which the inside reads about 1. In the
 //! surface zone nothing shifts. Measured in `hydrostatic_2d` (10 s at `U = c0 / 10`; layer
 //! error, time-mean flow in sqrt(g H), kinetic energy over the last second; 0.66 %, 0.12 %,
 //! 0.030 J without shifting): Sun's rule, the shift's part along the surface kept in the zone,
@@ -22,14 +24,13 @@
 //! multiplies the shift and its carried changes (linear in `dr`) by `U dt`.
 
 use super::{SAME_FLUID, in_support, relation};
-use crate::codes::FLUID;
 use crate::kernel::{wendland_f, wendland_w};
 use crate::math::Real;
 use crate::matrix::{M3, add_moment, row_times, symmetric, zero_matrix};
 use crate::vector::{V3, add_scaled, dot, scaled, sub, zero};
 use cubecl::prelude::*;
 
-/// `R` and the exponent of the anti-clustering term (Sun et al. 2017).
+/// `R` of the anti-clustering term `R (W_ab / W(dp))^4` (Sun et al. 2017).
 pub const ANTI_CLUSTERING: f32 = 0.2;
 /// Below this kernel moment along its surface normal a particle is in the surface zone.
 pub const SURFACE_MOMENT: f32 = 0.7;
@@ -39,9 +40,9 @@ pub const SURFACE_MOMENT: f32 = 0.7;
 pub struct ShiftSums<F: Float> {
     /// `sum_b V_b (1 + R (W_ab / W(dp))^4) grad W_ab`.
     pub shift: V3<F>,
-    /// `sum_b V_b grad W_ab` over the particle's fluid neighbours (the normal of its kernel sum).
+    /// `sum_b V_b grad W_ab` over the particle's own fluid (the normal of its kernel sum).
     pub first: V3<F>,
-    /// The kernel moment over its fluid neighbours (upper triangle).
+    /// The kernel moment over its own fluid (upper triangle).
     pub moment: M3<F>,
     /// `sum_b V_b (rho_b - rho_a) grad W_ab` and `sum_b V_b (v_b - v_a) (x) grad W_ab` (rows
     /// by velocity component), over the particle's own fluid.
@@ -98,11 +99,9 @@ pub fn shift_pair<F: Real>(
         let ratio2 = ratio * ratio;
         let anti = F::new(1.0) + F::new(ANTI_CLUSTERING) * ratio2 * ratio2;
         add_scaled::<F>(&mut s.shift, vf * anti, r, dim);
-        if kind_b == FLUID {
+        if relation(fluid_a, kind_b, fluid_b) == SAME_FLUID {
             add_scaled::<F>(&mut s.first, vf, r, dim);
             add_moment::<F>(&mut s.moment, F::new(0.0) - vf, r, dim);
-        }
-        if relation(fluid_a, kind_b, fluid_b) == SAME_FLUID {
             add_scaled::<F>(&mut s.density, vf * (rho_b - rho_a), r, dim);
             let dv = sub::<F>(v_b, v_a, dim);
             add_scaled::<F>(&mut s.velocity.x, vf * dv.x, r, dim);
@@ -114,7 +113,8 @@ pub fn shift_pair<F: Real>(
     }
 }
 
-/// The kernel moment along the particle's surface normal (`tr M / dim` without one).
+/// The least of the kernel moment along the particle's surface normal and its mean, `tr M / dim`
+/// (the mean alone without a normal).
 #[cube]
 #[inline(always)]
 pub fn surface_moment<F: Real>(s: &ShiftSums<F>, #[comptime] dim: u32) -> F {

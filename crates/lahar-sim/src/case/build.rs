@@ -560,8 +560,8 @@ fn space<const D: usize>(
     })
 }
 
-/// Particle shifting where the case has a `[shifting]` section; its `U` by default the speed
-/// the fastest fluid's sound speed was chosen for, `c0 / 10`.
+/// Particle shifting where the case has a `[shifting]` section; its `U` by default the fastest
+/// fluid's `c0 / 10` (Sun's Mach number 0.1).
 fn shifting(cx: &mut Ctx, f: &CaseFile, fluids: &[Fluid]) -> Result<Option<Shifting>, CaseError> {
     let Some(spec) = &f.shifting else {
         return Ok(None);

@@ -245,8 +245,8 @@ pub enum WallDissipation {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShiftingSpec {
-    /// The reference speed `U` of the shift's coefficient `4 h U dt`; default the speed the
-    /// fastest fluid's sound speed was chosen for, `c0 / 10`.
+    /// The reference speed `U` of the shift's coefficient `4 h U dt`; default the fastest
+    /// fluid's `c0 / 10` (Sun's Mach number 0.1).
     pub velocity: Option<f64>,
 }
 
