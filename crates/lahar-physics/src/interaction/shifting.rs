@@ -23,11 +23,12 @@
 //! The pair sums are taken at a unit `U dt`; [`shift`] scales by `4 h`, and the integrator
 //! multiplies the shift and its carried changes (linear in `dr`) by `U dt`.
 
+use super::gradient::{GradientSums, gradient_pair, gradient_sums};
 use super::{SAME_FLUID, in_support, relation};
 use crate::kernel::{wendland_f, wendland_w};
 use crate::math::Real;
-use crate::matrix::{M3, add_moment, row_times, symmetric, zero_matrix};
-use crate::vector::{V3, add_scaled, dot, scaled, sub, zero};
+use crate::matrix::{row_times, symmetric};
+use crate::vector::{V3, add_scaled, dot, scaled, zero};
 use cubecl::prelude::*;
 
 /// `R` of the anti-clustering term `R (W_ab / W(dp))^4` (Sun et al. 2017).
@@ -42,12 +43,11 @@ pub struct ShiftSums<F: Float> {
     pub shift: V3<F>,
     /// `sum_b V_b grad W_ab` over the particle's own fluid (the normal of its kernel sum).
     pub first: V3<F>,
-    /// The kernel moment over its own fluid (upper triangle).
-    pub moment: M3<F>,
-    /// `sum_b V_b (rho_b - rho_a) grad W_ab` and `sum_b V_b (v_b - v_a) (x) grad W_ab` (rows
-    /// by velocity component), over the particle's own fluid.
+    /// `sum_b V_b (rho_b - rho_a) grad W_ab` over the particle's own fluid.
     pub density: V3<F>,
-    pub velocity: M3<F>,
+    /// The velocity-gradient interaction's sums over its own fluid: the uncorrected velocity
+    /// gradient and the kernel moment `M` (`interaction::gradient`).
+    pub velocity: GradientSums<F>,
 }
 
 #[cube]
@@ -56,9 +56,8 @@ pub fn shift_sums<F: Float>() -> ShiftSums<F> {
     ShiftSums::<F> {
         shift: zero::<F>(),
         first: zero::<F>(),
-        moment: zero_matrix::<F>(),
         density: zero::<F>(),
-        velocity: zero_matrix::<F>(),
+        velocity: gradient_sums::<F>(),
     }
 }
 
@@ -101,14 +100,19 @@ pub fn shift_pair<F: Real>(
         add_scaled::<F>(&mut s.shift, vf * anti, r, dim);
         if relation(fluid_a, kind_b, fluid_b) == SAME_FLUID {
             add_scaled::<F>(&mut s.first, vf, r, dim);
-            add_moment::<F>(&mut s.moment, F::new(0.0) - vf, r, dim);
             add_scaled::<F>(&mut s.density, vf * (rho_b - rho_a), r, dim);
-            let dv = sub::<F>(v_b, v_a, dim);
-            add_scaled::<F>(&mut s.velocity.x, vf * dv.x, r, dim);
-            add_scaled::<F>(&mut s.velocity.y, vf * dv.y, r, dim);
-            if dim == 3 {
-                add_scaled::<F>(&mut s.velocity.z, vf * dv.z, r, dim);
-            }
+            gradient_pair::<F>(
+                &mut s.velocity,
+                v_a,
+                v_b,
+                vol_b,
+                r,
+                r2,
+                k.support2,
+                k.h,
+                k.f_norm,
+                dim,
+            );
         }
     }
 }
@@ -118,7 +122,7 @@ pub fn shift_pair<F: Real>(
 #[cube]
 #[inline(always)]
 pub fn surface_moment<F: Real>(s: &ShiftSums<F>, #[comptime] dim: u32) -> F {
-    let m = symmetric::<F>(&s.moment, dim);
+    let m = symmetric::<F>(&s.velocity.moment, dim);
     let mut least = m.x.x + m.y.y;
     if dim == 3 {
         least += m.z.z;
@@ -158,11 +162,11 @@ pub fn carried_density<F: Float>(s: &ShiftSums<F>, dr: V3<F>, #[comptime] dim: u
 pub fn carried_velocity<F: Float>(s: &ShiftSums<F>, dr: V3<F>, #[comptime] dim: u32) -> V3<F> {
     let mut z = F::new(0.0);
     if dim == 3 {
-        z = dot::<F>(s.velocity.z, dr, dim);
+        z = dot::<F>(s.velocity.gradient.z, dr, dim);
     }
     V3::<F> {
-        x: dot::<F>(s.velocity.x, dr, dim),
-        y: dot::<F>(s.velocity.y, dr, dim),
+        x: dot::<F>(s.velocity.gradient.x, dr, dim),
+        y: dot::<F>(s.velocity.gradient.y, dr, dim),
         z,
     }
 }
