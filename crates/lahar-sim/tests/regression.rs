@@ -56,6 +56,28 @@ fn every_shipped_case_reproduces_its_regression_series() {
     );
 }
 
+/// Particle shifting, an option no shipped case uses, against its own stored series: the 2-D
+/// dam break with `[shifting]` added. `LAHAR_UPDATE_SERIES=1` rewrites it (say why in the
+/// commit).
+#[test]
+fn the_dam_break_with_shifting_reproduces_its_regression_series() {
+    let base = shipped("dam_break_2d");
+    let case =
+        lahar_sim::case::Case::parse(&base.path, format!("{}\n[shifting]\n", base.source)).unwrap();
+    let now = regression::series(&case, &temp_dir("regression-shifting")).unwrap();
+    let name = "dam_break_2d_shifting";
+    if std::env::var_os("LAHAR_UPDATE_SERIES").is_some() {
+        let path = repo_root().join(format!("crates/lahar-sim/tests/regression/{name}.csv"));
+        std::fs::write(path, now.to_csv()).unwrap();
+    }
+    let drifts = stored(name).drifts(&now);
+    assert!(drifts.is_empty(), "{drifts:?}");
+    assert!(
+        !stored("dam_break_2d").drifts(&now).is_empty(),
+        "shifting left the dam break's series as it was"
+    );
+}
+
 #[test]
 fn a_changed_force_is_a_drift() {
     let case = shipped_with(
