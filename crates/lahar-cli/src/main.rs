@@ -372,6 +372,29 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
             f.temperature
         );
         println!("  rheology: {}", f.rheology);
+        if let Some(th) = &f.thermal {
+            let (k, cp) = f.heat_properties(f.temperature);
+            println!(
+                "  heat: conductivity k = {} W/(m K), specific heat cp = {} J/(kg K); at T0 kappa = {:.4e} m^2/s",
+                th.conductivity,
+                th.specific_heat,
+                k / (f.rho0 * cp)
+            );
+        }
+    }
+    if m.particles.heat.is_some() {
+        println!(
+            "heat: Cleary-Monaghan conduction, temperature integrated; walls adiabatic unless given; heat.csv: {}",
+            if m.heat_walls.is_empty() {
+                "none (no wall exchanges heat)".to_string()
+            } else {
+                m.heat_walls
+                    .iter()
+                    .map(|w| w.name.clone())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        );
     }
     for l in &setup.lattices {
         let what = if l.kind == Kind::FLUID {

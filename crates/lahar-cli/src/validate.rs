@@ -4,12 +4,13 @@
 use crate::CliResult;
 use crate::progress::Progress;
 use crate::resolve;
-use lahar_validate::{Control, Report, hydrostatic, poiseuille, spheric};
+use lahar_validate::{Control, Report, cavity, conduction, hydrostatic, poiseuille, spheric};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// hydrostatic_2d, hydrostatic_3d, spheric_test2, or a Poiseuille case: poiseuille_2d,
+    /// hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis, or a
+    /// Poiseuille case: poiseuille_2d,
     /// poiseuille_bingham (2-D, or its narrow 3-D box with --dim 3), poiseuille_power_law_2d,
     /// poiseuille_shear_thickening_2d, poiseuille_herschel_bulkley_2d (or a case file of one).
     case: String,
@@ -18,12 +19,19 @@ pub struct Args {
     dp: Option<f64>,
     /// Poiseuille cases: particles across the gap (per metre for the 1 m gap of the
     /// non-Newtonian cases); default 20,40,80 for poiseuille_2d, else 16,32.
+    /// conduction_slab: particles across the slab; default 25,50,100. de_vahl_davis: particles
+    /// across the cavity (one value; default the case's 40).
     #[arg(long, alias = "ppm", value_delimiter = ',')]
     resolutions: Vec<u32>,
     /// poiseuille_bingham: 2 (default) or 3 (the narrow periodic box).
     #[arg(long, default_value_t = 2)]
     dim: u32,
-    /// Directory holding spheric_test2_marin_exp.csv (default ../shared/validation/spheric_test2).
+    /// de_vahl_davis: the Rayleigh numbers (rows of the benchmark); default 1e3,1e4,1e5.
+    #[arg(long, value_delimiter = ',')]
+    ra: Vec<f64>,
+    /// Directory holding the reference data: spheric_test2_marin_exp.csv (default
+    /// ../shared/validation/spheric_test2), de_vahl_davis_1983.csv (default
+    /// ../shared/validation/natural_convection).
     #[arg(long)]
     reference: Option<PathBuf>,
     /// Output directory (default runs/validate_<case>[_dp<dp>]); an interrupted validation
@@ -36,14 +44,18 @@ pub struct Args {
     device: crate::DeviceArgs,
 }
 
-fn default_reference() -> PathBuf {
+/// `../shared/validation/<folder>` beside the working directory or the checkout, whichever
+/// holds `file`.
+fn default_reference(folder: &str, file: &str) -> PathBuf {
     let candidates = [
-        PathBuf::from("../shared/validation/spheric_test2"),
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/validation/spheric_test2"),
+        PathBuf::from("../shared/validation").join(folder),
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared/validation")
+            .join(folder),
     ];
     candidates
         .iter()
-        .find(|p| p.join(spheric::REFERENCE_FILE).is_file())
+        .find(|p| p.join(file).is_file())
         .cloned()
         .unwrap_or_else(|| candidates[0].clone())
 }
@@ -64,9 +76,9 @@ pub fn run(args: &Args) -> CliResult {
     let name = case.name();
     let poiseuille = name.starts_with("poiseuille");
     if let Some(dp) = args.dp {
-        if poiseuille {
+        if poiseuille || name == "conduction_slab" {
             return Err(
-                "Poiseuille validations take --resolutions (particles across the gap), not --dp"
+                "Poiseuille and conduction validations take --resolutions (particles across), not --dp"
                     .into(),
             );
         }
@@ -109,11 +121,37 @@ pub fn run(args: &Args) -> CliResult {
                 _ => poiseuille::validate::<3>(&case, &resolutions, &dir, &ctl, &mut progress)?,
             }
         }
+        "conduction_slab" => {
+            let resolutions = if args.resolutions.is_empty() {
+                vec![25, 50, 100]
+            } else {
+                args.resolutions.clone()
+            };
+            conduction::validate::<2>(&case, &resolutions, &dir, &ctl, &mut progress)?
+        }
+        "de_vahl_davis" => {
+            let reference = args.reference.clone().unwrap_or_else(|| {
+                default_reference("natural_convection", cavity::REFERENCE_FILE)
+            });
+            let ras = if args.ra.is_empty() {
+                vec![1e3, 1e4, 1e5]
+            } else {
+                args.ra.clone()
+            };
+            let case = match args.resolutions.as_slice() {
+                [] => case,
+                [across] => lahar_validate::with_replaced(&case, "dp", 1.0 / *across as f64)?,
+                _ => return Err("de_vahl_davis takes one --resolutions value".into()),
+            };
+            cavity::validate(&case, &reference, &ras, &dir, &ctl, &mut progress)?
+        }
         "spheric_test2" => {
-            let reference = args.reference.clone().unwrap_or_else(default_reference);
+            let reference = args.reference.clone().unwrap_or_else(|| {
+                default_reference("spheric_test2", spheric::REFERENCE_FILE)
+            });
             spheric::validate(&case, &reference, &dir, &ctl, &mut progress)?
         }
-        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, poiseuille_*)").into()),
+        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis, poiseuille_*)").into()),
     };
     for (k, v) in &report.values {
         println!("{k:>24} = {v}");

@@ -139,13 +139,14 @@ fn run_writes_paraview_output_and_resume_continues_it() {
 
 /// The last row of a run's diagnostics, as columns.
 #[cfg(feature = "wgpu")]
-fn last_diagnostics(dir: &Path) -> Vec<String> {
+/// The last row of `diagnostics.csv`, by column name.
+fn last_diagnostics(dir: &Path) -> std::collections::HashMap<String, String> {
     let text = std::fs::read_to_string(dir.join("diagnostics.csv")).unwrap();
-    text.lines()
-        .last()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
+    let header = text.lines().next().unwrap().split(',');
+    let last = text.lines().last().unwrap().split(',');
+    header
+        .zip(last)
+        .map(|(h, v)| (h.to_string(), v.to_string()))
         .collect()
 }
 
@@ -184,9 +185,16 @@ fn a_run_on_lavapipe_writes_the_outputs_the_cpu_run_writes() {
     // shortened to land on a snapshot time is the remainder of the time to it, whose dt
     // carries the f32 differences of the steps before it.
     let (a, b) = (last_diagnostics(&cpu), last_diagnostics(&gpu));
-    assert_eq!((&a[1], &a[3]), (&b[1], &b[3]), "step and limiting term");
-    let dt = if a[3] == "output" { None } else { Some(2) };
-    for col in [Some(0), dt, Some(8), Some(11)].into_iter().flatten() {
+    assert_eq!(
+        (&a["step"], &a["limit"]),
+        (&b["step"], &b["limit"]),
+        "step and limiting term"
+    );
+    let dt = (a["limit"] != "output").then_some("dt");
+    for col in [Some("t"), dt, Some("kinetic_energy"), Some("volume")]
+        .into_iter()
+        .flatten()
+    {
         let (x, y): (f64, f64) = (a[col].parse().unwrap(), b[col].parse().unwrap());
         assert!((x / y - 1.0).abs() < 1e-4, "column {col}: {x} vs {y}");
     }

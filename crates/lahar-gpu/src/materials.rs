@@ -1,5 +1,6 @@
-//! The materials table as the device reads it: flat arrays per fluid and per rheological
-//! parameter (see `kernels::viscosity` for the layout).
+//! The materials table as the device reads it: flat arrays per fluid and per
+//! temperature-dependent parameter (`codes::PARAMETERS`; see `kernels::viscosity` for the
+//! layout).
 
 use lahar_physics::codes;
 use lahar_sim::materials::{Fluid, Parameter, Regularisation};
@@ -27,7 +28,14 @@ impl RheologyTables {
         let mut t = RheologyTables::default();
         for f in fluids {
             let r = &f.rheology;
-            for p in [&r.consistency, &r.index, &r.yield_stress] {
+            // A fluid that conducts nothing: k 0, cp 1 (`Fluid::heat_properties`).
+            let (k, cp) = match &f.thermal {
+                Some(th) => (th.conductivity.clone(), th.specific_heat.clone()),
+                None => (Parameter::Constant(0.0), Parameter::Constant(1.0)),
+            };
+            let parameters: [&Parameter; codes::PARAMETERS] =
+                [&r.consistency, &r.index, &r.yield_stress, &k, &cp];
+            for p in parameters {
                 let (law, c) = match p {
                     Parameter::Constant(v) => (codes::LAW_CONSTANT, [*v, 0.0, 0.0]),
                     Parameter::Exponential {

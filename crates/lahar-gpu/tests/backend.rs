@@ -162,7 +162,7 @@ fn an_unstable_run_stops_with_a_diagnostic_on_the_device() {
         cpu.step, cpu.id, cpu.quantity, gpu.step, gpu.id, gpu.quantity, gpu.term.0, gpu.term.1
     );
     assert!(finite, "state n restored on the device");
-    assert!(gpu.terms.len() == 6 && gpu.term.1 > 0.0);
+    assert!(gpu.terms.len() == 6 && gpu.term.1 > 0.0, "{:?}", gpu.terms);
     // When it blows up is chaotic: f32 rounding moves it by tens of steps, either way
     // (measured: 340 against 315; 93 against 137 once the walls stopped pulling fluid in).
     // Both must stop long before a stable run's 2000 steps.

@@ -141,7 +141,7 @@ fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
     ))
 }
 
-fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, dim: u32) -> String {
+fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, thermal: bool, dim: u32) -> String {
     let (settings, mut l) = launcher();
     let state = force::State::<f32>::register(force::State::<f32>::bind(gpu), &mut l);
     let grid = Grid::<f32>::register(gpu.cells(), &mut l);
@@ -167,6 +167,7 @@ fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, dim: u32) -> Strin
         out,
         packed,
         several_fluids,
+        thermal,
         dim,
     ))
 }
@@ -184,22 +185,28 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
         viscosity::Rheology::<f32>::register(viscosity::Rheology::<f32>::bind(gpu), &mut l),
         viscosity::Viscous::<f32>::register(viscosity::Viscous::<f32>::bind(gpu), &mut l),
     );
-    out.push((
-        format!("viscosity_{dim}d"),
-        cuda_source(viscosity::viscosity::Viscosity::<f32, WgpuRuntime>::new(
-            st,
-            c(),
-            state,
-            grid,
-            rheology,
-            (),
-            (),
-            (),
-            (),
-            viscous,
-            dim,
-        )),
-    ));
+    for thermal in [false, true] {
+        out.push((
+            format!(
+                "viscosity_{dim}d_{}",
+                if thermal { "thermal" } else { "plain" }
+            ),
+            cuda_source(viscosity::viscosity::Viscosity::<f32, WgpuRuntime>::new(
+                st.clone(),
+                c(),
+                state.clone(),
+                grid.clone(),
+                rheology.clone(),
+                (),
+                (),
+                (),
+                (),
+                viscous.clone(),
+                thermal,
+                dim,
+            )),
+        ));
+    }
     let (st, mut l) = launcher();
     let (state, grid, matrices) = (
         correction::State::<f32>::register(correction::State::<f32>::bind(gpu), &mut l),
@@ -634,15 +641,18 @@ fn nvrtc_compiles_the_physics_pass_kernels() {
     for (gpu, dim) in [(&gpu2, 2), (&gpu3, 3)] {
         compiles(&format!("wall_{dim}d"), &wall_source(gpu, dim));
         for several in [false, true] {
-            let name = format!(
-                "force_{dim}d_{}",
-                if several {
-                    "several_fluids"
-                } else {
-                    "one_fluid"
-                }
-            );
-            compiles(&name, &force_source(gpu, several, dim));
+            for thermal in [false, true] {
+                let name = format!(
+                    "force_{dim}d_{}{}",
+                    if several {
+                        "several_fluids"
+                    } else {
+                        "one_fluid"
+                    },
+                    if thermal { "_thermal" } else { "" }
+                );
+                compiles(&name, &force_source(gpu, several, thermal, dim));
+            }
         }
     }
 }

@@ -528,6 +528,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     let mut registry = lahar_sim::particles::Particles::new(3);
     registry.enable_shear_rate();
     registry.enable_shift();
+    registry.enable_heat();
     let is_field = |n: &str| {
         registry.fields.real.iter().any(|f| f.name == n)
             || registry.fields.int.iter().any(|f| f.name == n)

@@ -16,7 +16,7 @@ use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
 use lahar_physics::interaction::in_support;
 use lahar_physics::kernel::wendland_f;
-use lahar_physics::pair::morris_viscosity;
+use lahar_physics::pair::morris_laplacian;
 use lahar_physics::timestep::viscous_limit;
 use lahar_physics::vector::V3;
 use lahar_sim::backend::{Backend, Cpu, CpuPass};
@@ -69,7 +69,7 @@ pub fn scalar_pair<F: Real>(
 ) {
     if in_support::<F>(r2, k.support2) && b.kind == FLUID {
         let fab = wendland_f::<F>(F::sqrt_of(r2) / k.h, k.f_norm);
-        let coef = morris_viscosity::<F>(b.m, a.rho * a.kappa, b.rho * b.kappa, a.rho, b.rho, fab);
+        let coef = morris_laplacian::<F>(b.m, a.rho * a.kappa, b.rho * b.kappa, a.rho, b.rho, fab);
         s.rate += coef * (a.phi - b.phi);
     }
 }

@@ -3,7 +3,7 @@
 //! `cargo run --release -p lahar-physics --example host_call_cost` prints the time ratio.
 
 use lahar_physics::kernel::{KernelConsts, wendland_f};
-use lahar_physics::pair::{morris_viscosity, pressure};
+use lahar_physics::pair::{morris_laplacian, pressure};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -50,7 +50,7 @@ fn main() {
     let cube = |q: f64, p: f64| {
         let f = wendland_f(q, k.f_norm);
         pressure(0.001, p, 1000.0, 1000.0, 1001.0, f)
-            + morris_viscosity(0.001, 1e-3, 1e-3, 1000.0, 1001.0, f)
+            + morris_laplacian(0.001, 1e-3, 1e-3, 1000.0, 1001.0, f)
     };
     let plain = |q: f64, p: f64| {
         let f = plain_f(q, k.f_norm);

@@ -20,3 +20,20 @@ pub const LAW_TABLE: u32 = 3;
 pub const PAPANASTASIOU: u32 = 0;
 /// The bi-viscosity cap.
 pub const BI_VISCOSITY: u32 = 1;
+
+/// What a wall particle does to heat (`wall_thermal` field): it exchanges none.
+pub const ADIABATIC: u32 = 0;
+/// It holds its `temperature` on its face.
+pub const ISOTHERMAL: u32 = 1;
+/// It gives the fluid its `wall_heat_flux` (W/m^2) through its face.
+pub const HEAT_FLUX: u32 = 2;
+
+/// The temperature-dependent parameters of a fluid, in the order of the device's law arrays
+/// (entry `PARAMETERS f + i` is parameter `i` of fluid `f`): its rheology's consistency K,
+/// index n and yield stress tau0, then its conductivity k and specific heat cp.
+pub const PARAMETERS: usize = 5;
+pub const CONSISTENCY: usize = 0;
+pub const INDEX: usize = 1;
+pub const YIELD_STRESS: usize = 2;
+pub const CONDUCTIVITY: usize = 3;
+pub const SPECIFIC_HEAT: usize = 4;

@@ -16,10 +16,14 @@ pub fn pressure<F: Float>(m_b: F, p_a: F, rho_a: F, p_b: F, rho_b: F, f: F) -> F
     F::new(0.0) - m_b * (p_a / (rho_a * rho_a) + p_b / (rho_b * rho_b)) * f
 }
 
-/// Morris viscous Laplacian with the harmonic mean of the viscosities, coefficient of `v_ab`:
-/// `m_b 4 mu_a mu_b / ((mu_a + mu_b) rho_a rho_b) F_ab`. Zero for an inviscid pair.
+/// The Morris Laplacian with the harmonic mean of the two particles' diffusivities, the
+/// coefficient of the difference it acts on: `m_b 4 mu_a mu_b / ((mu_a + mu_b) rho_a rho_b)
+/// F_ab`. With viscosities it is the viscous term (coefficient of `v_ab`); with
+/// conductivities, Cleary and Monaghan's heat conduction (coefficient of `T_a - T_b`, giving
+/// `cp_a dT_a/dt`), whose harmonic mean keeps the flux across a jump of conductivity
+/// continuous. Zero for a pair that does not diffuse.
 #[cube]
-pub fn morris_viscosity<F: Float>(m_b: F, mu_a: F, mu_b: F, rho_a: F, rho_b: F, f: F) -> F {
+pub fn morris_laplacian<F: Float>(m_b: F, mu_a: F, mu_b: F, rho_a: F, rho_b: F, f: F) -> F {
     let sum = mu_a + mu_b;
     let mut c = F::new(0.0);
     if sum > F::new(0.0) {

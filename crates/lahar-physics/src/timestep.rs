@@ -30,13 +30,24 @@ pub fn viscous_limit<F: Float>(c3: F, h: F, rho: F, mu: F, big: F) -> F {
     dt
 }
 
+/// Thermal limit `C4 h^2 rho cp / k`; unbounded where nothing conducts.
+#[cube]
+pub fn thermal_limit<F: Float>(c4: F, h: F, rho: F, cp: F, k: F, big: F) -> F {
+    let mut dt = big;
+    if k > F::new(0.0) {
+        dt = c4 * h * h * rho * cp / k;
+    }
+    dt
+}
+
 /// The dt limits, by name, in the order of their codes below: the diagnostics CSV, the
 /// progress bar and the `limit` column take their names from here, and every backend reduces
 /// each entry over the fluid particles.
-pub const LIMITS: [&str; 3] = ["force", "sound", "viscous"];
+pub const LIMITS: [&str; 4] = ["force", "sound", "viscous", "thermal"];
 pub const FORCE: u32 = 0;
 pub const SOUND: u32 = 1;
 pub const VISCOUS: u32 = 2;
+pub const THERMAL: u32 = 3;
 
 /// What the limits read of one particle.
 #[derive(CubeType, Clone, Copy, Debug, PartialEq)]
@@ -49,6 +60,9 @@ pub struct LimitInputs<F: Float> {
     pub c: F,
     pub rho: F,
     pub mu: F,
+    /// Specific heat and conductivity (`k` zero where the case conducts no heat).
+    pub cp: F,
+    pub k: F,
 }
 
 /// Limit number `which` (one of the codes above) of a particle, with its coefficient;
@@ -69,6 +83,8 @@ pub fn particle_limit<F: Real>(
         dt = sound_limit::<F>(coefficient, h, p.c, p.speed2);
     } else if which == VISCOUS {
         dt = viscous_limit::<F>(coefficient, h, p.rho, p.mu, big);
+    } else if which == THERMAL {
+        dt = thermal_limit::<F>(coefficient, h, p.rho, p.cp, p.k, big);
     }
     dt
 }

@@ -3,7 +3,7 @@
 use lahar_physics::eos::{cole_density, cole_pressure, sound_speed, stiffness};
 use lahar_physics::kernel::{KernelConsts, wendland_f, wendland_w};
 use lahar_physics::pair::{
-    density_diffusion, hydrostatic_density_difference, morris_viscosity, pressure,
+    density_diffusion, hydrostatic_density_difference, morris_laplacian, pressure,
 };
 
 /// Sum of `W dp^d` over a lattice centred on a particle: a Riemann sum of `int W dV = 1`.
@@ -178,8 +178,8 @@ fn pair_terms_have_the_physical_signs() {
     // Higher pressure pushes the pair apart: the coefficient of r_ab is positive.
     assert!(pressure(0.1, 1000.0, 1000.0, 1000.0, 1000.0, f) > 0.0);
     // Viscosity pulls a's velocity towards b's: coefficient of v_ab is negative.
-    assert!(morris_viscosity(0.1, 1e-3, 1e-3, 1000.0, 1000.0, f) < 0.0);
-    assert_eq!(morris_viscosity(0.1, 0.0, 0.0, 1000.0, 1000.0, f), 0.0);
+    assert!(morris_laplacian(0.1, 1e-3, 1e-3, 1000.0, 1000.0, f) < 0.0);
+    assert_eq!(morris_laplacian(0.1, 0.0, 0.0, 1000.0, 1000.0, f), 0.0);
 }
 
 #[test]
@@ -305,4 +305,27 @@ mod rheology {
         );
         assert_eq!(table_segment(15.0, 10.0, 1.0, 20.0, 3.0), 2.0);
     }
+}
+
+/// The thermal limit is `C4 h^2 rho cp / k` (`C4 h^2 / kappa`), the one a particle that
+/// conducts nothing does not set; `particle_limit` picks it by its code.
+#[test]
+fn the_thermal_limit_is_c4_h2_over_the_diffusivity() {
+    use lahar_physics::timestep::{LIMITS, LimitInputs, THERMAL, particle_limit, thermal_limit};
+    assert_eq!(LIMITS[THERMAL as usize], "thermal");
+    let (h, rho, cp, k) = (0.015, 1000.0, 4180.0, 0.6);
+    let kappa = k / (rho * cp);
+    let dt = thermal_limit(0.1, h, rho, cp, k, f64::INFINITY);
+    assert!((dt / (0.1 * h * h / kappa) - 1.0).abs() < 1e-14, "{dt}");
+    assert_eq!(thermal_limit(0.1, h, rho, cp, 0.0, 7.0), 7.0);
+    let p = LimitInputs {
+        accel2: 0.0,
+        speed2: 0.0,
+        c: 10.0,
+        rho,
+        mu: 0.0,
+        cp,
+        k,
+    };
+    assert_eq!(particle_limit(THERMAL, &p, 0.1, h, f64::INFINITY), dt);
 }

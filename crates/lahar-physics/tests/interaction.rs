@@ -2,7 +2,7 @@
 //! the velocity gradient's correction inverts its matrix, the kernel-gradient correction
 //! makes a lattice gradient exact, and the rules of what a neighbour is.
 
-use lahar_physics::codes::{FLUID, WALL};
+use lahar_physics::codes::{ADIABATIC, FLUID, HEAT_FLUX, ISOTHERMAL, WALL};
 use lahar_physics::interaction::correction::{corrected, correction_matrix, correction_pair};
 use lahar_physics::interaction::gradient::{GradientSums, shear_rate_of, velocity_gradient};
 use lahar_physics::interaction::{OTHER_FLUID, SAME_FLUID, WALL_NEIGHBOUR, relation};
@@ -241,6 +241,9 @@ fn water_consts(k: &KernelConsts) -> lahar_physics::interaction::force::ForceCon
         gamma: 7.0,
         correct: 0,
         measure: 0,
+        thermal: false,
+        expansion: 0.0,
+        reference_temperature: 0.0,
     }
 }
 
@@ -261,7 +264,106 @@ fn water_point(kind: u32) -> lahar_physics::interaction::force::ForcePoint<f64> 
         rho0: 1000.0,
         normal: V3::of(&[0.0, if wall { 1.0 } else { 0.0 }]),
         depth: if wall { 0.005 } else { 0.0 },
+        t: 300.0,
+        k: if wall { 0.0 } else { 0.6 },
+        thermal: ADIABATIC,
+        q: 0.0,
     }
+}
+
+/// The heat sums of fluid particle `a` from neighbour `b` at `r = x_a - x_b`.
+fn heat_of(
+    a: &lahar_physics::interaction::force::ForcePoint<f64>,
+    b: &lahar_physics::interaction::force::ForcePoint<f64>,
+    r: V3<f64>,
+) -> f64 {
+    use lahar_physics::interaction::force::{ForceConsts, force_pair, force_sums};
+    use lahar_physics::matrix::identity;
+    let k = KernelConsts::new(2, 0.013);
+    let consts = ForceConsts::<f64> {
+        thermal: true,
+        ..water_consts(&k)
+    };
+    let mut s = force_sums(V3::of(&[0.0, 0.0]));
+    force_pair(&mut s, a, b, &identity(), r, dot(r, r, 2), &consts, 2);
+    s.heat
+}
+
+/// Heat flows from the hotter particle to the colder, and what one gains the other loses:
+/// `m_a (cp_a dT_a/dt) + m_b (cp_b dT_b/dt) = 0`, with conductivities that differ (the
+/// harmonic mean is symmetric).
+#[test]
+fn heat_flows_from_hot_to_cold_and_a_pair_conserves_it() {
+    use lahar_physics::interaction::force::ForcePoint;
+    let hot = ForcePoint::<f64> {
+        t: 350.0,
+        k: 0.6,
+        m: 0.1,
+        rho: 1001.0,
+        ..water_point(FLUID)
+    };
+    let cold = ForcePoint::<f64> {
+        t: 290.0,
+        k: 2.4,
+        m: 0.12,
+        rho: 999.0,
+        ..water_point(FLUID)
+    };
+    let r = V3::of(&[0.008, -0.003]);
+    let to_hot = heat_of(&hot, &cold, r);
+    let to_cold = heat_of(&cold, &hot, V3::of(&[-0.008, 0.003]));
+    assert!(to_hot < 0.0 && to_cold > 0.0, "{to_hot} {to_cold}");
+    let balance = hot.m * to_hot + cold.m * to_cold;
+    assert!(
+        balance.abs() < 1e-15 * (hot.m * to_hot).abs(),
+        "{balance:e}"
+    );
+    // At equal temperatures nothing flows.
+    assert_eq!(heat_of(&hot, &ForcePoint { t: 350.0, ..cold }, r), 0.0);
+}
+
+/// Each thermal wall shows a fluid particle the temperature of the linear profile it implies
+/// at the wall particle: through `T_w` on the face (isothermal), with gradient `-q / k` across
+/// it (heat flux), or the particle's own (adiabatic: no flux).
+#[test]
+fn a_thermal_wall_extends_a_linear_profile_through_its_face() {
+    use lahar_physics::interaction::force::ForcePoint;
+    use lahar_physics::interaction::heat::wall_temperature_difference;
+    let h = 0.013;
+    // The wall particle lies 0.005 behind its face (normal +y); the fluid particle 0.007
+    // in front of it and 0.004 along it.
+    let r = V3::of(&[0.004, 0.012]);
+    let wall = |thermal: u32, t: f64, q: f64| ForcePoint::<f64> {
+        thermal,
+        t,
+        q,
+        ..water_point(WALL)
+    };
+    let fluid = ForcePoint::<f64> {
+        t: 307.0,
+        ..water_point(FLUID)
+    };
+    // T = 300 + 1000 y' with y' the height above the face: 307 at the fluid particle,
+    // 295 at the wall particle.
+    let iso = wall_temperature_difference(&fluid, &wall(ISOTHERMAL, 300.0, 0.0), r, h, 2);
+    assert!((iso - 12.0).abs() < 1e-12, "{iso}");
+    // A flux of 600 W/m^2 into water (k 0.6) is the gradient -1000 K/m along +y.
+    let flux = wall_temperature_difference(&fluid, &wall(HEAT_FLUX, 0.0, 600.0), r, h, 2);
+    assert!((flux + 12.0).abs() < 1e-12, "{flux}");
+    let none = wall_temperature_difference(&fluid, &wall(ADIABATIC, 0.0, 600.0), r, h, 2);
+    assert_eq!(none, 0.0);
+    // A hot isothermal wall heats the particle, a flux into the fluid too; an adiabatic one
+    // leaves it alone.
+    assert!(heat_of(&fluid, &wall(ISOTHERMAL, 400.0, 0.0), r) > 0.0);
+    assert!(heat_of(&fluid, &wall(HEAT_FLUX, 0.0, 600.0), r) > 0.0);
+    assert_eq!(heat_of(&fluid, &wall(ADIABATIC, 400.0, 0.0), r), 0.0);
+    // A particle pushed onto the face sees the gradient of one at h/4 in front of it.
+    let on_face = V3::of(&[0.0, 0.005]);
+    let held = wall_temperature_difference(&fluid, &wall(ISOTHERMAL, 300.0, 0.0), on_face, h, 2);
+    assert!(
+        (held - 7.0 * (1.0 + 0.005 / (0.25 * h))).abs() < 1e-12,
+        "{held}"
+    );
 }
 
 /// Artificial viscosity scales with `alpha_h` in fluid pairs and with `wall_alpha_h` in wall

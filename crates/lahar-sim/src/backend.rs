@@ -72,6 +72,9 @@ pub trait Backend<const D: usize> {
     fn corrector(&mut self, model: &mut Model<D>, dt: f64);
     /// The separate terms of one fluid particle at the current state (diagnostics).
     fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64>;
+    /// The power each of `model.heat_walls` gives the fluid at the current state
+    /// (`heat::wall_heat_flows`).
+    fn wall_heat(&self, model: &Model<D>) -> Vec<f64>;
     /// Fluid quantities interpolated at points (probes and gauges) from the current state.
     fn sample(&self, model: &Model<D>, points: &[SamplePoint<D>]) -> Vec<Sample<D>>;
     /// Number of neighbour pairs in the current lists (benchmarks), where the backend keeps
@@ -163,7 +166,12 @@ pub fn sort_and_drop<const D: usize>(model: &mut Model<D>) -> Vec<Departure<D>> 
 pub fn unstable_particle<const D: usize>(m: &Model<D>) -> Option<(usize, String)> {
     let c = m.particles.core;
     let f = &m.particles.fields;
-    let (x, v, rho) = (f.vector::<D>(c.x), f.vector::<D>(c.v), f.scalar(c.rho));
+    let (x, v, rho, t) = (
+        f.vector::<D>(c.x),
+        f.vector::<D>(c.v),
+        f.scalar(c.rho),
+        f.scalar(c.t),
+    );
     let (kind, fluid, id) = (f.ints(c.kind), f.ints(c.fluid), f.ints(c.id));
     let max_dev = m.physics.max_density_deviation;
     let mut worst: Option<(u32, usize, String)> = None;
@@ -176,6 +184,8 @@ pub fn unstable_particle<const D: usize>(m: &Model<D>) -> Option<(usize, String)
             Some(format!("position is {:?}", x[i]))
         } else if !is_finite(&v[i]) {
             Some(format!("velocity is {:?}", v[i]))
+        } else if !t[i].is_finite() {
+            Some(format!("temperature is {}", t[i]))
         } else if !rho[i].is_finite() || (rho[i] / rho0 - 1.0).abs() > max_dev {
             Some(format!(
                 "density {} outside rho0 (1 ± {max_dev}) = {rho0} (1 ± {max_dev})",
@@ -243,6 +253,9 @@ impl<const D: usize> Backend<D> for Box<dyn Backend<D>> {
     }
     fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {
         (**self).particle_terms(model, index)
+    }
+    fn wall_heat(&self, model: &Model<D>) -> Vec<f64> {
+        (**self).wall_heat(model)
     }
     fn sample(&self, model: &Model<D>, points: &[SamplePoint<D>]) -> Vec<Sample<D>> {
         (**self).sample(model, points)
@@ -443,6 +456,10 @@ impl<const D: usize> Backend<D> for Cpu<D> {
 
     fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {
         passes::force::particle_terms(model, &self.neighbours, index)
+    }
+
+    fn wall_heat(&self, model: &Model<D>) -> Vec<f64> {
+        crate::heat::wall_heat_flows(model, &self.neighbours, &model.heat_walls)
     }
 
     fn pair_count(&self) -> Option<usize> {

@@ -10,6 +10,7 @@ pub mod case;
 pub mod diagnostics;
 pub mod fields;
 pub mod geometry;
+pub mod heat;
 pub mod materials;
 pub mod model;
 pub mod neighbours;

@@ -2,6 +2,7 @@
 //! parameters from it. Each fluid carries its equation of state and its rheology
 //! (PHYSICS.md §2 and §4), whose parameters may depend on temperature.
 
+use lahar_physics::codes;
 use lahar_physics::eos::{Eos, stiffness};
 use lahar_physics::rheology::{
     bi_viscosity, exponential_law, papanastasiou_viscosity, table_segment, vft_law,
@@ -199,6 +200,38 @@ impl fmt::Display for Rheology {
     }
 }
 
+/// How a fluid conducts and stores heat (PHYSICS.md §3).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Thermal {
+    /// k (W/(m K)).
+    pub conductivity: Parameter,
+    /// cp (J/(kg K)).
+    pub specific_heat: Parameter,
+    /// The volumetric thermal expansion coefficient (1/K); zero for none.
+    pub expansion: f64,
+}
+
+/// What a wall does to heat (`lahar_physics::interaction::heat`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallHeat {
+    Adiabatic,
+    /// Its face held at this temperature (K).
+    Isothermal(f64),
+    /// This flux (W/m^2) into the fluid through its face.
+    HeatFlux(f64),
+}
+
+impl WallHeat {
+    /// Its code (`lahar_physics::codes`), the temperature it holds and the flux it gives.
+    pub fn code(&self) -> (u32, Option<f64>, f64) {
+        match *self {
+            WallHeat::Adiabatic => (codes::ADIABATIC, None, 0.0),
+            WallHeat::Isothermal(t) => (codes::ISOTHERMAL, Some(t), 0.0),
+            WallHeat::HeatFlux(q) => (codes::HEAT_FLUX, None, q),
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fluid {
     pub name: String,
@@ -208,12 +241,22 @@ pub struct Fluid {
     pub rheology: Rheology,
     /// Initial temperature of its particles (K).
     pub temperature: f64,
+    /// Its conduction, in a case that conducts heat.
+    pub thermal: Option<Thermal>,
 }
 
 impl Fluid {
     /// `B = rho0 c0^2 / gamma`.
     pub fn stiffness(&self) -> f64 {
         stiffness(self.rho0, self.c0, self.gamma)
+    }
+
+    /// `(k, cp)` at temperature `t`: `(0, 1)` for a fluid that conducts nothing, whose
+    /// particles then keep their temperature.
+    pub fn heat_properties(&self, t: f64) -> (f64, f64) {
+        self.thermal.as_ref().map_or((0.0, 1.0), |th| {
+            (th.conductivity.at(t), th.specific_heat.at(t))
+        })
     }
 
     /// The equation of state as the interactions read it.

@@ -1,6 +1,7 @@
 //! The model: particles, materials and the physics terms that act on them, with every option
 //! resolved (no defaults are applied past this point).
 
+use crate::heat::HeatWall;
 use crate::materials::Fluid;
 use crate::particles::Particles;
 use crate::space::Space;
@@ -14,12 +15,13 @@ pub struct DtCoefficients {
     pub force: f64,
     pub sound: f64,
     pub viscous: f64,
+    pub thermal: f64,
 }
 
 impl DtCoefficients {
     /// The coefficient of each entry of `lahar_physics::timestep::LIMITS`.
     pub fn of_limits(&self) -> [f64; LIMITS.len()] {
-        [self.force, self.sound, self.viscous]
+        [self.force, self.sound, self.viscous, self.thermal]
     }
 }
 
@@ -29,6 +31,7 @@ impl Default for DtCoefficients {
             force: 0.3,
             sound: 0.3,
             viscous: 0.125,
+            thermal: 0.1,
         }
     }
 }
@@ -58,6 +61,14 @@ pub struct Shifting {
     pub velocity: f64,
 }
 
+/// The Boussinesq form of thermal expansion: gravity acts only through the buoyancy
+/// `-beta (T - T_ref) g` of each fluid particle (`lahar_physics::interaction::heat::buoyancy`),
+/// the uniform `rho0 g` being absorbed in the pressure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Boussinesq {
+    pub reference_temperature: f64,
+}
+
 /// The physics terms and their parameters. An absent term is `None` and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Physics<const D: usize> {
@@ -75,6 +86,8 @@ pub struct Physics<const D: usize> {
     pub measured_gradient: bool,
     /// Particle shifting after each step (`lahar_physics::interaction::shifting`).
     pub shifting: Option<Shifting>,
+    /// Thermal expansion as Boussinesq buoyancy, where the case takes that form.
+    pub boussinesq: Option<Boussinesq>,
     pub dt: DtCoefficients,
     /// Largest |rho/rho0 - 1| before the run is stopped as unstable.
     pub max_density_deviation: f64,
@@ -87,9 +100,11 @@ impl<const D: usize> Physics<D> {
         (1.0 - self.max_density_deviation).max(0.0)
     }
 
-    /// Gravity plus the constant body force: the acceleration every fluid particle feels.
+    /// Gravity plus the constant body force: the acceleration every fluid particle feels
+    /// (the body force alone under the Boussinesq form, where gravity acts as buoyancy).
     pub fn external_acceleration(&self) -> Vector<D> {
-        std::array::from_fn(|k| self.gravity[k] + self.body_force[k])
+        let g = if self.boussinesq.is_some() { 0.0 } else { 1.0 };
+        std::array::from_fn(|k| g * self.gravity[k] + self.body_force[k])
     }
 }
 
@@ -111,6 +126,8 @@ pub struct Model<const D: usize> {
     pub leaving: LeavingPolicy,
     /// Fluid particles at the start, for the leaving fraction.
     pub initial_fluid: usize,
+    /// The walls that exchange heat with the fluid (`heat.csv`).
+    pub heat_walls: Vec<HeatWall>,
 }
 
 impl<const D: usize> Model<D> {

@@ -26,7 +26,7 @@ pub struct Core {
     pub rho: RealId,
     pub p: RealId,
     pub m: RealId,
-    /// Temperature (K); constant until the heat equation joins.
+    /// Temperature (K); integrated where the case conducts heat (`Particles::enable_heat`).
     pub t: RealId,
     /// Effective viscosity `mu_eff` of the current state (PHYSICS.md §4).
     pub mu: RealId,
@@ -76,6 +76,24 @@ pub struct Particles {
     pub shear_rate: Option<RealId>,
     /// Particle shifting's per-step changes, registered only when the case shifts.
     pub shift: Option<Shift>,
+    /// Heat conduction's fields, registered only when the case conducts heat.
+    pub heat: Option<Heat>,
+}
+
+/// The fields of heat conduction (`lahar_physics::interaction::heat`): the temperature's
+/// rate and state n (temperature then joins the integrated fields), each particle's
+/// conductivity and specific heat at its temperature, and what each wall particle does to
+/// heat (its `temperature` holds an isothermal wall's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Heat {
+    pub rate: RealId,
+    pub saved: RealId,
+    pub conductivity: RealId,
+    pub specific_heat: RealId,
+    /// `codes::ADIABATIC`, `ISOTHERMAL` or `HEAT_FLUX`.
+    pub wall: IntId,
+    /// W/m^2 into the fluid, of a `HEAT_FLUX` wall particle.
+    pub flux: RealId,
 }
 
 /// A fluid particle's shift and the changes of its carried fields, per unit `U dt`
@@ -134,6 +152,7 @@ impl Particles {
             integrated,
             shear_rate: None,
             shift: None,
+            heat: None,
         }
     }
 
@@ -153,6 +172,29 @@ impl Particles {
             density: f.add_real("shift_density", 1, Role::Scratch),
             velocity: f.add_real("shift_velocity", dim, Role::Scratch),
         })
+    }
+
+    /// Registers heat conduction's fields and integrates the temperature, once.
+    pub fn enable_heat(&mut self) -> Heat {
+        if let Some(heat) = self.heat {
+            return heat;
+        }
+        let f = &mut self.fields;
+        let heat = Heat {
+            rate: f.add_real("temperature_rate", 1, Role::Derived),
+            saved: f.add_real("temperature_n", 1, Role::Scratch),
+            conductivity: f.add_real("conductivity", 1, Role::Derived),
+            specific_heat: f.add_real("specific_heat", 1, Role::Derived),
+            wall: f.add_int("wall_thermal", Role::State),
+            flux: f.add_real("wall_heat_flux", 1, Role::State),
+        };
+        self.integrated.push(Integrated {
+            field: self.core.t,
+            rate: heat.rate,
+            saved: heat.saved,
+        });
+        self.heat = Some(heat);
+        heat
     }
 
     pub fn len(&self) -> usize {

@@ -1,7 +1,8 @@
 //! Regression series: every shipped case stepped 200 times on the CPU, with its output
 //! written as a user's run writes it (VTU, probes, gauges, diagnostics, checkpoint) and one
 //! neighbour rebuild forced half-way, and a row of diagnostics and probe values recorded
-//! every 50 steps. The series are stored beside the tests; a stored series that the code no
+//! every 50 steps (with the thermal energy, the fluid's temperature range and the heat through
+//! each thermal wall where the case conducts heat). The series are stored beside the tests; a stored series that the code no
 //! longer reproduces to [`TOLERANCE`] is a drift.
 //!
 //! CPU runs are deterministic at any thread count, so the tolerance is tight: it lets a
@@ -142,6 +143,16 @@ fn series_dim<const D: usize>(case: &Case, dir: &Path) -> Result<Series, String>
         }
     }
     columns.extend(run.gauges.iter().map(|g| g.name.clone()));
+    if run.sim.model.particles.heat.is_some() {
+        columns.extend(["thermal_energy", "min_temperature", "max_temperature"].map(String::from));
+        columns.extend(
+            run.sim
+                .model
+                .heat_walls
+                .iter()
+                .map(|w| format!("{}_W", w.name)),
+        );
+    }
     let mut rows = vec![row(&run)];
     let never = AtomicBool::new(false);
     for k in 1..=STEPS / EVERY {
@@ -190,5 +201,13 @@ fn row<const D: usize>(run: &Run<D, Cpu<D>>) -> Vec<f64> {
         sim.backend.sorts as f64,
     ];
     out.extend(readings(&sim.backend, m, &run.probes, &run.gauges));
+    if m.particles.heat.is_some() {
+        let t = f.scalar(c.t);
+        let fluid = (0..f.len()).filter(|&i| kind[i] == Kind::FLUID);
+        out.push(s.thermal_energy);
+        out.push(fluid.clone().map(|i| t[i]).fold(f64::INFINITY, f64::min));
+        out.push(fluid.map(|i| t[i]).fold(f64::NEG_INFINITY, f64::max));
+        out.extend(sim.backend.wall_heat(m));
+    }
     out
 }

@@ -80,6 +80,8 @@ struct Outputs {
     probes_csv: Option<CsvSeries>,
     gauges_csv: Option<CsvSeries>,
     diag_csv: CsvSeries,
+    /// The power each wall that exchanges heat gives the fluid, at the diagnostics times.
+    heat_csv: Option<CsvSeries>,
     /// Every fluid particle removed: when, which, where, how fast, and how it left.
     removed_csv: CsvSeries,
     /// The readings of probes and gauges at the recent steps, from which each row is
@@ -290,10 +292,26 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             gauges_csv: (!self.gauges.is_empty()).then(|| series("gauges.csv", gauge_header, 1)),
             diag_csv: series(
                 "diagnostics.csv",
-                diagnostics_header(&self.sim.backend.limit_names()),
+                diagnostics_header(
+                    &self.sim.backend.limit_names(),
+                    self.sim.model.particles.heat.is_some(),
+                ),
                 2,
             ),
             removed_csv: series("removed.csv", removed_header::<D>(), 4),
+            heat_csv: (!self.sim.model.heat_walls.is_empty()).then(|| {
+                let header = std::iter::once("t".to_string())
+                    .chain(
+                        self.sim
+                            .model
+                            .heat_walls
+                            .iter()
+                            .map(|w| format!("{}_W", w.name)),
+                    )
+                    .collect::<Vec<_>>()
+                    .join(",");
+                series("heat.csv", header, 5)
+            }),
             history,
         }
     }
@@ -495,7 +513,15 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             behind.depth / self.sim.model.dp,
             1.0 / self.sim.model.kernel.gradient_scale
         ));
+        if self.sim.model.particles.heat.is_some() {
+            row.push_str(&format!(",{:.15e}", s.thermal_energy));
+        }
         o.diag_csv.push(row);
+        if let Some(csv) = o.heat_csv.as_mut() {
+            let flows = self.sim.backend.wall_heat(&self.sim.model);
+            let row: String = flows.iter().map(|q| format!(",{q:.9e}")).collect();
+            csv.push(format!("{t:.6}{row}"));
+        }
     }
 
     fn snapshot(&mut self, o: &mut Outputs) -> Result<(), RunError> {
@@ -519,6 +545,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             o.gauges_csv.as_ref(),
             Some(&o.diag_csv),
             Some(&o.removed_csv),
+            o.heat_csv.as_ref(),
         ]
         .into_iter()
         .flatten()
@@ -551,6 +578,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
                 o.diag_csv.len() as u64,
                 o.collection.len() as u64,
                 o.removed_csv.len() as u64,
+                o.heat_csv.as_ref().map_or(0, |c| c.len()) as u64,
             ],
             readings: o.history.flat(),
             gradient: self.sim.model.physics.measured_gradient.then_some([
@@ -589,12 +617,14 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
 
 /// The columns of `diagnostics.csv`: one `dt_<name>` per dt limit; the fluid removed so far
 /// (all, then by how it left), the fluid behind the walls' no-slip planes now (how many,
-/// and the deepest in dp) and the moment the plain kernel gradient is divided by.
-fn diagnostics_header(limit_names: &[&str]) -> String {
+/// and the deepest in dp), the moment the plain kernel gradient is divided by and, where the
+/// case conducts heat, the fluid's thermal energy `sum m cp T`.
+fn diagnostics_header(limit_names: &[&str], thermal: bool) -> String {
     let limits: String = limit_names.iter().map(|n| format!(",dt_{n}")).collect();
     format!(
         "t,step,dt,limit,limit_particle{limits},kinetic_energy,fluid_particles,removed,volume,\
-         left_open_side,left_over_wall,left_through_wall,behind_walls,behind_walls_depth_dp,kernel_moment"
+         left_open_side,left_over_wall,left_through_wall,behind_walls,behind_walls_depth_dp,kernel_moment{}",
+        if thermal { ",thermal_energy" } else { "" }
     )
 }
 

@@ -1,6 +1,8 @@
 //! Validations: shipped cases run against analytic solutions or experiments, each giving
 //! numbers (a [`Report`]) and PNG figures.
 
+pub mod cavity;
+pub mod conduction;
 pub mod hydrostatic;
 pub mod plot;
 pub mod poiseuille;
@@ -143,12 +145,32 @@ pub fn box_span(case: &Case, axis: usize) -> Option<(f64, f64)> {
         .iter()
         .filter_map(|s| match s {
             Shape::FluidBox { min, max, .. }
-            | Shape::WallBox { min, max }
+            | Shape::WallBox { min, max, .. }
             | Shape::Tank { min, max, .. }
-            | Shape::ObstacleBox { min, max } => Some((*min.get(axis)?, *max.get(axis)?)),
+            | Shape::ObstacleBox { min, max, .. } => Some((*min.get(axis)?, *max.get(axis)?)),
             _ => None,
         })
         .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+}
+
+/// The case with every periodic axis set to the narrowest period the neighbour search
+/// allows (three cells), for flows that depend only on the other axes.
+pub fn narrowest<const D: usize>(case: &Case) -> Result<Case, Box<dyn std::error::Error>> {
+    let p = &case.file.particles;
+    let (dp, cell) = (
+        p.dp,
+        lahar_sim::model::search_radius(p.h_factor.unwrap_or(1.3) * p.dp),
+    );
+    let length = (3.0 * cell / dp - 1e-9).ceil() * dp;
+    let mut out = case.clone();
+    for axis in &case.file.domain.periodic {
+        let axis = ["x", "y", "z"]
+            .iter()
+            .position(|a| a == axis)
+            .ok_or_else(|| format!("unknown periodic axis `{axis}`"))?;
+        out = with_period(&out, axis, length)?;
+    }
+    Ok(out)
 }
 
 /// Sets the period of axis `axis` to `length`: the domain's `max` and every geometry `max`

@@ -11,7 +11,7 @@
 //! the kinetic energy changed by less than [`STEADY_TOLERANCE`] (relative) over the last
 //! [`STEADY_FRACTION`] of it (the last second of the paper's 7 s).
 
-use super::{Control, Report, ValidationResult, run_to_end, with_period, with_replaced};
+use super::{Control, Report, ValidationResult, narrowest, run_to_end, with_replaced};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::{self, Case};
 use lahar_sim::materials::Rheology;
@@ -125,12 +125,17 @@ pub struct Profile {
 
 /// Relative kinetic-energy change over the last `window` seconds of a `diagnostics.csv`.
 fn steadiness(diagnostics: &str, window: f64) -> Option<f64> {
+    let ke = diagnostics
+        .lines()
+        .next()?
+        .split(',')
+        .position(|c| c == "kinetic_energy")?;
     let rows: Vec<(f64, f64)> = diagnostics
         .lines()
         .skip(1)
         .filter_map(|l| {
             let cols: Vec<&str> = l.split(',').collect();
-            Some((cols.first()?.parse().ok()?, cols.get(8)?.parse().ok()?))
+            Some((cols.first()?.parse().ok()?, cols.get(ke)?.parse().ok()?))
         })
         .collect();
     let &(t_end, ke_end) = rows.last()?;
@@ -192,20 +197,6 @@ pub fn profile_at<const D: usize>(
         steadiness,
         end_time: run.sim.time,
     })
-}
-
-/// The case with each periodic axis three neighbour cells long, in whole particle spacings.
-fn narrowest<const D: usize>(case: &Case) -> Result<Case, Box<dyn std::error::Error>> {
-    let model = case::build::<D>(case)?.model;
-    let (dp, cell) = (model.dp, model.search_radius());
-    let length = (3.0 * cell / dp - 1e-9).ceil() * dp;
-    let mut out = case.clone();
-    for axis in (0..D).filter(|&k| model.space.periodic[k]) {
-        if model.space.max[axis] - model.space.min[axis] > length + 1e-9 * dp {
-            out = with_period(&out, axis, length)?;
-        }
-    }
-    Ok(out)
 }
 
 /// Largest L2 error (relative to the peak velocity) at 32 particles across the gap and finer.

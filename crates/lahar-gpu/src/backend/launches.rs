@@ -65,6 +65,7 @@ impl<R: Runtime> Gpu<R> {
             std::f32::consts::LN_10,
             f32::MAX,
             viscosity::Viscous::<f32>::bind(self),
+            model.particles.heat.is_some(),
             D as u32,
         );
     }
@@ -115,6 +116,7 @@ impl<R: Runtime> Gpu<R> {
             force::Rates::<f32>::bind(self),
             packed.arg(),
             model.fluids.len() > 1,
+            model.particles.heat.is_some(),
             D as u32,
         );
         if measure {

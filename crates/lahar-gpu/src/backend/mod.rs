@@ -37,6 +37,17 @@ use lahar_sim::probes::{Sample, SamplePoint};
 use lahar_sim::vector::Vector;
 use std::time::Instant;
 
+/// The fields a case registers only where it needs them (`Particles::enable_shear_rate`,
+/// `enable_heat`), which kernels bind in every case.
+const OPTIONAL: [&str; 6] = [
+    "shear_rate",
+    "conductivity",
+    "specific_heat",
+    "temperature_rate",
+    "wall_thermal",
+    "wall_heat_flux",
+];
+
 /// Threads per workgroup: at 256, 16 M particles stay within the 65 535 workgroups one
 /// dimension of a dispatch allows.
 const BLOCK: u32 = 256;
@@ -102,8 +113,9 @@ pub struct Gpu<R: Runtime> {
     /// Each particle's cell at the last build, and the cell ranges of that build.
     cell: Buf,
     cell_start: Buf,
-    /// Scratch for the shear rate when no fluid needs it (the viscosity kernel writes one).
-    shear_scratch: Buf,
+    /// What kernels bind for a field of [`OPTIONAL`] that the case does not register: they
+    /// read and write none of it then (zeros all the same).
+    scratch: Buf,
     n: usize,
     /// Synchronise after each pass so that `timings` attributes time to passes (benchmarks).
     pub profile: bool,
@@ -137,7 +149,7 @@ impl<R: Runtime> Gpu<R> {
             x32: empty.clone(),
             cell: empty.clone(),
             cell_start: empty.clone(),
-            shear_scratch: empty,
+            scratch: empty,
             n: 0,
             profile: false,
             device_sorts: 0,
@@ -248,14 +260,19 @@ impl<R: Runtime> Gpu<R> {
             ("gamma", self.f32_buf(&per_fluid(&|f| f.gamma))),
             ("c0", self.f32_buf(&per_fluid(&|f| f.c0))),
             (
-                "delta_h_c0",
-                self.f32_buf(&f32s(
+                "force_constants",
+                self.f32_buf(
                     &(0..model.fluids.len())
-                        .map(|f| force_consts(model, f).delta_h_c0)
+                        .flat_map(|f| force::constants_row(&force_consts(model, f)))
                         .collect::<Vec<_>>(),
+                ),
+            ),
+            (
+                "forces",
+                self.f32_buf(&f32s(
+                    &[model.physics.gravity, model.physics.external_acceleration()].concat(),
                 )),
             ),
-            ("gravity", self.f32_buf(&f32s(&model.physics.gravity))),
             (
                 "external",
                 self.f32_buf(&f32s(&model.physics.external_acceleration())),
@@ -311,7 +328,7 @@ impl<R: Runtime> Gpu<R> {
         let cells = neighbours::cells_of(&model.space, f.vector::<D>(core.x_built));
         self.cell_start = self.u32_buf(&neighbours::cell_ranges(&cells, model.space.cell_count()));
         self.cell = self.u32_buf(&cells);
-        self.shear_scratch = self.empty(self.n, 4);
+        self.scratch = self.u32_buf(&vec![0; self.n.max(1)]);
     }
 
     /// The host fields from the device (resized to the device's particle count).
@@ -358,8 +375,8 @@ impl<R: Runtime> Named<R> for Gpu<R> {
             Some(&self.real[i].buf)
         } else if let Some(i) = self.int_names.iter().position(|n| *n == name) {
             Some(&self.int[i])
-        } else if name == "shear_rate" {
-            Some(&self.shear_scratch)
+        } else if OPTIONAL.contains(&name) {
+            Some(&self.scratch)
         } else {
             self.consts()
                 .named
@@ -473,6 +490,17 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         lahar_sim::passes::force::particle_terms(&host, &lists, index)
     }
 
+    /// On the host, in f64, from the device's state: output times only.
+    fn wall_heat(&self, model: &Model<D>) -> Vec<f64> {
+        if model.heat_walls.is_empty() {
+            return Vec::new();
+        }
+        let mut host = model.clone();
+        self.download(&mut host);
+        let lists = backend::host_lists(&host);
+        lahar_sim::heat::wall_heat_flows(&host, &lists, &host.heat_walls)
+    }
+
     fn sample(&self, model: &Model<D>, points: &[SamplePoint<D>]) -> Vec<Sample<D>> {
         if points.is_empty() {
             return Vec::new();
@@ -562,7 +590,8 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
     /// Summed on the device in f64, in stages of fixed shape.
     fn summary(&self, _model: &Model<D>) -> Summary {
         let threads = self.n.div_ceil(REDUCE_SPAN).max(1);
-        let partial = self.empty(6 * threads, 8);
+        let rows = reduce::SUMMARY_ROWS as usize;
+        let partial = self.empty(rows * threads, 8);
         reduce::summary_stage::launch::<f32, f64, R>(
             &self.client,
             Self::blocks(threads),
@@ -572,13 +601,14 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             partial.arg(),
             D as u32,
         );
-        let partial = self.sum_rows::<f64>(partial, threads, 6, 8);
+        let partial = self.sum_rows::<f64>(partial, threads, rows, 8);
         let s = self.read::<f64>(&[&partial]).remove(0);
         Summary {
             kinetic_energy: s[0],
             fluid_particles: s[1] as usize,
             volume: s[2],
             momentum: [s[3], s[4], s[5]],
+            thermal_energy: s[6],
         }
     }
 }

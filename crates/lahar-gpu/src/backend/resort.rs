@@ -151,7 +151,6 @@ impl<R: Runtime> Gpu<R> {
         self.cell = cell;
         self.cell_start = new_start;
         self.n = kept;
-        self.shear_scratch = self.empty(kept, 4);
         self.device_sorts += 1;
         true
     }

@@ -10,6 +10,7 @@ use lahar_physics::codes::FLUID;
 use lahar_physics::interaction::force::{
     ForceConsts, ForcePoint, ForceSums, acceleration, density_rate, force_pair, force_sums, packing,
 };
+use lahar_physics::interaction::heat::{buoyancy, temperature_rate};
 use lahar_physics::interaction::{in_support, lends_mirror_velocity};
 use lahar_physics::matrix::{M3, identity};
 use lahar_physics::vector::{V3, zero};
@@ -30,22 +31,44 @@ bound! {
         l: F = "correction",
         kind: u32 = "kind",
         fluid: u32 = "fluid",
-        rho0_of: F = "rho0",
+        constants: F = "force_constants",
+        t: F = "temperature",
+        k: F = "conductivity",
+        thermal: u32 = "wall_thermal",
+        q: F = "wall_heat_flux",
     }
 }
 
+/// The entries of each fluid's row of `force_constants`, `CONSTANTS` a row: the physics
+/// terms' constants and the EOS constants walls read in a case with several fluids. One
+/// array rather than one per constant: lavapipe lets a kernel bind 32 storage buffers.
+pub const CONSTANTS: usize = 7;
+pub const DELTA_H_C0: usize = 0;
+pub const RHO0: usize = 1;
+pub const C0: usize = 2;
+pub const STIFFNESS: usize = 3;
+pub const GAMMA: usize = 4;
+/// The Boussinesq `beta` (zero without that form) and `T_ref`.
+pub const EXPANSION: usize = 5;
+pub const REFERENCE_TEMPERATURE: usize = 6;
+
+/// Row `fluid` of `force_constants` as the host uploads it.
+pub fn constants_row(k: &ForceConsts<f64>) -> [f32; CONSTANTS] {
+    let mut row = [0.0; CONSTANTS];
+    row[DELTA_H_C0] = k.delta_h_c0 as f32;
+    row[RHO0] = k.rho0 as f32;
+    row[C0] = k.c0 as f32;
+    row[STIFFNESS] = k.stiffness as f32;
+    row[GAMMA] = k.gamma as f32;
+    row[EXPANSION] = k.expansion as f32;
+    row[REFERENCE_TEMPERATURE] = k.reference_temperature as f32;
+    row
+}
+
 bound! {
-    /// The physics terms' constants: per-fluid arrays (`delta h c0`, `rho0`, `c0`) and
-    /// vectors of length `dim` (gravity, gravity plus body force); the EOS constants for the
-/// walls of a case with several fluids.
+    /// Gravity, then the external acceleration, `dim` components each.
     pub struct Terms<F> => TermsLaunch {
-        delta_h_c0: F = "delta_h_c0",
-        rho0: F = "rho0",
-        c0: F = "c0",
-        stiffness: F = "stiffness",
-        gamma: F = "gamma",
-        gravity: F = "gravity",
-        external: F = "external",
+        forces: F = "forces",
     }
 }
 
@@ -54,6 +77,8 @@ bound! {
     pub struct Rates<F> => RatesLaunch {
         acc: F = "acceleration",
         drho: F = "density_rate",
+        cp: F = "specific_heat",
+        dt_dt: F = "temperature_rate",
     }
 }
 
@@ -65,14 +90,16 @@ pub struct Home<F: Float> {
     pub consts: ForceConsts<F>,
 }
 
-/// Particle `i`; its fluid's `rho0` only where the case has several fluids, a wall's normal and
-/// depth only where `wall_normal` (the wall pairs' artificial viscosity reads them).
+/// Particle `i`; its fluid's `rho0` only where the case has several fluids, its heat only where
+/// it is `thermal`, a wall's normal and depth only where `wall_normal` (the wall pairs'
+/// artificial viscosity reads them) or `thermal`.
 #[cube]
 fn point<F: Float>(
     s: &State<F>,
     i: usize,
     wall_normal: u32,
     #[comptime] several_fluids: bool,
+    #[comptime] thermal: bool,
     #[comptime] dim: u32,
 ) -> ForcePoint<F> {
     let v = load::<F>(&s.v, i, dim);
@@ -82,13 +109,26 @@ fn point<F: Float>(
     }
     let mut rho0 = F::new(0.0);
     if several_fluids {
-        rho0 = s.rho0_of[s.fluid[i] as usize];
+        rho0 = s.constants[s.fluid[i] as usize * CONSTANTS + RHO0];
     }
     let mut normal = zero::<F>();
     let mut depth = F::new(0.0);
-    if wall_normal == 1u32 && s.kind[i] != FLUID {
+    if (thermal || wall_normal == 1u32) && s.kind[i] != FLUID {
         normal = load::<F>(&s.normal, i, dim);
         depth = s.depth[i];
+    }
+    let mut t = F::new(0.0);
+    let mut k = F::new(0.0);
+    let mut wall_thermal = 0u32;
+    let mut q = F::new(0.0);
+    if thermal {
+        t = s.t[i];
+        if s.kind[i] == FLUID {
+            k = s.k[i];
+        } else {
+            wall_thermal = s.thermal[i];
+            q = s.q[i];
+        }
     }
     ForcePoint::<F> {
         v,
@@ -103,6 +143,10 @@ fn point<F: Float>(
         rho0,
         normal,
         depth,
+        t,
+        k,
+        thermal: wall_thermal,
+        q,
     }
 }
 
@@ -126,6 +170,7 @@ impl<F: Real> Gather<F> for State<F> {
                 b,
                 home.consts.wall_normal,
                 home.consts.several_fluids,
+                home.consts.thermal,
                 dim,
             );
             force_pair::<F>(sums, &home.point, &pb, &home.l, r, r2, &home.consts, dim);
@@ -136,8 +181,9 @@ impl<F: Real> Gather<F> for State<F> {
 /// `diffusion`, `hydrostatic`, `artificial`, `wall_normal`, `correct` and `measure` are 0 or 1;
 /// `alpha` is the artificial viscosity's alpha, `wall_alpha` its alpha in pairs with walls,
 /// `wall_normal` whether those damp only the relative velocity along the wall's normal; `several_fluids`
-/// whether the case has more than one fluid. Where `measure` is 1, `packed[2 a ..]` is
-/// particle `a`'s [`packing`] ((0, 0) for a wall particle).
+/// whether the case has more than one fluid, `thermal` whether it conducts heat (then it writes
+/// `temperature_rate`). Where `measure` is 1, `packed[2 a ..]` is particle `a`'s [`packing`]
+/// ((0, 0) for a wall particle).
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn force<F: Real>(
@@ -157,6 +203,7 @@ pub fn force<F: Real>(
     out: &mut Rates<F>,
     packed: &mut Array<F>,
     #[comptime] several_fluids: bool,
+    #[comptime] thermal: bool,
     #[comptime] dim: u32,
 ) {
     let a = ABSOLUTE_POS;
@@ -165,14 +212,14 @@ pub fn force<F: Real>(
         packed[2 * a + 1] = F::new(0.0);
     }
     if a < s.rho.len() && s.kind[a] == FLUID {
-        let fa = s.fluid[a] as usize;
+        let row = s.fluid[a] as usize * CONSTANTS;
         let mut l = identity::<F>();
         if correct == 1u32 {
             l = load_upper::<F>(&s.l, a, dim);
         }
         let home = Home::<F> {
             // The home particle is fluid: it has no wall normal to load.
-            point: point::<F>(s, a, 0u32, several_fluids, dim),
+            point: point::<F>(s, a, 0u32, several_fluids, thermal, dim),
             l,
             consts: ForceConsts::<F> {
                 h,
@@ -181,22 +228,28 @@ pub fn force<F: Real>(
                 h2: h * h,
                 diffusion,
                 hydrostatic,
-                delta_h_c0: terms.delta_h_c0[fa],
-                rho0: terms.rho0[fa],
-                c0: terms.c0[fa],
+                delta_h_c0: s.constants[row + DELTA_H_C0],
+                rho0: s.constants[row + RHO0],
+                c0: s.constants[row + C0],
                 artificial,
                 alpha_h: alpha * h,
                 wall_alpha_h: wall_alpha * h,
                 wall_normal,
-                gravity: load::<F>(&terms.gravity, 0usize, dim),
+                gravity: load::<F>(&terms.forces, 0usize, dim),
                 several_fluids,
-                stiffness: terms.stiffness[fa],
-                gamma: terms.gamma[fa],
+                stiffness: s.constants[row + STIFFNESS],
+                gamma: s.constants[row + GAMMA],
                 correct,
                 measure,
+                thermal,
+                expansion: s.constants[row + EXPANSION],
+                reference_temperature: s.constants[row + REFERENCE_TEMPERATURE],
             },
         };
-        let mut sums = force_sums::<F>(load::<F>(&terms.external, 0usize, dim));
+        let mut sums = force_sums::<F>(load::<F>(&terms.forces, 1usize, dim));
+        if thermal {
+            buoyancy::<F>(&mut sums, home.point.t, &home.consts, dim);
+        }
         walk::<F, State<F>>(
             s,
             &home,
@@ -208,6 +261,9 @@ pub fn force<F: Real>(
         );
         store::<F>(&mut out.acc, a, acceleration::<F>(&sums, dim), dim);
         out.drho[a] = density_rate::<F>(&sums);
+        if thermal {
+            out.dt_dt[a] = temperature_rate::<F>(&sums, out.cp[a]);
+        }
         if measure == 1u32 {
             let pk = packing::<F>(&sums, h, dim);
             packed[2 * a] = pk.0;

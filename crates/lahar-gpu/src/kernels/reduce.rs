@@ -46,13 +46,20 @@ bound! {
         v: F = "velocity",
         m: F = "mass",
         rho: F = "density",
+        t: F = "temperature",
+        cp: F = "specific_heat",
         kind: u32 = "kind",
     }
 }
 
+/// Rows of the global diagnostics' sums.
+pub const SUMMARY_ROWS: u32 = 7;
+
 /// First stage of the global diagnostics (PHYSICS.md §7 output): thread `t` of `threads` sums,
 /// in f64, over fluid particles `t, t + threads, ...` the kinetic energy `m v^2 / 2`, the
-/// count, the volume `m / rho` and the momentum `m v` (three slots), into `out[6 t ..]`.
+/// count, the volume `m / rho`, the momentum `m v` (three slots) and the thermal energy
+/// `m cp T` (zero where the case conducts no heat: its `specific_heat` binds zeros), into
+/// `out[SUMMARY_ROWS t ..]`.
 #[cube(launch)]
 pub fn summary_stage<F: Float, P: Float>(
     s: &Summed<F>,
@@ -68,6 +75,7 @@ pub fn summary_stage<F: Float, P: Float>(
         let mut p0 = P::new(0.0);
         let mut p1 = P::new(0.0);
         let mut p2 = P::new(0.0);
+        let mut heat = P::new(0.0);
         let mut i = t;
         loop {
             if i >= s.kind.len() as u32 {
@@ -89,16 +97,18 @@ pub fn summary_stage<F: Float, P: Float>(
                 p0 += mi * v0;
                 p1 += mi * v1;
                 p2 += mi * v2;
+                heat += mi * P::cast_from(s.cp[iu]) * P::cast_from(s.t[iu]);
             }
             i += threads;
         }
-        let o = t as usize * 6;
+        let o = (t * SUMMARY_ROWS) as usize;
         out[o] = ke;
         out[o + 1] = count;
         out[o + 2] = volume;
         out[o + 3] = p0;
         out[o + 4] = p1;
         out[o + 5] = p2;
+        out[o + 6] = heat;
     }
 }
 

@@ -27,6 +27,8 @@ bound! {
         rho: F = "density",
         mu: F = "viscosity",
         cs: F = "sound_speed",
+        k: F = "conductivity",
+        cp: F = "specific_heat",
         kind: u32 = "kind",
     }
 }
@@ -53,6 +55,8 @@ pub fn limit<F: Real>(
                 c: s.cs[i],
                 rho: s.rho[i],
                 mu: s.mu[i],
+                cp: s.cp[i],
+                k: s.k[i],
             };
             dt = particle_limit::<F>(which, &p, coefficient, h, big);
         }
@@ -66,14 +70,15 @@ bound! {
         x: P = "position",
         v: F = "velocity",
         rho: F = "density",
+        t: F = "temperature",
         kind: u32 = "kind",
         fluid: u32 = "fluid",
         rho0: F = "rho0",
     }
 }
 
-/// 0 for a fluid particle whose position or velocity is not finite or whose density is
-/// outside `rho0 (1 ± max_dev)`, 1 elsewhere. NaN fails every ordered comparison, so a
+/// 0 for a fluid particle whose position, velocity or temperature is not finite or whose
+/// density is outside `rho0 (1 ± max_dev)`, 1 elsewhere. NaN fails every ordered comparison, so a
 /// component is finite exactly when `|c| <= big` holds.
 #[cube(launch)]
 pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
@@ -94,6 +99,10 @@ pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
                 if !finite {
                     good = 0u32;
                 }
+            }
+            let t_finite = F::abs(s.t[i]) <= big;
+            if !t_finite {
+                good = 0u32;
             }
             let rho0 = s.rho0[s.fluid[i] as usize];
             let in_range = F::abs(s.rho[i] / rho0 - F::new(1.0)) <= max_dev;

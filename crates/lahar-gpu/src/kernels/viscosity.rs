@@ -3,8 +3,11 @@
 //! its corrected velocity gradient, as the CPU pass computes them (same neighbour order, same
 //! correction, same fallback where the correction matrix is nearly singular).
 //!
-//! A rheological parameter of fluid `f` is entry `3 f + i` (i = 0: K, 1: n, 2: tau0) of the
-//! law arrays, whose `law` is one of `lahar_physics::codes` (`LAW_CONSTANT`: `c0`;
+//! Where the case conducts heat, it also writes each fluid particle's conductivity and
+//! specific heat at its temperature.
+//!
+//! Parameter `i` of fluid `f` (`codes::CONSISTENCY`, ..., `SPECIFIC_HEAT`) is entry
+//! `PARAMETERS f + i` of the law arrays, whose `law` is one of `lahar_physics::codes` (`LAW_CONSTANT`: `c0`;
 //! `LAW_EXPONENTIAL`: `c0 exp(-c1 (T - c2))`; `LAW_VFT`: `10^(c0 + c1 / (T - c2))`;
 //! `LAW_TABLE`: `table_len` points from `table_start` in `table_t`, `table_p`).
 
@@ -12,7 +15,10 @@ use super::cells::{Gather, Grid, load, walk};
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
-use lahar_physics::codes::{FLUID, LAW_EXPONENTIAL, LAW_TABLE, LAW_VFT, PAPANASTASIOU};
+use lahar_physics::codes::{
+    CONDUCTIVITY, CONSISTENCY, FLUID, INDEX, LAW_EXPONENTIAL, LAW_TABLE, LAW_VFT, PAPANASTASIOU,
+    PARAMETERS, SPECIFIC_HEAT, YIELD_STRESS,
+};
 use lahar_physics::interaction::gradient::{
     GradientSums, gradient_pair, gradient_sums, shear_rate_of, velocity_gradient,
 };
@@ -42,7 +48,7 @@ bound! {
     }
 }
 
-/// Parameter `j` (= 3 f + i) at temperature `t`.
+/// Parameter `j` (= PARAMETERS f + i) at temperature `t`.
 #[cube]
 fn parameter<F: Real>(r: &Rheology<F>, j: usize, t: F, ln10: F, big: F) -> F {
     let law = r.law[j];
@@ -93,6 +99,8 @@ bound! {
     pub struct Viscous<F> => ViscousLaunch {
         mu: F = "viscosity",
         gd: F = "shear_rate",
+        k: F = "conductivity",
+        cp: F = "specific_heat",
     }
 }
 
@@ -140,8 +148,9 @@ impl<F: Real> Gather<F> for State<F> {
     }
 }
 
-/// Writes `mu` (and `gd`, the shear rate) of every fluid particle. `ln10` is ln 10 and `big`
-/// the largest finite value (the VFT law below its divergence).
+/// Writes `mu` (and `gd`, the shear rate; `k` and `cp` where the case is `thermal`) of every
+/// fluid particle. `ln10` is ln 10 and `big` the largest finite value (the VFT law below its
+/// divergence).
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn viscosity<F: Real>(
@@ -153,6 +162,7 @@ pub fn viscosity<F: Real>(
     ln10: F,
     big: F,
     out: &mut Viscous<F>,
+    #[comptime] thermal: bool,
     #[comptime] dim: u32,
 ) {
     let a = ABSOLUTE_POS;
@@ -180,9 +190,14 @@ pub fn viscosity<F: Real>(
             out.gd[a] = gd;
         }
         let t = s.t[a];
-        let k = parameter::<F>(r, 3 * fa, t, ln10, big);
-        let n = parameter::<F>(r, 3 * fa + 1, t, ln10, big);
-        let tau0 = parameter::<F>(r, 3 * fa + 2, t, ln10, big);
+        let of = PARAMETERS * fa;
+        let k = parameter::<F>(r, of + CONSISTENCY, t, ln10, big);
+        let n = parameter::<F>(r, of + INDEX, t, ln10, big);
+        let tau0 = parameter::<F>(r, of + YIELD_STRESS, t, ln10, big);
+        if thermal {
+            out.k[a] = parameter::<F>(r, of + CONDUCTIVITY, t, ln10, big);
+            out.cp[a] = parameter::<F>(r, of + SPECIFIC_HEAT, t, ln10, big);
+        }
         if r.regularisation[fa] == PAPANASTASIOU {
             out.mu[a] = papanastasiou_viscosity::<F>(
                 k,

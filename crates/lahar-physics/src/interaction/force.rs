@@ -1,9 +1,11 @@
 //! The force interaction (PHYSICS.md §3): a fluid particle's density rate (continuity and
 //! density diffusion inside one fluid) and acceleration (pressure, Morris viscosity,
-//! artificial viscosity, gravity and body force), gathered term by term so that an
-//! instability can be traced to the term that produced it.
+//! artificial viscosity, gravity and body force) and, in a case that conducts heat, its
+//! temperature rate (`interaction::heat`), gathered term by term so that an instability can
+//! be traced to the term that produced it.
 
 use super::correction::corrected;
+use super::heat::heat_pair;
 use super::{SAME_FLUID, WALL_NEIGHBOUR, in_support, relation};
 use crate::eos::cole_density;
 use crate::kernel::wendland_f;
@@ -30,9 +32,16 @@ pub struct ForcePoint<F: Float> {
     /// where walls serve several fluids (else unused).
     pub rho0: F,
     /// A wall particle's unit normal into the fluid and how far it lies behind its face (zero
-    /// for a fluid particle, and where the interaction does not read them: `wall_normal` 0).
+    /// for a fluid particle, and where the interaction reads neither: no wall-normal
+    /// dissipation, no heat).
     pub normal: V3<F>,
     pub depth: F,
+    /// Temperature and conductivity (zero where the case conducts no heat); a wall's thermal
+    /// condition (`codes::ADIABATIC`, ...) and the flux it gives (`interaction::heat`).
+    pub t: F,
+    pub k: F,
+    pub thermal: u32,
+    pub q: F,
 }
 
 /// The constants of the interaction for a particle of one fluid. Flags are 0 or 1.
@@ -71,6 +80,14 @@ pub struct ForceConsts<F: Float> {
     pub correct: u32,
     /// Whether the sums take the kernel's moment ([`packing`]).
     pub measure: u32,
+    /// Whether the case conducts heat: known when a kernel is compiled, so that a case
+    /// without heat carries none of it.
+    #[cube(comptime)]
+    pub thermal: bool,
+    /// The Boussinesq expansion `beta` of the particle's fluid (zero without that form) and
+    /// the temperature it is measured from (`interaction::heat::buoyancy`).
+    pub expansion: F,
+    pub reference_temperature: F,
 }
 
 /// The terms of one particle's rates, summed over its neighbours.
@@ -86,6 +103,8 @@ pub struct ForceSums<F: Float> {
     /// the kernel's moment matrix and the gradient of the kernel sum ([`packing`]).
     pub moment: F,
     pub first: V3<F>,
+    /// `cp_a dT_a/dt` (`interaction::heat`).
+    pub heat: F,
 }
 
 /// Empty sums, with the external acceleration (gravity plus body force) every fluid particle
@@ -102,6 +121,7 @@ pub fn force_sums<F: Float>(external: V3<F>) -> ForceSums<F> {
         external,
         moment: F::new(0.0),
         first: zero::<F>(),
+        heat: F::new(0.0),
     }
 }
 
@@ -181,7 +201,7 @@ pub fn force_pair<F: Real>(
         }
         add_scaled::<F>(
             &mut s.viscous,
-            pair::morris_viscosity::<F>(m_b, a.mu, mu_b, a.rho, rho_b, fab),
+            pair::morris_laplacian::<F>(m_b, a.mu, mu_b, a.rho, rho_b, fab),
             sub::<F>(a.v, b.v_viscous, dim),
             dim,
         );
@@ -206,6 +226,9 @@ pub fn force_pair<F: Real>(
                 fab,
             );
             add_scaled::<F>(&mut s.artificial, coef, r, dim);
+        }
+        if k.thermal {
+            heat_pair::<F>(s, a, b, rel, m_b, rho_b, r, fab, k.h, dim);
         }
         if k.measure == 1u32 {
             let vf = m_b / rho_b * fab;
@@ -270,16 +293,20 @@ pub fn density_rate<F: Float>(s: &ForceSums<F>) -> F {
 }
 
 impl ForceSums<f64> {
-    /// Name and magnitude of each term, for diagnostics.
-    pub fn named(&self) -> Vec<(&'static str, f64)> {
+    /// Name and magnitude of each term, for diagnostics (conduction where `thermal`).
+    pub fn named(&self, thermal: bool) -> Vec<(&'static str, f64)> {
         let n = |v: &V3<f64>| (v.x * v.x + v.y * v.y + v.z * v.z).sqrt();
-        vec![
+        let mut out = vec![
             ("continuity", self.continuity.abs()),
             ("density diffusion", self.diffusion.abs()),
             ("pressure gradient", n(&self.pressure)),
             ("viscosity", n(&self.viscous)),
             ("artificial viscosity", n(&self.artificial)),
             ("gravity and body force", n(&self.external)),
-        ]
+        ];
+        if thermal {
+            out.push(("heat conduction", self.heat.abs()));
+        }
+        out
     }
 }

@@ -12,6 +12,7 @@
 pub mod correction;
 pub mod force;
 pub mod gradient;
+pub mod heat;
 pub mod sample;
 pub mod shifting;
 pub mod wall;

@@ -14,7 +14,8 @@ use super::pieces::{
 use super::schema::{CaseFile, KernelGradient, WallDissipation};
 use super::sensors::{build_probes, gauges};
 use super::sizing::{GIB, available_memory, bytes_per_particle, estimate_count};
-use crate::geometry::Region;
+use super::thermal;
+use crate::geometry::{Region, face};
 use crate::materials::Fluid;
 use crate::model::{
     ArtificialViscosity, DensityDiffusion, DtCoefficients, LeavingPolicy, Model, Physics, Shifting,
@@ -130,18 +131,31 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     } else {
         [0.0; D]
     };
+    let boussinesq = thermal::boussinesq(&mut cx, f)?;
+    // Under the Boussinesq form gravity acts as the buoyancy `g beta dT` alone: the sound
+    // speed follows that, and the fluid starts without a hydrostatic profile.
+    let (g_seen, g_hydrostatic) = match &boussinesq {
+        Some(b) => (gravity.map(|g| g * b.buoyant), 0.0),
+        None => (gravity, g_norm),
+    };
     let (fluids, diffusion) = materials(
         &mut cx,
         case,
         &pieces,
         &up,
-        g_norm,
-        &gravity,
+        norm(&g_seen),
+        &g_seen,
         &body_force,
         dp,
         &mut warnings,
+        boussinesq.is_some(),
     )?;
-    let mut particles = particles::<D>(&pieces, &fluids, &up, g_norm);
+    let mut particles = particles::<D>(&pieces, &fluids, &up, g_hydrostatic);
+    let conducts = fluids.iter().any(|fl| fl.thermal.is_some());
+    let (piece_heat, heat_walls) = thermal::wall_heat::<D>(&cx, &f.geometry, conducts)?;
+    if conducts {
+        thermal_walls::<D>(&mut particles, &piece_heat);
+    }
     let space = space(&cx, &particles, dmin, dmax, periodic, h)?;
     let mut physics = physics(
         &mut cx,
@@ -153,6 +167,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         measured_gradient,
     )?;
     physics.shifting = shifting(&mut cx, f, &fluids)?;
+    physics.boussinesq = boussinesq.map(|b| b.form);
     if physics.shifting.is_some() {
         particles.enable_shift();
     }
@@ -163,7 +178,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     let gauges = gauges::<D>(&cx, f, dp)?;
     let total = particles.len();
     let initial_fluid = particles.count_kind(Kind::FLUID);
-    let model = Model {
+    let mut model = Model {
         particles,
         fluids,
         dp,
@@ -172,7 +187,12 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         physics,
         leaving: LeavingPolicy { max_fraction },
         initial_fluid,
+        heat_walls,
     };
+    if let Some(heat) = model.particles.heat {
+        // The thermal energy and limit of the initial state read them before any pass.
+        crate::passes::viscosity::heat_properties(&mut model, heat);
+    }
     Ok(Setup {
         model,
         run,
@@ -366,6 +386,7 @@ fn materials<const D: usize>(
     body_force: &Vector<D>,
     dp: f64,
     warnings: &mut Vec<String>,
+    boussinesq: bool,
 ) -> Result<(Vec<Fluid>, Option<DensityDiffusion>), CaseError> {
     let f = &case.file;
     let column = pieces
@@ -391,16 +412,20 @@ fn materials<const D: usize>(
     }));
     let delta = cx.default_f64("density_diffusion.delta", f.density_diffusion.delta, 0.1);
     cx.non_negative("density_diffusion.delta", delta)?;
-    let hydrostatic_correction = f
-        .density_diffusion
-        .hydrostatic_correction
-        .unwrap_or_else(|| {
-            cx.defaults.push((
-                "density_diffusion.hydrostatic_correction".into(),
-                "true".into(),
+    let key = "density_diffusion.hydrostatic_correction";
+    let hydrostatic_correction = match (f.density_diffusion.hydrostatic_correction, boussinesq) {
+        (Some(true), true) => {
+            return Err(cx.err(
+                key,
+                "under the Boussinesq form the fluid has no hydrostatic density profile to correct for: leave it out",
             ));
-            true
-        });
+        }
+        (Some(given), _) => given,
+        (None, _) => {
+            cx.defaults.push((key.into(), (!boussinesq).to_string()));
+            !boussinesq
+        }
+    };
     let mut fluids = Vec::new();
     for (i, fl) in f.fluids.iter().enumerate() {
         let key = format!("fluid[{i}]");
@@ -463,8 +488,14 @@ fn materials<const D: usize>(
             c0,
             rheology,
             temperature,
+            thermal: thermal::fluid_thermal(cx, &key, fl)?,
         });
     }
+    let named: Vec<_> = fluids
+        .iter()
+        .map(|fl| (fl.name.clone(), fl.thermal.clone()))
+        .collect();
+    thermal::check_all_conduct(cx, &named)?;
 
     Ok((
         fluids,
@@ -532,6 +563,33 @@ fn particles<const D: usize>(
     particles
 }
 
+/// Registers heat conduction's fields and gives each wall particle the condition of its
+/// piece's face (an isothermal wall's temperature is its own); a tank's corner takes the
+/// face there that exchanges heat (`PieceHeat::corner_face`).
+fn thermal_walls<const D: usize>(particles: &mut Particles, pieces: &[thermal::PieceHeat]) {
+    let heat = particles.enable_heat();
+    let c = particles.core;
+    let f = &mut particles.fields;
+    for i in 0..f.len() {
+        if f.ints(c.kind)[i] != Kind::WALL {
+            continue;
+        }
+        let piece = &pieces[f.ints(c.piece)[i] as usize];
+        let x = f.vector::<D>(c.x)[i];
+        if let Some((code, depth)) = piece.corner_face(&x, f.ints(c.face)[i]) {
+            f.ints_mut(c.face)[i] = code;
+            f.vector_mut::<D>(c.normal)[i] = face::box_normal(code, -1.0);
+            f.scalar_mut(c.depth)[i] = depth;
+        }
+        let (code, temperature, flux) = piece.on(f.ints(c.face)[i]).code();
+        f.ints_mut(heat.wall)[i] = code;
+        f.scalar_mut(heat.flux)[i] = flux;
+        if let Some(t) = temperature {
+            f.scalar_mut(c.t)[i] = t;
+        }
+    }
+}
+
 /// The space: the domain, its periodic axes and the cell grid over every particle.
 fn space<const D: usize>(
     cx: &Ctx,
@@ -582,6 +640,10 @@ fn physics<const D: usize>(
     clamp: bool,
     measured_gradient: bool,
 ) -> Result<Physics<D>, CaseError> {
+    let conducts = f
+        .fluids
+        .iter()
+        .any(|fl| fl.conductivity.is_some() || fl.thermal_diffusivity.is_some());
     let alpha = cx.default_f64(
         "artificial_viscosity.alpha",
         f.artificial_viscosity.alpha,
@@ -607,11 +669,17 @@ fn physics<const D: usize>(
             f.time.viscous_coefficient,
             0.125,
         ),
+        thermal: match (conducts, f.time.thermal_coefficient) {
+            (_, Some(c4)) => c4,
+            (true, None) => cx.default_f64("time.thermal_coefficient", None, 0.1),
+            (false, None) => 0.1,
+        },
     };
     for (k, v) in [
         ("time.force_coefficient", dt.force),
         ("time.sound_coefficient", dt.sound),
         ("time.viscous_coefficient", dt.viscous),
+        ("time.thermal_coefficient", dt.thermal),
     ] {
         cx.positive(k, v)?;
     }
@@ -639,6 +707,7 @@ fn physics<const D: usize>(
         kernel_correction,
         measured_gradient,
         shifting: None,
+        boussinesq: None,
         dt,
         max_density_deviation: max_dev,
     })

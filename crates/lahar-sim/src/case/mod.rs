@@ -10,6 +10,7 @@ mod rheology;
 pub mod schema;
 mod sensors;
 mod sizing;
+mod thermal;
 
 pub use build::{RunSettings, Setup, build};
 pub use error::CaseError;

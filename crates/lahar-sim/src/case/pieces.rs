@@ -164,7 +164,7 @@ fn piece<const D: usize>(
             let fl = g.fluids.id(cx, &format!("{key}.fluid"), fluid)?;
             Piece::fluid(fl, Region::Box { min: lo, max: hi }, dp)
         }
-        Shape::WallBox { min, max } => {
+        Shape::WallBox { min, max, .. } => {
             let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
             let beyond = |(dmin, dmax): (Vector<D>, Vector<D>)| {
                 (0..D).any(|k| periodic[k] && (lo[k] < dmin[k] - eps || hi[k] > dmax[k] + eps))
@@ -187,20 +187,23 @@ fn piece<const D: usize>(
             }
             Piece::solid(Region::Box { min: lo, max: hi }, dp, None)
         }
-        Shape::ObstacleBox { min, max } => {
+        Shape::ObstacleBox { min, max, .. } => {
             let (lo, hi) = cx.ordered_box::<D>(&key, min, max)?;
             if !g.inside_domain(&lo, &hi) {
                 return Err(cx.err(&key, "obstacle lies outside the domain"));
             }
             Piece::solid(Region::Box { min: lo, max: hi }, dp, Some(thickness))
         }
-        Shape::Tank { min, max, walls } => tank(cx, g, &key, min, max, walls)?,
+        Shape::Tank {
+            min, max, walls, ..
+        } => tank(cx, g, &key, min, max, walls)?,
         Shape::Cylinder {
             center,
             radius,
             axis,
             length,
             fluid,
+            ..
         } => {
             let (c, r) = cx.ball::<D>(&key, center, *radius)?;
             let region = if D == 2 {
@@ -234,6 +237,7 @@ fn piece<const D: usize>(
             center,
             radius,
             fluid,
+            ..
         } => {
             let (c, r) = cx.ball::<D>(&key, center, *radius)?;
             round_piece(
@@ -248,6 +252,27 @@ fn piece<const D: usize>(
             )?
         }
     })
+}
+
+/// The axis and side (0 the low one) of the box face named `w` ("x-", "x+", ...).
+pub(super) fn face_named<const D: usize>(
+    cx: &Ctx,
+    key: &str,
+    w: &str,
+) -> Result<(usize, u32), CaseError> {
+    let (axis, side) = w.split_at(w.len().saturating_sub(1));
+    axis_index(axis, D)
+        .filter(|_| side == "-" || side == "+")
+        .map(|k| (k, u32::from(side == "+")))
+        .ok_or_else(|| {
+            cx.err(
+                key,
+                format!(
+                    "unknown face `{w}` (faces are x-, x+, y-, y+{})",
+                    if D == 3 { ", z-, z+" } else { "" }
+                ),
+            )
+        })
 }
 
 /// A tank: wall layers outside the named faces of its inner box.
@@ -267,25 +292,14 @@ fn tank<const D: usize>(
     let mut faces = [(false, false); D];
     for (j, w) in walls.iter().enumerate() {
         let wkey = format!("{key}.walls[{j}]");
-        let (axis, side) = w.split_at(w.len().saturating_sub(1));
-        let k = axis_index(axis, D)
-            .filter(|_| side == "-" || side == "+")
-            .ok_or_else(|| {
-                cx.err(
-                    &wkey,
-                    format!(
-                        "unknown face `{w}` (faces are x-, x+, y-, y+{})",
-                        if D == 3 { ", z-, z+" } else { "" }
-                    ),
-                )
-            })?;
+        let (k, side) = face_named::<D>(cx, &wkey, w)?;
         if periodic[k] {
             return Err(cx.err(
                 &wkey,
-                format!("face `{w}` lies across the periodic axis {axis}"),
+                format!("face `{w}` lies across the periodic axis {}", AXES[k]),
             ));
         }
-        if side == "-" {
+        if side == 0 {
             faces[k].0 = true
         } else {
             faces[k].1 = true

@@ -12,7 +12,7 @@ use crate::materials::{Parameter, Regularisation, Rheology};
 
 /// Which values a parameter may take.
 #[derive(Clone, Copy)]
-enum Range {
+pub(super) enum Range {
     NonNegative,
     Positive,
 }
@@ -34,7 +34,7 @@ fn finite(cx: &Ctx, key: &str, v: f64) -> Result<f64, CaseError> {
     }
 }
 
-fn parameter(
+pub(super) fn parameter(
     cx: &Ctx,
     key: &str,
     spec: &ParameterSpec,

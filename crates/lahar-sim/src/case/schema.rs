@@ -2,6 +2,7 @@
 //! `Option` fields are the ones with a default, applied (and reported) by `case::build`.
 
 use serde::Deserialize;
+use std::collections::BTreeMap;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -33,6 +34,8 @@ pub struct CaseFile {
     pub stability: StabilitySpec,
     /// Delta-plus particle shifting; off without the section.
     pub shifting: Option<ShiftingSpec>,
+    #[serde(default)]
+    pub heat: HeatSpec,
     #[serde(rename = "geometry")]
     pub geometry: Vec<Shape>,
     #[serde(default, rename = "probe")]
@@ -96,6 +99,46 @@ pub struct FluidSpec {
     pub rheology: Option<RheologySpec>,
     /// Initial temperature of the fluid's particles (K); default 293.15.
     pub temperature: Option<f64>,
+    /// cp (J/(kg K)); with `conductivity` or `thermal_diffusivity` the fluid conducts heat
+    /// and its temperature evolves.
+    pub specific_heat: Option<ParameterSpec>,
+    /// k (W/(m K)); exclusive with `thermal_diffusivity`.
+    pub conductivity: Option<ParameterSpec>,
+    /// kappa = k / (rho0 cp) (m^2/s).
+    pub thermal_diffusivity: Option<ParameterSpec>,
+    /// The volumetric thermal expansion coefficient beta (1/K), in the form `[heat]
+    /// expansion` chooses.
+    pub expansion: Option<f64>,
+}
+
+/// How heat acts on the flow.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeatSpec {
+    /// How the fluids' `expansion` acts (default `boussinesq`).
+    pub expansion: Option<ExpansionForm>,
+    /// T_ref (K) that expansion is measured from; default the middle of the case's
+    /// temperatures (its fluids' initial ones and its isothermal walls').
+    pub reference_temperature: Option<f64>,
+}
+
+/// `boussinesq`: the buoyancy `-beta (T - T_ref) g` alone, for small `beta dT`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExpansionForm {
+    Boussinesq,
+}
+
+/// What a wall does to heat, in a case that conducts it (default `adiabatic`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "condition", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ThermalSpec {
+    /// No heat through it.
+    Adiabatic,
+    /// Its face held at `temperature` (K).
+    Isothermal { temperature: f64 },
+    /// `flux` (W/m^2) into the fluid through its face.
+    HeatFlux { flux: f64 },
 }
 
 /// The Herschel–Bulkley family, `tau = tau0 + K gd^n`.
@@ -265,6 +308,8 @@ pub struct TimeSpec {
     pub force_coefficient: Option<f64>,
     pub sound_coefficient: Option<f64>,
     pub viscous_coefficient: Option<f64>,
+    /// Coefficient C4 of the thermal limit `C4 h^2 rho cp / k` (0.1).
+    pub thermal_coefficient: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -304,15 +349,26 @@ pub enum Shape {
         fluid: String,
     },
     /// A box filled with wall particles.
-    WallBox { min: Vec<f64>, max: Vec<f64> },
+    WallBox {
+        min: Vec<f64>,
+        max: Vec<f64>,
+        thermal: Option<ThermalSpec>,
+    },
     /// The inside of a tank; wall layers lie outside the chosen faces ("x-", "x+", ...).
     Tank {
         min: Vec<f64>,
         max: Vec<f64>,
         walls: Vec<String>,
+        /// Per face (of `walls`), what it does to heat.
+        #[serde(default)]
+        thermal: BTreeMap<String, ThermalSpec>,
     },
     /// A solid box: wall layers inside its faces, fluid inside it removed.
-    ObstacleBox { min: Vec<f64>, max: Vec<f64> },
+    ObstacleBox {
+        min: Vec<f64>,
+        max: Vec<f64>,
+        thermal: Option<ThermalSpec>,
+    },
     /// A cylinder (a disk in 2-D) of wall (default) or of a named fluid.
     Cylinder {
         center: Vec<f64>,
@@ -321,12 +377,14 @@ pub enum Shape {
         axis: Option<String>,
         length: Option<f64>,
         fluid: Option<String>,
+        thermal: Option<ThermalSpec>,
     },
     /// A sphere (a disk in 2-D) of wall (default) or of a named fluid.
     Sphere {
         center: Vec<f64>,
         radius: f64,
         fluid: Option<String>,
+        thermal: Option<ThermalSpec>,
     },
 }
 

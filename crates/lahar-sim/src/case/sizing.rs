@@ -24,8 +24,8 @@ pub(super) fn estimate_count<const D: usize>(shape: &Shape, dp: f64, thickness: 
     };
     match shape {
         Shape::FluidBox { min, max, .. }
-        | Shape::WallBox { min, max }
-        | Shape::ObstacleBox { min, max } => boxed(min, max),
+        | Shape::WallBox { min, max, .. }
+        | Shape::ObstacleBox { min, max, .. } => boxed(min, max),
         Shape::Tank { min, max, .. } => {
             if min.len() != D || max.len() != D {
                 return 0;

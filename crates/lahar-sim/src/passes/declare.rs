@@ -71,7 +71,7 @@ pub const VISCOSITY: Pass = Pass {
         "kind",
         "fluid",
     ],
-    writes: &["viscosity", "shear_rate"],
+    writes: &["viscosity", "shear_rate", "conductivity", "specific_heat"],
     limits: &[],
 };
 
@@ -85,6 +85,8 @@ pub const CORRECTION: Pass = Pass {
     limits: &[],
 };
 
+/// Where the case conducts heat, also each fluid particle's temperature rate
+/// (`lahar_physics::interaction::heat`).
 pub const FORCE: Pass = Pass {
     name: "force",
     shape: Shape::Gather,
@@ -102,8 +104,13 @@ pub const FORCE: Pass = Pass {
         "correction",
         "kind",
         "fluid",
+        "temperature",
+        "conductivity",
+        "specific_heat",
+        "wall_thermal",
+        "wall_heat_flux",
     ],
-    writes: &["acceleration", "density_rate"],
+    writes: &["acceleration", "density_rate", "temperature_rate"],
     limits: &[],
 };
 
@@ -116,6 +123,8 @@ pub const DT: Pass = Pass {
         "density",
         "viscosity",
         "sound_speed",
+        "conductivity",
+        "specific_heat",
         "kind",
         "id",
     ],
@@ -137,7 +146,14 @@ pub const SAMPLE: Pass = Pass {
 pub const STABILITY: Pass = Pass {
     name: "stability",
     shape: Shape::Reduction,
-    reads: &["position", "velocity", "density", "kind", "fluid"],
+    reads: &[
+        "position",
+        "velocity",
+        "density",
+        "temperature",
+        "kind",
+        "fluid",
+    ],
     writes: &[],
     limits: &[],
 };
@@ -151,11 +167,18 @@ pub const LISTS_CHECK: Pass = Pass {
     limits: &[],
 };
 
-/// The global diagnostics (kinetic energy, count, volume, momentum).
+/// The global diagnostics (kinetic energy, count, volume, momentum, thermal energy).
 pub const SUMMARY: Pass = Pass {
     name: "summary",
     shape: Shape::Reduction,
-    reads: &["velocity", "mass", "density", "kind"],
+    reads: &[
+        "velocity",
+        "mass",
+        "density",
+        "temperature",
+        "specific_heat",
+        "kind",
+    ],
     writes: &[],
     limits: &[],
 };

@@ -9,14 +9,15 @@ use crate::passes::gather::{HostParticles, Walker, force_consts};
 use lahar_physics::interaction::force::{
     ForceConsts, ForceSums, acceleration, density_rate, force_pair, force_sums, packing,
 };
+use lahar_physics::interaction::heat::{buoyancy, temperature_rate};
 use lahar_physics::interaction::in_support;
 use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
 /// The terms of fluid particle `a`'s rates at the current state, in a case with `SEVERAL`
-/// fluids or one: a constant the loop is compiled for.
+/// fluids or one, `THERMAL` or not: constants the loop is compiled for.
 #[inline(always)]
-fn sums_of<const D: usize, const SEVERAL: bool>(
+fn sums_of<const D: usize, const SEVERAL: bool, const THERMAL: bool>(
     walker: &Walker<D>,
     particles: &HostParticles<D>,
     consts: &ForceConsts<f64>,
@@ -26,22 +27,26 @@ fn sums_of<const D: usize, const SEVERAL: bool>(
 ) -> ForceSums<f64> {
     let consts = &ForceConsts {
         several_fluids: SEVERAL,
+        thermal: THERMAL,
         ..*consts
     };
-    let home = particles.force_point::<SEVERAL>(a);
+    let home = particles.force_point::<SEVERAL, THERMAL>(a);
     let l_a = particles.correction(a, consts.correct == 1);
     let mut s = force_sums(external);
+    if THERMAL {
+        buoyancy(&mut s, home.t, consts, D as u32);
+    }
     for (b, r, r2) in walker.listed(nl, a) {
         // Cut before loading: a listed particle beyond the support costs no loads.
         if in_support(r2, consts.support2) {
-            let pb = particles.force_point::<SEVERAL>(b);
+            let pb = particles.force_point::<SEVERAL, THERMAL>(b);
             force_pair(&mut s, &home, &pb, &l_a, r, r2, consts, D as u32)
         }
     }
     s
 }
 
-/// [`sums_of`] compiled for the case's one fluid or several.
+/// [`sums_of`] compiled for the case's one fluid or several, with heat or without.
 #[inline(always)]
 fn sums<const D: usize>(
     walker: &Walker<D>,
@@ -51,10 +56,11 @@ fn sums<const D: usize>(
     nl: &NeighbourList,
     a: usize,
 ) -> ForceSums<f64> {
-    if consts.several_fluids {
-        sums_of::<D, true>(walker, particles, consts, external, nl, a)
-    } else {
-        sums_of::<D, false>(walker, particles, consts, external, nl, a)
+    match (consts.several_fluids, consts.thermal) {
+        (true, true) => sums_of::<D, true, true>(walker, particles, consts, external, nl, a),
+        (true, false) => sums_of::<D, true, false>(walker, particles, consts, external, nl, a),
+        (false, true) => sums_of::<D, false, true>(walker, particles, consts, external, nl, a),
+        (false, false) => sums_of::<D, false, false>(walker, particles, consts, external, nl, a),
     }
 }
 
@@ -70,45 +76,61 @@ pub fn particle_terms<const D: usize>(
     sums(&Walker::of(model), &particles, &consts, external, nl, a)
 }
 
-/// Writes `acceleration` and `density_rate` of every fluid particle; where the kernel gradient
-/// is measured, renormalises the kernel by its mean moment (summed in particle order, so that
-/// the result does not depend on the thread count).
+/// Writes `acceleration` and `density_rate` (and `temperature_rate`, where the case conducts
+/// heat) of every fluid particle; where the kernel gradient is measured, renormalises the
+/// kernel by its mean moment (summed in particle order, so that the result does not depend on
+/// the thread count).
 pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     let c = model.particles.core;
     let mut acc = model.particles.fields.take(c.a);
     let mut drho = model.particles.fields.take(c.drho);
-    let packed: Vec<(f64, f64)> = {
+    let heat = model.particles.heat;
+    let mut dt_dt = heat.map(|h| model.particles.fields.take(h.rate));
+    let packed: Vec<(f64, f64, f64)> = {
         let m: &Model<D> = model;
         let particles = HostParticles::of(m);
         let walker = Walker::of(m);
         let consts: Vec<ForceConsts<f64>> =
             (0..m.fluids.len()).map(|f| force_consts(m, f)).collect();
         let external = V3::of(&m.physics.external_acceleration());
+        let cp = heat.map_or(&[][..], |h| m.particles.fields.scalar(h.specific_heat));
         acc.par_chunks_exact_mut(D)
             .zip(drho.par_iter_mut())
             .enumerate()
             .map(|(a, (acc, drho))| {
                 if particles.kind[a] != Kind::FLUID {
-                    return (0.0, 0.0);
+                    return (0.0, 0.0, 0.0);
                 }
                 let k = &consts[particles.fluid[a] as usize];
                 let s = sums(&walker, &particles, k, external, nl, a);
                 acc.copy_from_slice(&acceleration(&s, D as u32).to::<D>());
                 *drho = density_rate(&s);
-                if k.measure == 1 {
+                let dt_dt = if k.thermal {
+                    temperature_rate(&s, cp[a])
+                } else {
+                    0.0
+                };
+                let (moment, count) = if k.measure == 1 {
                     packing(&s, k.h, D as u32)
                 } else {
                     (0.0, 0.0)
-                }
+                };
+                (moment, count, dt_dt)
             })
             .collect()
     };
     model.particles.fields.restore(c.a, acc);
     model.particles.fields.restore(c.drho, drho);
+    if let (Some(h), Some(mut rate)) = (heat, dt_dt.take()) {
+        for (r, p) in rate.iter_mut().zip(&packed) {
+            *r = p.2;
+        }
+        model.particles.fields.restore(h.rate, rate);
+    }
     if model.physics.measured_gradient {
         let (moment, count) = packed
             .iter()
-            .fold((0.0, 0.0), |(m, n), &(pm, pn)| (m + pm, n + pn));
+            .fold((0.0, 0.0), |(m, n), &(pm, pn, _)| (m + pm, n + pn));
         model.renormalise_gradient(moment, count);
     }
 }

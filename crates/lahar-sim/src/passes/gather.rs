@@ -73,11 +73,17 @@ impl<'a, const D: usize> Walker<'a, D> {
 pub struct HostParticles<'a, const D: usize> {
     pub v: &'a [Vector<D>],
     pub v_mirror: &'a [Vector<D>],
-    /// Walls' normals and depths, loaded only where the wall pairs' artificial viscosity
-    /// reads them (`wall_normals`).
+    /// Walls' normals and depths, loaded only where the wall pairs' artificial viscosity or
+    /// the thermal walls read them (`wall_faces`).
     pub normal: &'a [Vector<D>],
     pub depth: &'a [f64],
-    pub wall_normals: bool,
+    pub wall_faces: bool,
+    /// Temperature; conductivity, wall conditions and fluxes where the case conducts heat
+    /// (empty otherwise).
+    pub t: &'a [f64],
+    pub k: &'a [f64],
+    pub wall_thermal: &'a [u32],
+    pub q: &'a [f64],
     pub rho: &'a [f64],
     pub p: &'a [f64],
     pub m: &'a [f64],
@@ -94,15 +100,21 @@ impl<'a, const D: usize> HostParticles<'a, D> {
     pub fn of(model: &'a Model<D>) -> Self {
         let c = model.particles.core;
         let f = &model.particles.fields;
+        let heat = model.particles.heat;
         HostParticles {
             v: f.vector::<D>(c.v),
             v_mirror: f.vector::<D>(c.v_mirror),
             normal: f.vector::<D>(c.normal),
             depth: f.scalar(c.depth),
-            wall_normals: model
-                .physics
-                .artificial_viscosity
-                .is_some_and(|av| av.wall_normal_only),
+            wall_faces: heat.is_some()
+                || model
+                    .physics
+                    .artificial_viscosity
+                    .is_some_and(|av| av.wall_normal_only),
+            t: f.scalar(c.t),
+            k: heat.map_or(&[], |h| f.scalar(h.conductivity)),
+            wall_thermal: heat.map_or(&[], |h| f.ints(h.wall)),
+            q: heat.map_or(&[], |h| f.scalar(h.flux)),
             rho: f.scalar(c.rho),
             p: f.scalar(c.p),
             m: f.scalar(c.m),
@@ -126,13 +138,23 @@ impl<'a, const D: usize> HostParticles<'a, D> {
     }
 
     /// Particle `i` as the force interaction reads it; its fluid's `rho0` only where the
-    /// case has `SEVERAL` fluids (a constant, so that a single-fluid loop carries none of it).
+    /// case has `SEVERAL` fluids, its heat only where it is `THERMAL` (constants, so that a
+    /// loop carries none of what its case lacks).
     #[inline(always)]
-    pub fn force_point<const SEVERAL: bool>(&self, i: usize) -> ForcePoint<f64> {
-        let (normal, depth) = if self.wall_normals && self.kind[i] == Kind::WALL {
+    pub fn force_point<const SEVERAL: bool, const THERMAL: bool>(
+        &self,
+        i: usize,
+    ) -> ForcePoint<f64> {
+        let wall = self.kind[i] == Kind::WALL;
+        let (normal, depth) = if self.wall_faces && wall {
             (V3::of(&self.normal[i]), self.depth[i])
         } else {
             (V3::of(&[0.0; D]), 0.0)
+        };
+        let (t, k, thermal, q) = match (THERMAL, wall) {
+            (false, _) => (0.0, 0.0, 0, 0.0),
+            (true, false) => (self.t[i], self.k[i], 0, 0.0),
+            (true, true) => (self.t[i], 0.0, self.wall_thermal[i], self.q[i]),
         };
         ForcePoint {
             v: V3::of(&self.v[i]),
@@ -151,6 +173,10 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             },
             normal,
             depth,
+            t,
+            k,
+            thermal,
+            q,
         }
     }
 
@@ -196,5 +222,11 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         gamma: mat.gamma,
         correct: u32::from(phys.kernel_correction),
         measure: u32::from(phys.measured_gradient),
+        thermal: model.particles.heat.is_some(),
+        expansion: match (phys.boussinesq, &mat.thermal) {
+            (Some(_), Some(th)) => th.expansion,
+            _ => 0.0,
+        },
+        reference_temperature: phys.boussinesq.map_or(0.0, |b| b.reference_temperature),
     }
 }

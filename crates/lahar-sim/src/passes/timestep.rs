@@ -89,6 +89,11 @@ pub fn run<const D: usize>(model: &Model<D>) -> DtLimits {
     let (v, a) = (f.vector::<D>(c.v), f.vector::<D>(c.a));
     let (rho, mu, cs) = (f.scalar(c.rho), f.scalar(c.mu), f.scalar(c.c));
     let (kind, id) = (f.ints(c.kind), f.ints(c.id));
+    let heat = model.particles.heat;
+    let (k, cp) = (
+        heat.map(|h| f.scalar(h.conductivity)),
+        heat.map(|h| f.scalar(h.specific_heat)),
+    );
     let h = model.kernel.h;
     let co = model.physics.dt.of_limits();
     let partial: Vec<CoreLimits> = (0..f.len().div_ceil(CHUNK))
@@ -105,6 +110,8 @@ pub fn run<const D: usize>(model: &Model<D>) -> DtLimits {
                     c: cs[i],
                     rho: rho[i],
                     mu: mu[i],
+                    cp: cp.map_or(1.0, |cp| cp[i]),
+                    k: k.map_or(0.0, |k| k[i]),
                 };
                 let here = std::array::from_fn(|j| Limit {
                     dt: particle_limit(j as u32, &p, co[j], h, f64::INFINITY),

@@ -1,10 +1,11 @@
 //! Viscosity pass (PHYSICS.md §4): each fluid particle's effective viscosity `mu_eff` from its
 //! fluid's rheology at its temperature and, for shear-dependent fluids, the shear rate of its
-//! corrected velocity gradient (`lahar_physics::interaction::gradient`).
+//! corrected velocity gradient (`lahar_physics::interaction::gradient`); where the case
+//! conducts heat, also its conductivity and specific heat at its temperature.
 
 use crate::model::Model;
 use crate::neighbours::NeighbourList;
-use crate::particles::Kind;
+use crate::particles::{Heat, Kind};
 use crate::passes::gather::{HostParticles, Walker};
 use lahar_physics::interaction::gradient::{
     gradient_pair, gradient_sums, shear_rate_of, velocity_gradient,
@@ -100,4 +101,24 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     if let (Some(id), Some(gd)) = (model.particles.shear_rate, gd) {
         model.particles.fields.restore(id, gd);
     }
+    if let Some(heat) = model.particles.heat {
+        heat_properties(model, heat);
+    }
+}
+
+/// Writes `conductivity` and `specific_heat` of every fluid particle at its temperature.
+pub fn heat_properties<const D: usize>(model: &mut Model<D>, heat: Heat) {
+    let c = model.particles.core;
+    let f = &mut model.particles.fields;
+    let (mut k, mut cp) = (f.take(heat.conductivity), f.take(heat.specific_heat));
+    let (kind, fluid, t) = (f.ints(c.kind), f.ints(c.fluid), f.scalar(c.t));
+    k.par_iter_mut()
+        .zip(cp.par_iter_mut())
+        .enumerate()
+        .filter(|(a, _)| kind[*a] == Kind::FLUID)
+        .for_each(|(a, (k, cp))| {
+            (*k, *cp) = model.fluids[fluid[a] as usize].heat_properties(t[a]);
+        });
+    f.restore(heat.conductivity, k);
+    f.restore(heat.specific_heat, cp);
 }

@@ -1,0 +1,89 @@
+//! CPU/GPU parity of heat conduction on lavapipe: the slab's isothermal plates, a heat-flux
+//! plate, the thermal dt limit, the thermal energy and the heat through each plate, after
+//! the same steps on both backends.
+#![cfg(feature = "wgpu")]
+
+use lahar_sim::backend::{Backend, Cpu};
+use lahar_sim::case::{self, Case};
+use lahar_sim::model::Model;
+use lahar_sim::particles::Kind;
+use lahar_sim::simulation::Simulation;
+
+mod common;
+
+use common::{lavapipe, shipped};
+
+/// The shipped slab at 25 particles across, its period the least the search allows, with
+/// `plate` as its `x+` face's condition.
+fn slab(plate: &str) -> Case {
+    let base = shipped("conduction_slab");
+    let source = base
+        .source
+        .replace("dp = 0.02", "dp = 0.04")
+        .replace("0.24]", "0.44]")
+        .replace(
+            r#""x+" = { condition = "isothermal", temperature = 0.0 }"#,
+            &format!(r#""x+" = {plate}"#),
+        );
+    Case::parse(&base.path, source).unwrap()
+}
+
+fn by_id(model: &Model<2>) -> Vec<(u32, f64)> {
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let (id, t, kind) = (f.ints(c.id), f.scalar(c.t), f.ints(c.kind));
+    let mut out: Vec<(u32, f64)> = (0..f.len())
+        .filter(|&i| kind[i] == Kind::FLUID)
+        .map(|i| (id[i], t[i]))
+        .collect();
+    out.sort_by_key(|p| p.0);
+    out
+}
+
+fn parity(case: &Case) {
+    let model = case::build::<2>(case).unwrap().model;
+    let mut cpu = Simulation::new(model.clone(), Cpu::default());
+    let mut gpu = Simulation::new(model, lavapipe());
+    for _ in 0..60 {
+        cpu.step().unwrap();
+        gpu.step().unwrap();
+    }
+    gpu.backend.sync_host(&mut gpu.model);
+    let worst = by_id(&cpu.model)
+        .iter()
+        .zip(by_id(&gpu.model))
+        .map(|(c, g)| {
+            assert_eq!(c.0, g.0);
+            (c.1 - g.1).abs()
+        })
+        .fold(0.0f64, f64::max);
+    let (name_cpu, dt_cpu) = cpu.last.as_ref().unwrap().limits.limiting();
+    let (name_gpu, dt_gpu) = gpu.last.as_ref().unwrap().limits.limiting();
+    let e_cpu = cpu.backend.summary(&cpu.model).thermal_energy;
+    let e_gpu = gpu.backend.summary(&gpu.model).thermal_energy;
+    let q_cpu = cpu.backend.wall_heat(&cpu.model);
+    let q_gpu = gpu.backend.wall_heat(&gpu.model);
+    eprintln!(
+        "after 60 steps: max |dT| {worst:.2e} (dT 1), dt {:.6e} ({name_cpu}) vs {:.6e} ({name_gpu}), thermal energy {e_cpu:.9e} vs {e_gpu:.9e}, heat {q_cpu:?} vs {q_gpu:?}",
+        dt_cpu.dt, dt_gpu.dt
+    );
+    // f32 carries T ~ 1 to 6e-8; 120 evaluations of sums over ~28 neighbours stay well
+    // within 1e-5.
+    assert!(worst < 1e-5, "max |dT| {worst:e}");
+    assert_eq!((name_cpu, name_gpu), ("thermal", "thermal"));
+    assert!((dt_gpu.dt / dt_cpu.dt - 1.0).abs() < 1e-6);
+    assert!((e_gpu / e_cpu - 1.0).abs() < 1e-6);
+    for (c, g) in q_cpu.iter().zip(&q_gpu) {
+        assert!((g - c).abs() < 1e-4 * c.abs().max(1e-3), "{c} vs {g}");
+    }
+}
+
+#[test]
+fn cpu_and_lavapipe_conduct_the_same_heat_through_isothermal_plates() {
+    parity(&slab(r#"{ condition = "isothermal", temperature = 0.0 }"#));
+}
+
+#[test]
+fn cpu_and_lavapipe_conduct_the_same_heat_from_a_heat_flux_plate() {
+    parity(&slab(r#"{ condition = "heat_flux", flux = 0.02 }"#));
+}

@@ -1,0 +1,329 @@
+//! Heat in a case file: each fluid's conduction (`specific_heat` with `conductivity` or
+//! `thermal_diffusivity`, each a number or a law of temperature) and what each wall piece,
+//! or each face of a tank, does to heat (`thermal`; adiabatic where not given). A case
+//! conducts heat when one of its fluids does; then every fluid must.
+
+use super::context::Ctx;
+use super::error::CaseError;
+use super::pieces::face_named;
+use super::rheology::{Range, parameter};
+use super::schema::{CaseFile, FluidSpec, Shape, ThermalSpec};
+use crate::geometry::face;
+use crate::heat::HeatWall;
+use crate::materials::{Parameter, Thermal, WallHeat};
+use crate::model::Boussinesq;
+
+/// Fluid `fl`'s conduction, or `None` where it gives none.
+pub(super) fn fluid_thermal(
+    cx: &Ctx,
+    key: &str,
+    fl: &FluidSpec,
+) -> Result<Option<Thermal>, CaseError> {
+    let cp_key = format!("{key}.specific_heat");
+    let cp = match &fl.specific_heat {
+        Some(cp) => Some(parameter(cx, &cp_key, cp, Range::Positive)?),
+        None => None,
+    };
+    let conductivity = match (&fl.conductivity, &fl.thermal_diffusivity, &cp) {
+        (None, None, None) => return Ok(None),
+        (None, None, Some(_)) => {
+            return Err(cx.err(
+                key,
+                "a specific_heat without conductivity (W/(m K)) or thermal_diffusivity (m^2/s): give one of them for the fluid to conduct heat",
+            ));
+        }
+        (_, _, None) => {
+            return Err(cx.err(
+                &cp_key,
+                "missing: a fluid that conducts heat needs its specific heat cp (J/(kg K))",
+            ));
+        }
+        (Some(_), Some(_), _) => {
+            return Err(cx.err(key, "give conductivity or thermal_diffusivity, not both"));
+        }
+        (Some(k), None, _) => parameter(cx, &format!("{key}.conductivity"), k, Range::Positive)?,
+        (None, Some(kappa), Some(cp)) => {
+            let kappa_key = format!("{key}.thermal_diffusivity");
+            let kappa = parameter(cx, &kappa_key, kappa, Range::Positive)?;
+            // k = rho0 cp kappa: a law of kappa scales only by a constant cp.
+            match cp {
+                Parameter::Constant(cp) => kappa.scaled(fl.rho0 * cp),
+                _ => {
+                    return Err(cx.err(
+                        &kappa_key,
+                        "with a specific heat that depends on temperature, give the conductivity instead",
+                    ));
+                }
+            }
+        }
+    };
+    let expansion = match fl.expansion {
+        Some(beta) => cx.non_negative(&format!("{key}.expansion"), beta)?,
+        None => 0.0,
+    };
+    Ok(Some(Thermal {
+        conductivity,
+        specific_heat: cp.expect("checked above"),
+        expansion,
+    }))
+}
+
+/// The Boussinesq form where a fluid expands, with the buoyant acceleration's factor
+/// `beta dT` (largest `beta`, the span of the case's temperatures) that sets the sound speed.
+pub(super) struct BoussinesqSetup {
+    pub form: Boussinesq,
+    pub buoyant: f64,
+}
+
+/// Thermal expansion, where a fluid gives `expansion`: refused where that fluid conducts no
+/// heat (its temperature would never change) and where `beta dT` is not small.
+pub(super) fn boussinesq(cx: &mut Ctx, f: &CaseFile) -> Result<Option<BoussinesqSetup>, CaseError> {
+    let mut beta: f64 = 0.0;
+    for (i, fl) in f.fluids.iter().enumerate() {
+        if let Some(b) = fl.expansion {
+            if fl.conductivity.is_none() && fl.thermal_diffusivity.is_none() {
+                return Err(cx.err(
+                    &format!("fluid[{i}].expansion"),
+                    "a fluid that conducts no heat keeps its temperature: give it specific_heat and conductivity (or thermal_diffusivity), or leave expansion out",
+                ));
+            }
+            beta = beta.max(b);
+        }
+    }
+    if beta <= 0.0 {
+        if f.heat.expansion.is_some() || f.heat.reference_temperature.is_some() {
+            return Err(cx.err(
+                "heat",
+                "no fluid gives an expansion coefficient for [heat] to apply",
+            ));
+        }
+        return Ok(None);
+    }
+    let mut temperatures: Vec<f64> = f
+        .fluids
+        .iter()
+        .map(|fl| fl.temperature.unwrap_or(293.15))
+        .collect();
+    for shape in &f.geometry {
+        let specs: Vec<&ThermalSpec> = match shape {
+            Shape::Tank { thermal, .. } => thermal.values().collect(),
+            Shape::WallBox { thermal, .. }
+            | Shape::ObstacleBox { thermal, .. }
+            | Shape::Cylinder { thermal, .. }
+            | Shape::Sphere { thermal, .. } => thermal.iter().collect(),
+            Shape::FluidBox { .. } => Vec::new(),
+        };
+        temperatures.extend(specs.into_iter().filter_map(|s| match s {
+            ThermalSpec::Isothermal { temperature } => Some(*temperature),
+            _ => None,
+        }));
+    }
+    let lo = temperatures.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = temperatures
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    if f.heat.expansion.is_none() {
+        cx.defaults
+            .push(("heat.expansion".into(), "\"boussinesq\"".into()));
+    }
+    let reference = cx.default_f64(
+        "heat.reference_temperature",
+        f.heat.reference_temperature,
+        0.5 * (lo + hi),
+    );
+    if !reference.is_finite() {
+        return Err(cx.err(
+            "heat.reference_temperature",
+            format!("must be a finite number, found {reference}"),
+        ));
+    }
+    let span = (hi - reference).max(reference - lo);
+    let buoyant = beta * span;
+    if buoyant >= 1.0 {
+        return Err(cx.err(
+            "heat",
+            format!(
+                "beta dT = {buoyant:.3} (beta {beta} 1/K over the {span} K between T_ref and the furthest of the case's temperatures) is not small: the Boussinesq form needs beta dT well below 1"
+            ),
+        ));
+    }
+    Ok(Some(BoussinesqSetup {
+        form: Boussinesq {
+            reference_temperature: reference,
+        },
+        buoyant,
+    }))
+}
+
+/// Every fluid conducts heat or none does.
+pub(super) fn check_all_conduct(
+    cx: &Ctx,
+    fluids: &[(String, Option<Thermal>)],
+) -> Result<bool, CaseError> {
+    let conducting = fluids.iter().filter(|f| f.1.is_some()).count();
+    if conducting > 0
+        && let Some(i) = fluids.iter().position(|f| f.1.is_none())
+    {
+        return Err(cx.err(
+            &format!("fluid[{i}]"),
+            format!(
+                "fluid `{}` conducts no heat while another does: give it specific_heat and conductivity (or thermal_diffusivity)",
+                fluids[i].0
+            ),
+        ));
+    }
+    Ok(conducting > 0)
+}
+
+/// What one piece's walls do to heat: the same everywhere, or by face code (`geometry::face`)
+/// for a tank (with its inner box), adiabatic where not given.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PieceHeat {
+    Whole(WallHeat),
+    Faces {
+        faces: Vec<(u32, WallHeat)>,
+        min: Vec<f64>,
+        max: Vec<f64>,
+    },
+}
+
+impl PieceHeat {
+    /// The condition of a wall particle on face `code`.
+    pub fn on(&self, code: u32) -> WallHeat {
+        match self {
+            PieceHeat::Whole(w) => *w,
+            PieceHeat::Faces { faces, .. } => faces
+                .iter()
+                .find(|f| f.0 == code)
+                .map_or(WallHeat::Adiabatic, |f| f.1),
+        }
+    }
+
+    /// Where a tank's wall particle at `x` lies in a corner, outside an adiabatic face and a
+    /// face that exchanges heat, the latter: its face code, the normal into the tank and how
+    /// far outside it the particle lies. A fluid particle near the corner then sees the
+    /// whole of that wall's temperature or flux continued through the corner, as the image of
+    /// the wall across the adiabatic face would give it; with the corner on the adiabatic
+    /// face, a plate loses its flux within h of each corner (1.3 % of the Nusselt number of a
+    /// 40-particle cavity).
+    pub fn corner_face<const D: usize>(&self, x: &[f64; D], code: u32) -> Option<(u32, f64)> {
+        let PieceHeat::Faces { min, max, .. } = self else {
+            return None;
+        };
+        if self.on(code) != WallHeat::Adiabatic {
+            return None;
+        }
+        (0..D)
+            .flat_map(|k| {
+                [
+                    (face::of_box(k, 0), min[k] - x[k]),
+                    (face::of_box(k, 1), x[k] - max[k]),
+                ]
+            })
+            .filter(|&(c, out)| out > 0.0 && self.on(c) != WallHeat::Adiabatic)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    fn adiabatic(&self) -> bool {
+        match self {
+            PieceHeat::Whole(w) => *w == WallHeat::Adiabatic,
+            PieceHeat::Faces { faces, .. } => faces.iter().all(|f| f.1 == WallHeat::Adiabatic),
+        }
+    }
+}
+
+fn condition(cx: &Ctx, key: &str, spec: &ThermalSpec) -> Result<WallHeat, CaseError> {
+    let finite = |name: &str, v: f64| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(cx.err(
+                &format!("{key}.{name}"),
+                format!("must be a finite number, found {v}"),
+            ))
+        }
+    };
+    Ok(match spec {
+        ThermalSpec::Adiabatic => WallHeat::Adiabatic,
+        ThermalSpec::Isothermal { temperature } => {
+            WallHeat::Isothermal(finite("temperature", *temperature)?)
+        }
+        ThermalSpec::HeatFlux { flux } => WallHeat::HeatFlux(finite("flux", *flux)?),
+    })
+}
+
+/// Each `[[geometry]]` entry's thermal walls, and those that exchange heat (named
+/// `geometry<i>`, or `geometry<i>_<face>` for a tank's face); refused where the case conducts
+/// no heat.
+pub(super) fn wall_heat<const D: usize>(
+    cx: &Ctx,
+    shapes: &[Shape],
+    conducts: bool,
+) -> Result<(Vec<PieceHeat>, Vec<HeatWall>), CaseError> {
+    let mut out = Vec::with_capacity(shapes.len());
+    let mut exchanging = Vec::new();
+    for (i, shape) in shapes.iter().enumerate() {
+        let key = format!("geometry[{i}].thermal");
+        let heat = match shape {
+            Shape::FluidBox { .. } => PieceHeat::Whole(WallHeat::Adiabatic),
+            Shape::WallBox { thermal, .. }
+            | Shape::ObstacleBox { thermal, .. }
+            | Shape::Cylinder { thermal, .. }
+            | Shape::Sphere { thermal, .. } => match thermal {
+                Some(spec) => {
+                    let w = condition(cx, &key, spec)?;
+                    if w != WallHeat::Adiabatic {
+                        exchanging.push(HeatWall {
+                            name: format!("geometry{i}"),
+                            piece: i as u32,
+                            face: None,
+                        });
+                    }
+                    PieceHeat::Whole(w)
+                }
+                None => PieceHeat::Whole(WallHeat::Adiabatic),
+            },
+            Shape::Tank {
+                walls,
+                thermal,
+                min,
+                max,
+            } => {
+                let mut faces = Vec::new();
+                for (name, spec) in thermal {
+                    let fkey = format!("{key}.\"{name}\"");
+                    if !walls.contains(name) {
+                        return Err(cx.err(
+                            &fkey,
+                            format!("the tank has no wall on face `{name}` (its walls: {walls:?})"),
+                        ));
+                    }
+                    let (axis, side) = face_named::<D>(cx, &fkey, name)?;
+                    let (code, w) = (face::of_box(axis, side), condition(cx, &fkey, spec)?);
+                    if w != WallHeat::Adiabatic {
+                        exchanging.push(HeatWall {
+                            name: format!("geometry{i}_{name}"),
+                            piece: i as u32,
+                            face: Some(code),
+                        });
+                    }
+                    faces.push((code, w));
+                }
+                PieceHeat::Faces {
+                    faces,
+                    min: min.clone(),
+                    max: max.clone(),
+                }
+            }
+        };
+        if !conducts && !heat.adiabatic() {
+            return Err(cx.err(
+                &key,
+                "a thermal wall in a case whose fluids conduct no heat: give the fluids specific_heat and conductivity (or thermal_diffusivity)",
+            ));
+        }
+        out.push(heat);
+    }
+    Ok((out, exchanging))
+}
