@@ -155,33 +155,24 @@ fn cavity(
     let flows = run.sim.backend.wall_heat(m);
     let nu_of = |q: f64| q.abs() / k;
     let cold = 1 - hot;
-    let line = |along: usize| -> Vec<SamplePoint<2>> {
-        (0..=100)
+    // Velocity component `component` along the mid-line that runs along axis `along`.
+    let mid_line = |along: usize, component: usize| -> Vec<(f64, f64)> {
+        let points: Vec<SamplePoint<2>> = (0..=100)
             .map(|i| {
-                let s = 0.005 + 0.99 * i as f64 / 100.0;
                 let mut p = [0.5, 0.5];
-                p[along] = s;
+                p[along] = 0.005 + 0.99 * i as f64 / 100.0;
                 SamplePoint::at(p)
             })
+            .collect();
+        run.sim
+            .backend
+            .sample(m, &points)
+            .iter()
+            .zip(&points)
+            .map(|(s, p)| (p.point[along], s.velocity[component] / scale))
             .collect()
     };
-    let (vertical, horizontal) = (line(1), line(0));
-    let u: Vec<(f64, f64)> = run
-        .sim
-        .backend
-        .sample(m, &vertical)
-        .iter()
-        .zip(&vertical)
-        .map(|(s, p)| (p.point[1], s.velocity[0] / scale))
-        .collect();
-    let v: Vec<(f64, f64)> = run
-        .sim
-        .backend
-        .sample(m, &horizontal)
-        .iter()
-        .zip(&horizontal)
-        .map(|(s, p)| (p.point[0], s.velocity[1] / scale))
-        .collect();
+    let (u, v) = (mid_line(1, 0), mid_line(0, 1));
     let f = &m.particles.fields;
     let cc = m.particles.core;
     let (x, t, kind) = (f.vector::<2>(cc.x), f.scalar(cc.t), f.ints(cc.kind));

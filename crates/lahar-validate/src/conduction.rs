@@ -260,13 +260,12 @@ pub fn validate<const D: usize>(
                 series,
                 log_log: false,
             },
-            Panel {
-                title: "L2 error / temperature jump".into(),
-                x_label: "particles across".into(),
-                y_label: "L2 / dT".into(),
-                series: errors,
-                log_log: runs.len() > 1,
-            },
+            plot::convergence(
+                "L2 error / temperature jump",
+                "particles across",
+                "L2 / dT",
+                errors,
+            ),
         ],
         2,
     )?;

@@ -25,6 +25,18 @@ pub struct Panel {
     pub log_log: bool,
 }
 
+/// A panel of errors against resolution, on log-log axes where there are several.
+pub fn convergence(title: &str, x_label: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    let log_log = series.iter().any(|s| s.points.len() > 1);
+    Panel {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        series,
+        log_log,
+    }
+}
+
 const FONT_PATHS: [&str; 3] = [
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
     "/usr/share/fonts/TTF/DejaVuSans.ttf",

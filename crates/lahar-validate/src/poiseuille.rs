@@ -321,13 +321,12 @@ pub fn validate<const D: usize>(
                 series,
                 log_log: false,
             },
-            Panel {
-                title: "error vs resolution".into(),
-                x_label: "particles across the gap".into(),
-                y_label: "error / u_max".into(),
-                series: errors,
-                log_log: profiles.len() > 1,
-            },
+            plot::convergence(
+                "error vs resolution",
+                "particles across the gap",
+                "error / u_max",
+                errors,
+            ),
         ],
         2,
     )?;

@@ -85,7 +85,6 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     let mut acc = model.particles.fields.take(c.a);
     let mut drho = model.particles.fields.take(c.drho);
     let heat = model.particles.heat;
-    let mut dt_dt = heat.map(|h| model.particles.fields.take(h.rate));
     let packed: Vec<(f64, f64, f64)> = {
         let m: &Model<D> = model;
         let particles = HostParticles::of(m);
@@ -105,7 +104,7 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                 let s = sums(&walker, &particles, k, external, nl, a);
                 acc.copy_from_slice(&acceleration(&s, D as u32).to::<D>());
                 *drho = density_rate(&s);
-                let dt_dt = if k.thermal {
+                let t_rate = if k.thermal {
                     temperature_rate(&s, cp[a])
                 } else {
                     0.0
@@ -115,17 +114,17 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                 } else {
                     (0.0, 0.0)
                 };
-                (moment, count, dt_dt)
+                (moment, count, t_rate)
             })
             .collect()
     };
     model.particles.fields.restore(c.a, acc);
     model.particles.fields.restore(c.drho, drho);
-    if let (Some(h), Some(mut rate)) = (heat, dt_dt.take()) {
+    if let Some(h) = heat {
+        let rate = model.particles.fields.scalar_mut(h.rate);
         for (r, p) in rate.iter_mut().zip(&packed) {
             *r = p.2;
         }
-        model.particles.fields.restore(h.rate, rate);
     }
     if model.physics.measured_gradient {
         let (moment, count) = packed
