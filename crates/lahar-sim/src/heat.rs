@@ -55,11 +55,7 @@ pub fn wall_heat_flows<const D: usize>(
     let particles = HostParticles::of(model);
     let walker = Walker::of(model);
     let consts: Vec<ForceConsts<f64>> = (0..model.fluids.len())
-        .map(|fl| ForceConsts {
-            several_fluids: model.fluids.len() > 1,
-            thermal: true,
-            ..force_consts(model, fl)
-        })
+        .map(|fl| force_consts(model, fl))
         .collect();
     let per_particle: Vec<Vec<f64>> = (0..f.len())
         .into_par_iter()

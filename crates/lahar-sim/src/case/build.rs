@@ -29,6 +29,9 @@ use lahar_physics::eos::cole_density;
 use lahar_physics::kernel::KernelConsts;
 use std::collections::HashMap;
 
+/// A fluid's initial temperature (K) where the case gives none.
+pub(super) const DEFAULT_TEMPERATURE: f64 = 293.15;
+
 /// Run-time settings of a case besides the model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunSettings {
@@ -437,7 +440,11 @@ fn materials<const D: usize>(
             ));
         }
         let rheology = super::rheology::rheology(cx, &key, fl)?;
-        let temperature = cx.default_f64(&format!("{key}.temperature"), fl.temperature, 293.15);
+        let temperature = cx.default_f64(
+            &format!("{key}.temperature"),
+            fl.temperature,
+            DEFAULT_TEMPERATURE,
+        );
         let temperature = cx.positive(&format!("{key}.temperature"), temperature)?;
         let u = match f.sound_speed.velocity {
             Some(u) => cx.positive("sound_speed.velocity", u)?,

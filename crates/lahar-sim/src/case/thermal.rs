@@ -102,7 +102,7 @@ pub(super) fn boussinesq(cx: &mut Ctx, f: &CaseFile) -> Result<Option<Boussinesq
     let mut temperatures: Vec<f64> = f
         .fluids
         .iter()
-        .map(|fl| fl.temperature.unwrap_or(293.15))
+        .map(|fl| fl.temperature.unwrap_or(super::build::DEFAULT_TEMPERATURE))
         .collect();
     for shape in &f.geometry {
         let specs: Vec<&ThermalSpec> = match shape {
