@@ -316,10 +316,16 @@ fn wall_kernel_matches_the_cpu_pass_in_2d_and_3d() {
 }
 
 /// The corrector of a shifting case on both backends from the same moving, compressed state:
-/// the shifts and their carried changes (per unit `U dt`), and the positions, velocities and
-/// densities they leave. Returns how many fluid particles shifted and how many did not.
+/// the shifts and their carried changes (per unit `U dt`), and the positions, velocities,
+/// densities and temperatures (given a gradient) they leave. Returns how many fluid particles
+/// shifted and how many did not.
 fn shifting_parity<const D: usize>(name: &str) -> (usize, usize) {
-    let (model, _) = cpu_state::<D>(&common::shifted(&shipped(name)));
+    let (mut model, _) = cpu_state::<D>(&common::shifted(&shipped(name)));
+    let c = model.particles.core;
+    let x = model.particles.fields.vector::<D>(c.x).to_vec();
+    for (t, x) in model.particles.fields.scalar_mut(c.t).iter_mut().zip(&x) {
+        *t = 300.0 + 40.0 * x[0] + 5.0 * (7.0 * x[D - 1]).sin();
+    }
     let dt = 1.0e-3;
     let mut on_cpu = model.clone();
     let mut cpu = Cpu::default();
@@ -332,7 +338,7 @@ fn shifting_parity<const D: usize>(name: &str) -> (usize, usize) {
     Backend::<D>::save_state(&mut gpu, &mut on_gpu);
     gpu.corrector(&mut on_gpu, dt);
     gpu.sync_host(&mut on_gpu);
-    let (c, s) = (model.particles.core, model.particles.shift.unwrap());
+    let s = model.particles.shift.unwrap();
     let kinds = model.particles.fields.ints(c.kind);
     let fluid: Vec<usize> = (0..model.particles.len())
         .filter(|&i| kinds[i] == Kind::FLUID)
@@ -361,14 +367,16 @@ fn shifting_parity<const D: usize>(name: &str) -> (usize, usize) {
         1e-6 * dt * v_scale,
         1e-6 * v_scale,
         1e-6 * model.fluids[0].rho0,
+        1e-6 * 400.0,
     ];
     for (((what, id), field), rounding) in [
         ("shift", s.dr),
         ("carried velocity", s.velocity),
         ("carried density", s.density),
+        ("carried temperature", s.temperature),
     ]
     .into_iter()
-    .zip([c.x, c.v, c.rho])
+    .zip([c.x, c.v, c.rho, c.t])
     .zip(rounding)
     {
         let (diff, scale) = worst(id);

@@ -542,7 +542,7 @@ fn the_force_interaction_measures_the_kernel_moment_where_the_neighbourhood_is_c
 #[test]
 fn an_inner_particle_shifts_into_a_gap_and_a_surface_particle_stays() {
     use lahar_physics::interaction::shifting::{
-        SURFACE_MOMENT, ShiftConsts, carried_density, carried_velocity, shift, shift_pair,
+        SURFACE_MOMENT, ShiftConsts, carried_scalar, carried_velocity, shift, shift_pair,
         shift_sums, surface_moment,
     };
     use lahar_physics::kernel::wendland_w;
@@ -556,8 +556,9 @@ fn an_inner_particle_shifts_into_a_gap_and_a_surface_particle_stays() {
         w_dp: wendland_w(dp / h, k.w_norm),
     };
     // The lattice neighbours `kind(i, j)` gives (none where it gives `None`), the one at +x
-    // moved `out` of a cell further out, in the density `1000 + 10 x` and the velocity
-    // `(0.5 y, -0.2 x)`: the shift, the surface moment, and the carried density and velocity.
+    // moved `out` of a cell further out, in the density `1000 + 10 x`, the temperature
+    // `300 - 4 y` and the velocity `(0.5 y, -0.2 x)`: the shift, the surface moment, and the
+    // carried density, temperature and velocity.
     let sums = |kind: &dyn Fn(i32, i32) -> Option<u32>, out: f64| {
         let mut s = shift_sums();
         let still = V3 {
@@ -585,10 +586,12 @@ fn an_inner_particle_shifts_into_a_gap_and_a_surface_particle_stays() {
                 &mut s,
                 0,
                 1000.0,
+                300.0,
                 still,
                 kind,
                 0,
                 1000.0 + 10.0 * x,
+                300.0 - 4.0 * y,
                 v,
                 dp * dp,
                 r,
@@ -611,10 +614,16 @@ fn an_inner_particle_shifts_into_a_gap_and_a_surface_particle_stays() {
         y: -0.02,
         z: 0.0,
     };
-    let drho = carried_density(&s, dr, 2) / (10.0 * dr.x);
+    let drho = carried_scalar(s.density, dr, 2) / (10.0 * dr.x);
+    let dt = carried_scalar(s.temperature, dr, 2) / (-4.0 * dr.y);
     let dv = carried_velocity(&s, dr, 2);
     let (dvx, dvy) = (dv.x / (0.5 * dr.y), dv.y / (-0.2 * dr.x));
-    for (what, ratio) in [("density", drho), ("velocity x", dvx), ("velocity y", dvy)] {
+    for (what, ratio) in [
+        ("density", drho),
+        ("temperature", dt),
+        ("velocity x", dvx),
+        ("velocity y", dvy),
+    ] {
         assert!(
             (ratio - 0.974).abs() < 0.002,
             "carried {what}: {ratio} of dr . grad"

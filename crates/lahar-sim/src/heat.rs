@@ -19,6 +19,9 @@ pub struct HeatWall {
     pub name: String,
     pub piece: u32,
     pub face: Option<u32>,
+    /// The power of conduction alone, `k dT A / L` (W), where the case defines a Nusselt
+    /// reference (`[heat.nusselt]`) and the wall's area is known: `Nu = Q / reference`.
+    pub reference: Option<f64>,
 }
 
 impl HeatWall {

@@ -102,6 +102,7 @@ pub struct Heat {
 pub struct Shift {
     pub dr: RealId,
     pub density: RealId,
+    pub temperature: RealId,
     pub velocity: RealId,
 }
 
@@ -170,6 +171,7 @@ impl Particles {
         *self.shift.get_or_insert_with(|| Shift {
             dr: f.add_real("shift", dim, Role::Scratch),
             density: f.add_real("shift_density", 1, Role::Scratch),
+            temperature: f.add_real("shift_temperature", 1, Role::Scratch),
             velocity: f.add_real("shift_velocity", dim, Role::Scratch),
         })
     }

@@ -300,13 +300,14 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             ),
             removed_csv: series("removed.csv", removed_header::<D>(), 4),
             heat_csv: (!self.sim.model.heat_walls.is_empty()).then(|| {
+                let walls = &self.sim.model.heat_walls;
                 let header = std::iter::once("t".to_string())
+                    .chain(walls.iter().map(|w| format!("{}_W", w.name)))
                     .chain(
-                        self.sim
-                            .model
-                            .heat_walls
+                        walls
                             .iter()
-                            .map(|w| format!("{}_W", w.name)),
+                            .filter(|w| w.reference.is_some())
+                            .map(|w| format!("{}_Nu", w.name)),
                     )
                     .collect::<Vec<_>>()
                     .join(",");
@@ -519,7 +520,12 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         o.diag_csv.push(row);
         if let Some(csv) = o.heat_csv.as_mut() {
             let flows = self.sim.backend.wall_heat(&self.sim.model);
-            let row: String = flows.iter().map(|q| format!(",{q:.9e}")).collect();
+            let mut row: String = flows.iter().map(|q| format!(",{q:.9e}")).collect();
+            for (q, w) in flows.iter().zip(&self.sim.model.heat_walls) {
+                if let Some(reference) = w.reference {
+                    row.push_str(&format!(",{:.9e}", q / reference));
+                }
+            }
             csv.push(format!("{t:.6}{row}"));
         }
     }

@@ -148,6 +148,11 @@ fn the_slabs_steady_line_stays_put_and_each_plate_carries_k_dt_over_l() {
         (through("geometry0_x+") / reference + 1.0).abs() < 1e-9,
         "{flows:?}"
     );
+    // The case's `[heat.nusselt]` reference is that conduction: Nu = +1 and -1.
+    for (q, w) in flows.iter().zip(&m.heat_walls) {
+        let nu = q / w.reference.expect("a tank face with a Nusselt reference");
+        assert!((nu.abs() - 1.0).abs() < 1e-9, "{}: Nu {nu}", w.name);
+    }
 }
 
 /// The power a heat-flux floor of `q` gives still water in the box, after 100 steps, and the

@@ -153,7 +153,12 @@ fn cavity(
         .map(|q| (q / final_q - 1.0).abs())
         .fold(0.0, f64::max);
     let flows = run.sim.backend.wall_heat(m);
-    let nu_of = |q: f64| q.abs() / k;
+    let nu_of = |wall: usize| -> Result<f64, String> {
+        let reference = m.heat_walls[wall]
+            .reference
+            .ok_or("the cavity's case defines no [heat.nusselt] reference")?;
+        Ok(flows[wall].abs() / reference)
+    };
     let cold = 1 - hot;
     // Velocity component `component` along the mid-line that runs along axis `along`.
     let mid_line = |along: usize, component: usize| -> Vec<(f64, f64)> {
@@ -182,8 +187,8 @@ fn cavity(
         .collect();
     Ok(Cavity {
         reference,
-        nu_hot: nu_of(flows[hot]),
-        nu_cold: nu_of(flows[cold]),
+        nu_hot: nu_of(hot)?,
+        nu_cold: nu_of(cold)?,
         steadiness,
         u_max: peak(&u),
         v_max: peak(&v),

@@ -11,7 +11,7 @@ use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
 use lahar_physics::interaction::in_support;
 use lahar_physics::interaction::shifting::{
-    ShiftConsts, ShiftSums, carried_density, carried_velocity, shift, shift_pair, shift_sums,
+    ShiftConsts, ShiftSums, carried_scalar, carried_velocity, shift, shift_pair, shift_sums,
 };
 use lahar_physics::vector::V3;
 
@@ -21,6 +21,7 @@ bound! {
         x: F = "position32",
         v: F = "velocity",
         rho: F = "density",
+        t: F = "temperature",
         m: F = "mass",
         kind: u32 = "kind",
         fluid: u32 = "fluid",
@@ -32,15 +33,18 @@ bound! {
     pub struct Shifts<F> => ShiftsLaunch {
         dr: F = "shift",
         density: F = "shift_density",
+        temperature: F = "shift_temperature",
         velocity: F = "shift_velocity",
     }
 }
 
-/// The home particle's fluid, density and velocity, and the interaction's constants.
+/// The home particle's fluid, density, temperature and velocity, and the interaction's
+/// constants.
 #[derive(CubeType)]
 pub struct Home<F: Float> {
     pub fluid: u32,
     pub rho: F,
+    pub t: F,
     pub v: V3<F>,
     pub k: ShiftConsts<F>,
 }
@@ -64,10 +68,12 @@ impl<F: Real> Gather<F> for State<F> {
                 sums,
                 home.fluid,
                 home.rho,
+                home.t,
                 home.v,
                 this.kind[b],
                 this.fluid[b],
                 this.rho[b],
+                this.t[b],
                 load::<F>(&this.v, b, dim),
                 this.m[b] / this.rho[b],
                 r,
@@ -97,6 +103,7 @@ pub fn shifting<F: Real>(
         let home = Home::<F> {
             fluid: s.fluid[a],
             rho: s.rho[a],
+            t: s.t[a],
             v: load::<F>(&s.v, a, dim),
             k: ShiftConsts::<F> {
                 h,
@@ -118,7 +125,8 @@ pub fn shifting<F: Real>(
         );
         let dr = shift::<F>(&sums, h, dim);
         store::<F>(&mut out.dr, a, dr, dim);
-        out.density[a] = carried_density::<F>(&sums, dr, dim);
+        out.density[a] = carried_scalar::<F>(sums.density, dr, dim);
+        out.temperature[a] = carried_scalar::<F>(sums.temperature, dr, dim);
         store::<F>(
             &mut out.velocity,
             a,
@@ -135,15 +143,17 @@ bound! {
         x32: F = "position32",
         v: F = "velocity",
         rho: F = "density",
+        t: F = "temperature",
         dr: F = "shift",
         drho: F = "shift_density",
+        dt: F = "shift_temperature",
         dv: F = "shift_velocity",
         kind: u32 = "kind",
     }
 }
 
 /// Moves each fluid particle by `step = U dt` times its shift, wrapped into periodic axes
-/// (`x32` receives the f32 copy), and changes its density and velocity with it.
+/// (`x32` receives the f32 copy), and changes its density, temperature and velocity with it.
 #[cube(launch)]
 pub fn apply_shift<P: Float + CubeElement, F: Float + CubeElement>(
     s: &mut Shifted<P, F>,
@@ -162,5 +172,6 @@ pub fn apply_shift<P: Float + CubeElement, F: Float + CubeElement>(
             s.v[j] += step32 * s.dv[j];
         }
         s.rho[i] += step32 * s.drho[i];
+        s.t[i] += step32 * s.dt[i];
     }
 }

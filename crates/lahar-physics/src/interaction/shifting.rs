@@ -2,7 +2,8 @@
 //! by `dr = -4 h U dt sum_b V_b (1 + R (W_ab / W(dp))^4) grad W_ab` (their
 //! `-CFL Ma (2h)^2 sum ...` with `CFL Ma = U dt / h`), towards where its neighbours are
 //! sparser, and the fields it carries follow to first order (`rho += dr . grad rho`,
-//! `v += (grad v) dr`). The `R` term keeps pairs from closing in (tensile instability). Walls
+//! `T += dr . grad T`, `v += (grad v) dr`): a particle shifted across a temperature gradient
+//! takes the temperature of where it lands, as it does the density. The `R` term keeps pairs from closing in (tensile instability). Walls
 //! count in the shift, so a particle is never shifted towards one.
 //!
 //! Only particles inside the fluid shift. A particle is in the surface zone where its own fluid's
@@ -45,6 +46,8 @@ pub struct ShiftSums<F: Float> {
     pub first: V3<F>,
     /// `sum_b V_b (rho_b - rho_a) grad W_ab` over the particle's own fluid.
     pub density: V3<F>,
+    /// `sum_b V_b (T_b - T_a) grad W_ab` over the particle's own fluid.
+    pub temperature: V3<F>,
     /// The velocity-gradient interaction's sums over its own fluid: the uncorrected velocity
     /// gradient and the kernel moment `M` (`interaction::gradient`).
     pub velocity: GradientSums<F>,
@@ -57,6 +60,7 @@ pub fn shift_sums<F: Float>() -> ShiftSums<F> {
         shift: zero::<F>(),
         first: zero::<F>(),
         density: zero::<F>(),
+        temperature: zero::<F>(),
         velocity: gradient_sums::<F>(),
     }
 }
@@ -79,10 +83,12 @@ pub fn shift_pair<F: Real>(
     s: &mut ShiftSums<F>,
     fluid_a: u32,
     rho_a: F,
+    t_a: F,
     v_a: V3<F>,
     kind_b: u32,
     fluid_b: u32,
     rho_b: F,
+    t_b: F,
     v_b: V3<F>,
     vol_b: F,
     r: V3<F>,
@@ -101,6 +107,7 @@ pub fn shift_pair<F: Real>(
         if relation(fluid_a, kind_b, fluid_b) == SAME_FLUID {
             add_scaled::<F>(&mut s.first, vf, r, dim);
             add_scaled::<F>(&mut s.density, vf * (rho_b - rho_a), r, dim);
+            add_scaled::<F>(&mut s.temperature, vf * (t_b - t_a), r, dim);
             gradient_pair::<F>(
                 &mut s.velocity,
                 v_a,
@@ -149,11 +156,12 @@ pub fn shift<F: Real>(s: &ShiftSums<F>, h: F, #[comptime] dim: u32) -> V3<F> {
     dr
 }
 
-/// The first-order change of a carried scalar along `dr`: `dr . grad f`.
+/// The first-order change of a carried scalar along `dr`, `dr . grad f`, from its gradient
+/// sum (`ShiftSums::density` or `ShiftSums::temperature`).
 #[cube]
 #[inline(always)]
-pub fn carried_density<F: Float>(s: &ShiftSums<F>, dr: V3<F>, #[comptime] dim: u32) -> F {
-    dot::<F>(dr, s.density, dim)
+pub fn carried_scalar<F: Float>(gradient: V3<F>, dr: V3<F>, #[comptime] dim: u32) -> F {
+    dot::<F>(dr, gradient, dim)
 }
 
 /// The first-order change of the velocity along `dr`: `(grad v) dr`.

@@ -7,6 +7,7 @@ use super::Case;
 use super::context::{AXES, Ctx, axis_index};
 use super::error::CaseError;
 use super::faces::{self, FacePlacement, Lattice};
+use super::initial::Initial;
 use super::pieces::{
     FluidNames, Frame, Piece, bounding_domain, check_wall_overlap, extent_along, pieces,
     resolve_overlaps, walls_outside,
@@ -134,7 +135,18 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     } else {
         [0.0; D]
     };
-    let boussinesq = thermal::boussinesq(&mut cx, f)?;
+    let initial = Initial::evaluate(&cx, f, &pieces)?;
+    let spans: Vec<(f64, f64)> = (0..f.fluids.len() as u32)
+        .map(|i| {
+            let (lo, _, hi) = initial.temperature_span(&pieces, i).unwrap_or((
+                DEFAULT_TEMPERATURE,
+                DEFAULT_TEMPERATURE,
+                DEFAULT_TEMPERATURE,
+            ));
+            (lo, hi)
+        })
+        .collect();
+    let boussinesq = thermal::boussinesq(&mut cx, f, &spans)?;
     // Under the Boussinesq form gravity acts as the buoyancy `g beta dT` alone: the sound
     // speed follows that, and the fluid starts without a hydrostatic profile.
     let (g_seen, g_hydrostatic) = match &boussinesq {
@@ -152,10 +164,13 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         dp,
         &mut warnings,
         boussinesq.is_some(),
+        &initial,
     )?;
-    let mut particles = particles::<D>(&pieces, &fluids, &up, g_hydrostatic);
+    let mut particles = particles::<D>(&pieces, &fluids, &initial, &up, g_hydrostatic);
     let conducts = fluids.iter().any(|fl| fl.thermal.is_some());
-    let (piece_heat, heat_walls) = thermal::wall_heat::<D>(&cx, &f.geometry, conducts)?;
+    let nusselt = thermal::nusselt_flux(&mut cx, f, &fluids)?;
+    let (piece_heat, heat_walls) =
+        thermal::wall_heat::<D>(&cx, &f.geometry, conducts, nusselt, &mut warnings)?;
     if conducts {
         thermal_walls::<D>(&mut particles, &piece_heat);
     }
@@ -390,6 +405,7 @@ fn materials<const D: usize>(
     dp: f64,
     warnings: &mut Vec<String>,
     boussinesq: bool,
+    initial: &Initial<D>,
 ) -> Result<(Vec<Fluid>, Option<DensityDiffusion>), CaseError> {
     let f = &case.file;
     let column = pieces
@@ -440,16 +456,23 @@ fn materials<const D: usize>(
             ));
         }
         let rheology = super::rheology::rheology(cx, &key, fl)?;
-        let temperature = cx.default_f64(
-            &format!("{key}.temperature"),
-            fl.temperature,
-            DEFAULT_TEMPERATURE,
-        );
+        // A fluid whose temperature varies is sized at its mean.
+        let temperature = match initial.temperature_span(pieces, i as u32) {
+            Some((_, mean, _)) => mean,
+            None => {
+                cx.defaults.push((
+                    format!("{key}.temperature"),
+                    format!("{DEFAULT_TEMPERATURE}"),
+                ));
+                DEFAULT_TEMPERATURE
+            }
+        };
         let temperature = cx.positive(&format!("{key}.temperature"), temperature)?;
         let u = match f.sound_speed.velocity {
             Some(u) => cx.positive("sound_speed.velocity", u)?,
             None if g_norm > 0.0 => (2.0 * g_norm * column).sqrt(),
             None if fl.c0.is_some() => 0.0,
+            None if initial.fastest(pieces, i as u32) > 0.0 => 0.0,
             None => {
                 return Err(cx.err(
                     "sound_speed.velocity",
@@ -457,6 +480,8 @@ fn materials<const D: usize>(
                 ));
             }
         };
+        // The flow is expected at least as fast as it starts.
+        let u = u.max(initial.fastest(pieces, i as u32));
         let length = match f.sound_speed.length {
             Some(l) => cx.positive("sound_speed.length", l)?,
             None if g_norm > 0.0 => column,
@@ -518,6 +543,7 @@ fn materials<const D: usize>(
 fn particles<const D: usize>(
     pieces: &[Piece<D>],
     fluids: &[Fluid],
+    initial: &Initial<D>,
     up: &Vector<D>,
     g_norm: f64,
 ) -> Particles {
@@ -539,7 +565,7 @@ fn particles<const D: usize>(
             + half_cell_up;
         let volume: f64 = p.spacing.iter().product();
         let mat = &fluids[p.fluid as usize];
-        for x in &p.points {
+        for (point, x) in p.points.iter().enumerate() {
             let fl = &mut particles.fields;
             fl.vector_mut::<D>(c.x)[i] = *x;
             let rho = if p.kind == Kind::FLUID && g_norm > 0.0 {
@@ -555,7 +581,8 @@ fn particles<const D: usize>(
             };
             fl.scalar_mut(c.rho)[i] = rho;
             fl.scalar_mut(c.m)[i] = mat.rho0 * volume;
-            fl.scalar_mut(c.t)[i] = mat.temperature;
+            fl.scalar_mut(c.t)[i] = initial.temperature(piece, point).unwrap_or(mat.temperature);
+            fl.vector_mut::<D>(c.v)[i] = initial.velocity(piece, point);
             fl.ints_mut(c.id)[i] = i as u32;
             fl.ints_mut(c.kind)[i] = p.kind;
             fl.ints_mut(c.fluid)[i] = p.fluid;

@@ -5,6 +5,7 @@ pub mod build;
 mod context;
 pub mod error;
 pub mod faces;
+mod initial;
 mod pieces;
 mod rheology;
 pub mod schema;

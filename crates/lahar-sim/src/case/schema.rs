@@ -97,8 +97,12 @@ pub struct FluidSpec {
     pub kinematic_viscosity: Option<ParameterSpec>,
     /// A non-Newtonian fluid (PHYSICS.md §4).
     pub rheology: Option<RheologySpec>,
-    /// Initial temperature of the fluid's particles (K); default 293.15.
-    pub temperature: Option<f64>,
+    /// Initial temperature of the fluid's particles (K): a number or an expression of the
+    /// coordinates (`case/initial.rs`); default 293.15.
+    pub temperature: Option<FieldSpec>,
+    /// Initial velocity of the fluid's particles (m/s), each component a number or an
+    /// expression of the coordinates; default at rest.
+    pub velocity: Option<Vec<FieldSpec>>,
     /// cp (J/(kg K)); with `conductivity` or `thermal_diffusivity` the fluid conducts heat
     /// and its temperature evolves.
     pub specific_heat: Option<ParameterSpec>,
@@ -111,6 +115,14 @@ pub struct FluidSpec {
     pub expansion: Option<f64>,
 }
 
+/// An initial value: a number, or an expression of the coordinates `x`, `y`, `z`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum FieldSpec {
+    Number(f64),
+    Expression(String),
+}
+
 /// How heat acts on the flow.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -120,6 +132,20 @@ pub struct HeatSpec {
     /// T_ref (K) that expansion is measured from; default the middle of the case's
     /// temperatures (its fluids' initial ones and its isothermal walls').
     pub reference_temperature: Option<f64>,
+    /// The conduction reference of each wall's Nusselt number in `heat.csv`.
+    pub nusselt: Option<NusseltSpec>,
+}
+
+/// `Nu = (Q / A) L / (k dT)` of a wall that passes the power `Q` through its area `A`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NusseltSpec {
+    /// L (m), for example the distance between the hot and the cold wall.
+    pub length: f64,
+    /// dT (K) across that length.
+    pub temperature_difference: f64,
+    /// k (W/(m K)); default the first fluid's at its initial temperature.
+    pub conductivity: Option<f64>,
 }
 
 /// `boussinesq`: the buoyancy `-beta (T - T_ref) g` alone, for small `beta dT`.

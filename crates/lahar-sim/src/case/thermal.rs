@@ -10,7 +10,7 @@ use super::rheology::{Range, parameter};
 use super::schema::{CaseFile, FluidSpec, Shape, ThermalSpec};
 use crate::geometry::face;
 use crate::heat::HeatWall;
-use crate::materials::{Parameter, Thermal, WallHeat};
+use crate::materials::{Fluid, Parameter, Thermal, WallHeat};
 use crate::model::Boussinesq;
 
 /// Fluid `fl`'s conduction, or `None` where it gives none.
@@ -77,7 +77,13 @@ pub(super) struct BoussinesqSetup {
 
 /// Thermal expansion, where a fluid gives `expansion`: refused where that fluid conducts no
 /// heat (its temperature would never change) and where `beta dT` is not small.
-pub(super) fn boussinesq(cx: &mut Ctx, f: &CaseFile) -> Result<Option<BoussinesqSetup>, CaseError> {
+///
+/// `spans` holds each fluid's least and largest initial temperature.
+pub(super) fn boussinesq(
+    cx: &mut Ctx,
+    f: &CaseFile,
+    spans: &[(f64, f64)],
+) -> Result<Option<BoussinesqSetup>, CaseError> {
     let mut beta: f64 = 0.0;
     for (i, fl) in f.fluids.iter().enumerate() {
         if let Some(b) = fl.expansion {
@@ -99,11 +105,7 @@ pub(super) fn boussinesq(cx: &mut Ctx, f: &CaseFile) -> Result<Option<Boussinesq
         }
         return Ok(None);
     }
-    let mut temperatures: Vec<f64> = f
-        .fluids
-        .iter()
-        .map(|fl| fl.temperature.unwrap_or(super::build::DEFAULT_TEMPERATURE))
-        .collect();
+    let mut temperatures: Vec<f64> = spans.iter().flat_map(|&(lo, hi)| [lo, hi]).collect();
     for shape in &f.geometry {
         let specs: Vec<&ThermalSpec> = match shape {
             Shape::Tank { thermal, .. } => thermal.values().collect(),
@@ -253,13 +255,50 @@ fn condition(cx: &Ctx, key: &str, spec: &ThermalSpec) -> Result<WallHeat, CaseEr
     })
 }
 
+/// `k dT / L` (W/m^2) of the case's Nusselt reference, if it gives one; `k` defaults to the
+/// first fluid's at its initial temperature.
+pub(super) fn nusselt_flux(
+    cx: &mut Ctx,
+    f: &CaseFile,
+    fluids: &[Fluid],
+) -> Result<Option<f64>, CaseError> {
+    let Some(spec) = &f.heat.nusselt else {
+        return Ok(None);
+    };
+    let length = cx.positive("heat.nusselt.length", spec.length)?;
+    let dt = cx.positive(
+        "heat.nusselt.temperature_difference",
+        spec.temperature_difference,
+    )?;
+    let k = match (spec.conductivity, fluids.first()) {
+        (Some(k), _) => cx.positive("heat.nusselt.conductivity", k)?,
+        (None, Some(fl)) if fl.thermal.is_some() => {
+            let k = fl.heat_properties(fl.temperature).0;
+            cx.defaults
+                .push(("heat.nusselt.conductivity".into(), format!("{k}")));
+            k
+        }
+        _ => {
+            return Err(cx.err(
+                "heat.nusselt",
+                "a Nusselt number needs a fluid that conducts heat",
+            ));
+        }
+    };
+    Ok(Some(k * dt / length))
+}
+
 /// Each `[[geometry]]` entry's thermal walls, and those that exchange heat (named
 /// `geometry<i>`, or `geometry<i>_<face>` for a tank's face); refused where the case conducts
-/// no heat.
+/// no heat. With a Nusselt reference flux `k dT / L`, each exchanging tank face takes the
+/// reference power through its area (the face of the tank's inner box); another wall's area
+/// is not known, and a warning says so.
 pub(super) fn wall_heat<const D: usize>(
     cx: &Ctx,
     shapes: &[Shape],
     conducts: bool,
+    nusselt: Option<f64>,
+    warnings: &mut Vec<String>,
 ) -> Result<(Vec<PieceHeat>, Vec<HeatWall>), CaseError> {
     let mut out = Vec::with_capacity(shapes.len());
     let mut exchanging = Vec::new();
@@ -274,10 +313,17 @@ pub(super) fn wall_heat<const D: usize>(
                 Some(spec) => {
                     let w = condition(cx, &key, spec)?;
                     if w != WallHeat::Adiabatic {
+                        if nusselt.is_some() {
+                            warnings.push(format!(
+                                "{}: geometry[{i}]: heat.csv gives no Nusselt number for it: only a tank face's area is known",
+                                cx.loc.file.display()
+                            ));
+                        }
                         exchanging.push(HeatWall {
                             name: format!("geometry{i}"),
                             piece: i as u32,
                             face: None,
+                            reference: None,
                         });
                     }
                     PieceHeat::Whole(w)
@@ -302,10 +348,15 @@ pub(super) fn wall_heat<const D: usize>(
                     let (axis, side) = face_named::<D>(cx, &fkey, name)?;
                     let (code, w) = (face::of_box(axis, side), condition(cx, &fkey, spec)?);
                     if w != WallHeat::Adiabatic {
+                        let area: f64 = (0..D)
+                            .filter(|&k| k != axis)
+                            .map(|k| max[k] - min[k])
+                            .product();
                         exchanging.push(HeatWall {
                             name: format!("geometry{i}_{name}"),
                             piece: i as u32,
                             face: Some(code),
+                            reference: nusselt.map(|q| q * area),
                         });
                     }
                     faces.push((code, w));

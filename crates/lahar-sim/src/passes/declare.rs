@@ -189,8 +189,21 @@ pub const SUMMARY: Pass = Pass {
 pub const SHIFTING: Pass = Pass {
     name: "shifting",
     shape: Shape::Gather,
-    reads: &["position", "velocity", "density", "mass", "kind", "fluid"],
-    writes: &["shift", "shift_density", "shift_velocity"],
+    reads: &[
+        "position",
+        "velocity",
+        "density",
+        "temperature",
+        "mass",
+        "kind",
+        "fluid",
+    ],
+    writes: &[
+        "shift",
+        "shift_density",
+        "shift_temperature",
+        "shift_velocity",
+    ],
     limits: &[],
 };
 

@@ -1,5 +1,5 @@
 //! Particle shifting (`lahar_physics::interaction::shifting`): the `shifting` pass writes each
-//! fluid particle's shift and its carried density and velocity changes per unit `U dt`, from
+//! fluid particle's shift and its carried density, temperature and velocity changes per unit `U dt`, from
 //! its neighbours at the corrected state; [`apply`] then moves every particle at once, so the
 //! order of particles does not matter.
 
@@ -9,7 +9,7 @@ use crate::particles::Kind;
 use crate::passes::gather::Walker;
 use lahar_physics::interaction::in_support;
 use lahar_physics::interaction::shifting::{
-    ShiftConsts, carried_density, carried_velocity, shift, shift_pair, shift_sums,
+    ShiftConsts, carried_scalar, carried_velocity, shift, shift_pair, shift_sums,
 };
 use lahar_physics::kernel::wendland_w;
 use lahar_physics::vector::V3;
@@ -35,23 +35,30 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     let c = model.particles.core;
     let k = consts(model);
     let f = &mut model.particles.fields;
-    let (mut dr_out, mut drho_out, mut dv_out) = (
+    let (mut dr_out, mut drho_out, mut dt_out, mut dv_out) = (
         f.take(fields.dr),
         f.take(fields.density),
+        f.take(fields.temperature),
         f.take(fields.velocity),
     );
     {
         let m: &Model<D> = model;
         let f = &m.particles.fields;
         let (kind, fluid) = (f.ints(c.kind), f.ints(c.fluid));
-        let (mass, rho, v) = (f.scalar(c.m), f.scalar(c.rho), f.vector::<D>(c.v));
+        let (mass, rho, t, v) = (
+            f.scalar(c.m),
+            f.scalar(c.rho),
+            f.scalar(c.t),
+            f.vector::<D>(c.v),
+        );
         let walker = Walker::of(m);
         dr_out
             .par_chunks_exact_mut(D)
             .zip(drho_out.par_iter_mut())
+            .zip(dt_out.par_iter_mut())
             .zip(dv_out.par_chunks_exact_mut(D))
             .enumerate()
-            .for_each(|(a, ((dr_a, drho_a), dv_a))| {
+            .for_each(|(a, (((dr_a, drho_a), dt_a), dv_a))| {
                 if kind[a] != Kind::FLUID {
                     return;
                 }
@@ -63,10 +70,12 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                             &mut s,
                             fluid[a],
                             rho[a],
+                            t[a],
                             v_a,
                             kind[b],
                             fluid[b],
                             rho[b],
+                            t[b],
                             V3::of(&v[b]),
                             mass[b] / rho[b],
                             r,
@@ -78,18 +87,20 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                 }
                 let dr = shift(&s, k.h, D as u32);
                 dr_a.copy_from_slice(&dr.to::<D>());
-                *drho_a = carried_density(&s, dr, D as u32);
+                *drho_a = carried_scalar(s.density, dr, D as u32);
+                *dt_a = carried_scalar(s.temperature, dr, D as u32);
                 dv_a.copy_from_slice(&carried_velocity(&s, dr, D as u32).to::<D>());
             });
     }
     let f = &mut model.particles.fields;
     f.restore(fields.dr, dr_out);
     f.restore(fields.density, drho_out);
+    f.restore(fields.temperature, dt_out);
     f.restore(fields.velocity, dv_out);
 }
 
 /// Moves each fluid particle by `step = U dt` times its shift (wrapped into periodic axes) and
-/// changes its density and velocity with it.
+/// changes its density, temperature and velocity with it.
 pub fn apply<const D: usize>(model: &mut Model<D>, step: f64) {
     let Some(fields) = model.particles.shift else {
         return;
@@ -97,10 +108,11 @@ pub fn apply<const D: usize>(model: &mut Model<D>, step: f64) {
     let c = model.particles.core;
     let space = &model.space;
     let f = &mut model.particles.fields;
-    let (mut x, mut rho, mut v) = (f.take(c.x), f.take(c.rho), f.take(c.v));
-    let (dr, drho, dv) = (
+    let (mut x, mut rho, mut t, mut v) = (f.take(c.x), f.take(c.rho), f.take(c.t), f.take(c.v));
+    let (dr, drho, dt, dv) = (
         f.vector::<D>(fields.dr),
         f.scalar(fields.density),
+        f.scalar(fields.temperature),
         f.vector::<D>(fields.velocity),
     );
     let kind = f.ints(c.kind);
@@ -108,19 +120,22 @@ pub fn apply<const D: usize>(model: &mut Model<D>, step: f64) {
         .0
         .par_iter_mut()
         .zip(rho.par_iter_mut())
+        .zip(t.par_iter_mut())
         .zip(v.as_chunks_mut::<D>().0.par_iter_mut())
         .enumerate()
-        .for_each(|(i, ((x, rho), v))| {
+        .for_each(|(i, (((x, rho), t), v))| {
             if kind[i] == Kind::FLUID {
                 for k in 0..D {
                     x[k] += step * dr[i][k];
                     v[k] += step * dv[i][k];
                 }
                 *rho += step * drho[i];
+                *t += step * dt[i];
                 space.wrap(x);
             }
         });
     f.restore(c.x, x);
     f.restore(c.rho, rho);
+    f.restore(c.t, t);
     f.restore(c.v, v);
 }
