@@ -44,6 +44,17 @@ const PAPER_TABLE_2: [(f64, f64, f64, f64); 3] = [
     (64.0, 3.0e5, 3.5e-6, 1.0 / 3000.0),
 ];
 
+/// The paper's natural convection (section 6.3): about 55 000 particles at 33 per metre, dt
+/// about 1e-5 s, time ratio nearly 1:400, on one GPU.
+const PAPER_CONVECTION: (f64, f64, f64) = (5.5e4, 1.0e-5, 1.0 / 400.0);
+
+/// One thread count's figures: threads, ms per step, and the force pass's ms per step.
+struct Measured {
+    threads: usize,
+    per_step: f64,
+    force: f64,
+}
+
 pub fn run(args: &Args) -> CliResult {
     // Fail before building a large case when the backend is not there.
     args.device.open::<3>()?;
@@ -55,11 +66,20 @@ pub fn run(args: &Args) -> CliResult {
         with_dim!(case, scale_to_count(&mut case, n))?;
     }
     if args.ppm.is_empty() {
-        return with_dim!(case, bench_dim(&case, args));
+        let measured = with_dim!(case, bench_dim(&case, args))?;
+        if case.name() == "convection_pearson" {
+            let (n, dt, ratio) = PAPER_CONVECTION;
+            println!(
+                "  paper (GPUSPH, one 2015 GPU): {n:.1e} particles, dt {dt:.0e} s, time ratio {}",
+                crate::progress::ratio_text(ratio)
+            );
+        }
+        return thermal_share(&case, args, &measured);
     }
     for &ppm in &args.ppm {
         case.file.particles.dp = 1.0 / ppm;
-        with_dim!(case, bench_dim(&case, args))?;
+        let measured = with_dim!(case, bench_dim(&case, args))?;
+        thermal_share(&case, args, &measured)?;
         if case.name() == "poiseuille_bingham"
             && let Some((_, n, dt, ratio)) = PAPER_TABLE_2.iter().find(|r| r.0 == ppm)
         {
@@ -72,6 +92,62 @@ pub fn run(args: &Args) -> CliResult {
     Ok(())
 }
 
+/// The same case with no heat: no fluid conducts or expands, and every wall is adiabatic.
+fn without_heat(case: &Case) -> Case {
+    use lahar_sim::case::schema::{HeatSpec, Shape};
+    let mut plain = case.clone();
+    for fl in &mut plain.file.fluids {
+        fl.specific_heat = None;
+        fl.conductivity = None;
+        fl.thermal_diffusivity = None;
+        fl.expansion = None;
+    }
+    plain.file.heat = HeatSpec::default();
+    for shape in &mut plain.file.geometry {
+        match shape {
+            Shape::Tank { thermal, .. } => thermal.clear(),
+            Shape::WallBox { thermal, .. }
+            | Shape::ObstacleBox { thermal, .. }
+            | Shape::Cylinder { thermal, .. }
+            | Shape::Sphere { thermal, .. } => *thermal = None,
+            Shape::FluidBox { .. } => {}
+        }
+    }
+    plain
+}
+
+/// For a case that conducts heat, the share of the step the thermal term costs: the force
+/// pass (where conduction rides in the neighbour loop) against the same case without heat,
+/// benchmarked just after on the same machine.
+fn thermal_share(case: &Case, args: &Args, with: &[Measured]) -> CliResult {
+    let conducts = case
+        .file
+        .fluids
+        .iter()
+        .any(|f| f.conductivity.is_some() || f.thermal_diffusivity.is_some());
+    if !conducts {
+        return Ok(());
+    }
+    println!("without heat, for the thermal term's share:");
+    let plain = without_heat(case);
+    let without = with_dim!(plain, bench_dim(&plain, args))?;
+    let mut line = format!("result: case={} thermal_share", case.name());
+    for (a, b) in with.iter().zip(&without) {
+        let share = (a.force - b.force) / a.per_step;
+        println!(
+            "  threads={}: force pass {:.3} ms/step with heat, {:.3} without: the thermal term costs {:.1} % of the step ({:.1} % of the force pass)",
+            a.threads,
+            a.force * 1e3,
+            b.force * 1e3,
+            100.0 * share,
+            100.0 * (a.force - b.force) / a.force
+        );
+        line.push_str(&format!(" threads{}_thermal_share={share:.4}", a.threads));
+    }
+    println!("{line}");
+    Ok(())
+}
+
 /// Adjusts dp until the case builds about `target` particles.
 fn scale_to_count<const D: usize>(case: &mut Case, target: usize) -> CliResult {
     for _ in 0..3 {
@@ -81,7 +157,10 @@ fn scale_to_count<const D: usize>(case: &mut Case, target: usize) -> CliResult {
     Ok(())
 }
 
-fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
+fn bench_dim<const D: usize>(
+    case: &Case,
+    args: &Args,
+) -> Result<Vec<Measured>, Box<dyn std::error::Error>> {
     let threads = if args.threads.is_empty() {
         vec![rayon::current_num_threads()]
     } else {
@@ -154,7 +233,12 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
             sorts.0,
             sorts.1
         );
-        results.push((n, total, fluid, per_step, pss, fss, dt));
+        let force = timings
+            .passes
+            .iter()
+            .find(|p| p.0 == "force")
+            .map_or(0.0, |p| p.1 / args.steps as f64);
+        results.push((n, total, fluid, per_step, pss, fss, dt, force));
     }
     let mut line = format!(
         "result: case={} dp={} steps={}",
@@ -162,7 +246,13 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
         case.file.particles.dp,
         args.steps
     );
-    for (n, total, fluid, per_step, pss, fss, dt) in results {
+    let mut measured = Vec::new();
+    for (n, total, fluid, per_step, pss, fss, dt, force) in results {
+        measured.push(Measured {
+            threads: n,
+            per_step,
+            force,
+        });
         line.push_str(&format!(
             " particles={total} fluid={fluid} dt={dt:.4e} threads{n}_ms_per_step={:.3} threads{n}_particle_steps_per_s={pss:.4e} threads{n}_fluid_steps_per_s={fss:.4e} threads{n}_time_ratio={:.4e}",
             per_step * 1e3,
@@ -170,5 +260,5 @@ fn bench_dim<const D: usize>(case: &Case, args: &Args) -> CliResult {
         ));
     }
     println!("{line}");
-    Ok(())
+    Ok(measured)
 }

@@ -4,13 +4,15 @@
 use crate::CliResult;
 use crate::progress::Progress;
 use crate::resolve;
-use lahar_validate::{Control, Report, cavity, conduction, hydrostatic, poiseuille, spheric};
+use lahar_validate::{
+    Control, Report, cavity, conduction, convection, hydrostatic, poiseuille, spheric,
+};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis, or a
-    /// Poiseuille case: poiseuille_2d,
+    /// hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis,
+    /// convection_onset, convection_pearson (its 2-D case), or a Poiseuille case: poiseuille_2d,
     /// poiseuille_bingham (2-D, or its narrow 3-D box with --dim 3), poiseuille_power_law_2d,
     /// poiseuille_shear_thickening_2d, poiseuille_herschel_bulkley_2d (or a case file of one).
     case: String,
@@ -27,6 +29,8 @@ pub struct Args {
     #[arg(long, default_value_t = 2)]
     dim: u32,
     /// de_vahl_davis: the Rayleigh numbers (rows of the benchmark); default 1e3,1e4,1e5.
+    /// convection_onset: default 2000,5000 (one each side of the critical 2585).
+    /// convection_pearson: one value, Ra at the lid's viscosity (default the case's 1e6).
     #[arg(long, value_delimiter = ',')]
     ra: Vec<f64>,
     /// Directory holding the reference data: spheric_test2_marin_exp.csv (default
@@ -70,6 +74,7 @@ pub fn run(args: &Args) -> CliResult {
         ("poiseuille_bingham", 2) => "poiseuille_bingham_2d",
         ("poiseuille_bingham", 3) => "poiseuille_bingham_narrow",
         ("poiseuille_bingham", d) => return Err(format!("--dim must be 2 or 3, found {d}").into()),
+        ("convection_pearson", _) => "convection_pearson_2d",
         (other, _) => other,
     };
     let mut case = resolve::case(chosen)?;
@@ -145,13 +150,29 @@ pub fn run(args: &Args) -> CliResult {
             };
             cavity::validate(&case, &reference, &ras, &dir, &ctl, &mut progress)?
         }
+        "convection_onset" => {
+            let ras = if args.ra.is_empty() {
+                vec![2000.0, 5000.0]
+            } else {
+                args.ra.clone()
+            };
+            convection::validate_onset(&case, &ras, &dir, &ctl, &mut progress)?
+        }
+        "convection_pearson_2d" => {
+            let ra = match args.ra.as_slice() {
+                [] => None,
+                [ra] => Some(*ra),
+                _ => return Err("convection_pearson takes one --ra value".into()),
+            };
+            convection::validate_pearson(&case, ra, &dir, &ctl, &mut progress)?
+        }
         "spheric_test2" => {
             let reference = args.reference.clone().unwrap_or_else(|| {
                 default_reference("spheric_test2", spheric::REFERENCE_FILE)
             });
             spheric::validate(&case, &reference, &dir, &ctl, &mut progress)?
         }
-        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis, poiseuille_*)").into()),
+        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis, convection_onset, convection_pearson, poiseuille_*)").into()),
     };
     for (k, v) in &report.values {
         println!("{k:>24} = {v}");

@@ -281,31 +281,13 @@ pub fn validate(
     let mut panels = Vec::new();
     for c in &runs {
         let b = c.reference;
-        let bands: Vec<Series> = (1..10)
-            .map(|j| {
-                let level = j as f64 / 10.0;
-                Series {
-                    name: format!("T = {level:.1}"),
-                    points: c
-                        .field
-                        .iter()
-                        .filter(|p| (p.2 - level).abs() < 0.012)
-                        .map(|p| (p.0, p.1))
-                        .collect(),
-                    style: Style::Points,
-                }
-            })
-            .collect();
-        panels.push(Panel {
-            title: format!(
+        panels.push(plot::isotherms(
+            &format!(
                 "Ra {:e}: isotherms, Nu {:.3} (table {})",
                 b.ra, c.nu_hot, b.nu_0
             ),
-            x_label: "x / L".into(),
-            y_label: "y / L".into(),
-            series: bands,
-            log_log: false,
-        });
+            &c.field,
+        ));
         panels.push(Panel {
             title: format!("Ra {:e}: mid-line velocities (kappa / L)", b.ra),
             x_label: "position along the mid-line / L".into(),

@@ -3,10 +3,14 @@
 
 pub mod cavity;
 pub mod conduction;
+pub mod convection;
 pub mod hydrostatic;
 pub mod plot;
 pub mod poiseuille;
 pub mod spheric;
+mod table;
+
+pub use table::Table;
 
 use lahar_sim::backend::{self, Backend, Backends, CpuBackends};
 use lahar_sim::case::{self, Case};

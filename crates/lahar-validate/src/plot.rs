@@ -79,6 +79,31 @@ fn tick(v: f64) -> String {
 
 const COLOURS: [RGBColor; 6] = [BLUE, RED, BLACK, GREEN, MAGENTA, CYAN];
 
+/// Isotherms of a 2-D field of `(x / L, y / L, T*)` with `T*` scaled to [0, 1]: the particles
+/// within a small band of each tenth.
+pub fn isotherms(title: &str, field: &[(f64, f64, f64)]) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: "x / L".into(),
+        y_label: "y / L".into(),
+        series: (1..10)
+            .map(|j| {
+                let level = j as f64 / 10.0;
+                Series {
+                    name: format!("T* = {level:.1}"),
+                    points: field
+                        .iter()
+                        .filter(|p| (p.2 - level).abs() < 0.012)
+                        .map(|p| (p.0, p.1))
+                        .collect(),
+                    style: Style::Points,
+                }
+            })
+            .collect(),
+        log_log: false,
+    }
+}
+
 /// Draws `panels` in a grid of `columns` columns into a PNG.
 pub fn panels(path: &Path, panels: &[Panel], columns: usize) -> Result<(), String> {
     register_font()?;

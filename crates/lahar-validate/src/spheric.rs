@@ -4,52 +4,12 @@
 //! difference is normalised by the experiment's range; the first impact on P1 is compared
 //! in time and value.
 
-use super::{Control, Report, ValidationResult, run_to_end};
+use super::{Control, Report, Table, ValidationResult, run_to_end};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::Case;
 use std::path::Path;
 
 pub const REFERENCE_FILE: &str = "spheric_test2_marin_exp.csv";
-
-/// Columns of a CSV file with a header row, by name.
-pub struct Table {
-    pub names: Vec<String>,
-    pub columns: Vec<Vec<f64>>,
-}
-
-impl Table {
-    pub fn read(path: &Path) -> Result<Table, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut lines = text.lines();
-        let names: Vec<String> = lines
-            .next()
-            .ok_or(format!("{}: empty", path.display()))?
-            .split(',')
-            .map(|s| s.trim().to_string())
-            .collect();
-        let mut columns = vec![Vec::new(); names.len()];
-        for (n, line) in lines.enumerate() {
-            for (k, v) in line.split(',').enumerate().take(names.len()) {
-                // An empty cell is a probe that read nothing (dry).
-                let v: f64 = match v.trim() {
-                    "" => f64::NAN,
-                    v => v.parse().map_err(|_| {
-                        format!("{}: line {}: `{v}` is not a number", path.display(), n + 2)
-                    })?,
-                };
-                columns[k].push(v);
-            }
-        }
-        Ok(Table { names, columns })
-    }
-
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names
-            .iter()
-            .position(|n| n == name)
-            .map(|i| self.columns[i].as_slice())
-    }
-}
 
 /// Linear interpolation of `(t, y)` samples at time `at`.
 pub fn interpolate(t: &[f64], y: &[f64], at: f64) -> f64 {

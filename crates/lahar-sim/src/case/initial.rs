@@ -18,7 +18,7 @@ enum Value {
     Constant(f64),
     Expression {
         key: String,
-        expression: FlatEx<f64>,
+        expression: Box<FlatEx<f64>>,
         axes: Vec<usize>,
     },
 }
@@ -51,7 +51,7 @@ impl Value {
             .collect::<Result<_, _>>()?;
         Ok(Value::Expression {
             key: key.to_string(),
-            expression,
+            expression: Box::new(expression),
             axes,
         })
     }
