@@ -87,3 +87,10 @@ fn cpu_and_lavapipe_conduct_the_same_heat_through_isothermal_plates() {
 fn cpu_and_lavapipe_conduct_the_same_heat_from_a_heat_flux_plate() {
     parity(&slab(r#"{ condition = "heat_flux", flux = 0.02 }"#));
 }
+
+#[test]
+fn cpu_and_lavapipe_follow_the_same_plate_temperature_table() {
+    parity(&slab(
+        r#"{ condition = "isothermal", temperature = { time = [0.0, 1.0], value = [0.0, 0.5] } }"#,
+    ));
+}

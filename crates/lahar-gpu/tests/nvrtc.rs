@@ -127,6 +127,8 @@ fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
     let particles = wall::Particles::<f32>::register(wall::Particles::<f32>::bind(gpu), &mut l);
     let grid = Grid::<f32>::register(gpu.cells(), &mut l);
     let external = Array::<f32>::register(gpu.named("external"), &mut l);
+    // Any f32 array stands for the schedules' temperatures: only its type is compiled.
+    let scheduled = Array::<f32>::register(gpu.named("external"), &mut l);
     cuda_source(wall::wall::Wall::<f32, WgpuRuntime>::new(
         settings,
         gpu.client().clone(),
@@ -137,6 +139,7 @@ fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
         (),
         (),
         (),
+        scheduled,
         dim,
     ))
 }

@@ -30,6 +30,25 @@ impl HeatWall {
     }
 }
 
+/// An isothermal wall's temperature in time: piecewise linear through `(time, value)`,
+/// held at the end values outside.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallSchedule {
+    pub time: Vec<f64>,
+    pub value: Vec<f64>,
+}
+
+impl WallSchedule {
+    pub fn at(&self, t: f64) -> f64 {
+        let (ts, vs) = (&self.time, &self.value);
+        match ts.partition_point(|&x| x <= t) {
+            0 => vs[0],
+            i if i == ts.len() => vs[i - 1],
+            i => vs[i - 1] + (vs[i] - vs[i - 1]) * (t - ts[i - 1]) / (ts[i] - ts[i - 1]),
+        }
+    }
+}
+
 /// The power (W; per metre of depth in 2-D) each of `walls` gives the fluid at the current
 /// state, positive into it.
 pub fn wall_heat_flows<const D: usize>(

@@ -217,6 +217,9 @@ pub enum WallHeat {
     Adiabatic,
     /// Its face held at this temperature (K).
     Isothermal(f64),
+    /// Its face held at the temperature of the model's wall schedule of this index
+    /// (`Model::wall_schedules`), which the wall pass sets at each step.
+    Scheduled(u32),
     /// This flux (W/m^2) into the fluid through its face.
     HeatFlux(f64),
 }
@@ -227,6 +230,7 @@ impl WallHeat {
         match *self {
             WallHeat::Adiabatic => (codes::ADIABATIC, None, 0.0),
             WallHeat::Isothermal(t) => (codes::ISOTHERMAL, Some(t), 0.0),
+            WallHeat::Scheduled(_) => (codes::ISOTHERMAL, None, 0.0),
             WallHeat::HeatFlux(q) => (codes::HEAT_FLUX, None, q),
         }
     }

@@ -1,7 +1,7 @@
 //! The model: particles, materials and the physics terms that act on them, with every option
 //! resolved (no defaults are applied past this point).
 
-use crate::heat::HeatWall;
+use crate::heat::{HeatWall, WallSchedule};
 use crate::materials::Fluid;
 use crate::particles::Particles;
 use crate::space::Space;
@@ -128,9 +128,19 @@ pub struct Model<const D: usize> {
     pub initial_fluid: usize,
     /// The walls that exchange heat with the fluid (`heat.csv`).
     pub heat_walls: Vec<HeatWall>,
+    /// The isothermal walls' temperatures that follow a table in time, and each one's value
+    /// now (`Model::schedule_walls`), which the wall pass gives their particles.
+    pub wall_schedules: Vec<WallSchedule>,
+    pub scheduled_temperatures: Vec<f64>,
 }
 
 impl<const D: usize> Model<D> {
+    /// Sets the scheduled wall temperatures to their values at time `t`; the next wall pass
+    /// gives them to the wall particles.
+    pub fn schedule_walls(&mut self, t: f64) {
+        self.scheduled_temperatures = self.wall_schedules.iter().map(|s| s.at(t)).collect();
+    }
+
     pub fn h(&self) -> f64 {
         self.kernel.h
     }

@@ -94,6 +94,9 @@ pub struct Heat {
     pub wall: IntId,
     /// W/m^2 into the fluid, of a `HEAT_FLUX` wall particle.
     pub flux: RealId,
+    /// One more than the index of the wall schedule an isothermal wall particle follows
+    /// (`Model::wall_schedules`); 0 for none.
+    pub schedule: IntId,
 }
 
 /// A fluid particle's shift and the changes of its carried fields, per unit `U dt`
@@ -189,6 +192,7 @@ impl Particles {
             specific_heat: f.add_real("specific_heat", 1, Role::Derived),
             wall: f.add_int("wall_thermal", Role::State),
             flux: f.add_real("wall_heat_flux", 1, Role::State),
+            schedule: f.add_int("wall_schedule", Role::State),
         };
         self.integrated.push(Integrated {
             field: self.core.t,

@@ -155,6 +155,10 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
 
     /// Advances one step. On failure state n is restored, so the caller can write it.
     pub fn step(&mut self) -> Result<StepInfo, Failure> {
+        // Walls that follow a temperature table hold their value at the step's start over it.
+        if !self.model.wall_schedules.is_empty() {
+            self.model.schedule_walls(self.time);
+        }
         let left = self.backend.update_neighbours(&mut self.model);
         let mut removed = self.depart(left);
         let m = &self.model;

@@ -246,3 +246,70 @@ mod slab_series {
                 .sum::<f64>()
     }
 }
+
+/// The slab's hot plate as `plate`, run `steps` steps: the model, and the time at the start
+/// of the last step.
+fn slab_with_hot_plate(plate: &str, steps: usize) -> (Model<2>, f64) {
+    let model = slab(&[(
+        r#""x-" = { condition = "isothermal", temperature = 1.0 }"#,
+        &format!(r#""x-" = {plate}"#),
+    )]);
+    let mut sim = Simulation::new(model, Cpu::default());
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let last_start = sim.time - sim.last.as_ref().unwrap().dt;
+    (sim.model, last_start)
+}
+
+#[test]
+fn a_plate_following_a_table_holds_its_value_at_each_step_and_a_flat_table_is_the_constant() {
+    let (constant, _) =
+        slab_with_hot_plate(r#"{ condition = "isothermal", temperature = 1.0 }"#, 30);
+    let (flat, _) = slab_with_hot_plate(
+        r#"{ condition = "isothermal", temperature = { time = [0.0, 5.0], value = [1.0, 1.0] } }"#,
+        30,
+    );
+    assert_eq!(
+        fluid_temperatures(&constant),
+        fluid_temperatures(&flat),
+        "a table that holds 1 K must be the plate at 1 K, bit for bit"
+    );
+    // A ramp from 0.5 to 1.5 K over 2 s: the plate's particles hold the table's value at the
+    // last step's start, and the fluid beside the plate warms as the plate does.
+    let ramp =
+        r#"{ condition = "isothermal", temperature = { time = [0.0, 2.0], value = [0.5, 1.5] } }"#;
+    let hot_side = |m: &Model<2>| {
+        let c = m.particles.core;
+        let f = &m.particles.fields;
+        let (x, t, kind) = (f.vector::<2>(c.x), f.scalar(c.t), f.ints(c.kind));
+        (0..f.len())
+            .filter(|&i| kind[i] == Kind::FLUID && x[i][0] < 0.1)
+            .map(|i| t[i])
+            .sum::<f64>()
+    };
+    let mut warmth = Vec::new();
+    for steps in [10, 40] {
+        let (m, start) = slab_with_hot_plate(ramp, steps);
+        let expected = 0.5 + start / 2.0;
+        let heat = m.particles.heat.unwrap();
+        let f = &m.particles.fields;
+        let (t, schedule) = (f.scalar(m.particles.core.t), f.ints(heat.schedule));
+        let plate: Vec<f64> = (0..f.len())
+            .filter(|&i| schedule[i] == 1)
+            .map(|i| t[i])
+            .collect();
+        assert!(plate.len() > 10, "{} plate particles", plate.len());
+        for tw in plate {
+            assert!(
+                (tw - expected).abs() < 1e-12,
+                "plate at {tw}, table {expected}"
+            );
+        }
+        warmth.push((expected, hot_side(&m)));
+    }
+    assert!(
+        warmth[1].0 > warmth[0].0 && warmth[1].1 > warmth[0].1,
+        "{warmth:?}"
+    );
+}

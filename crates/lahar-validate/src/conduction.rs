@@ -7,7 +7,7 @@
 use super::{Control, Report, ValidationResult, narrowest, with_replaced};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::backend::{self, Backend};
-use lahar_sim::case::schema::{Shape, ThermalSpec};
+use lahar_sim::case::schema::{Shape, ThermalSpec, WallTemperatureSpec};
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
@@ -50,7 +50,9 @@ impl Slab {
             })
             .ok_or("the slab needs a tank")?;
         let plate = |face: &str| match thermal.get(face) {
-            Some(ThermalSpec::Isothermal { temperature }) => Ok(*temperature),
+            Some(ThermalSpec::Isothermal {
+                temperature: WallTemperatureSpec::Constant(t),
+            }) => Ok(*t),
             _ => Err(format!("the slab's `{face}` face must be isothermal")),
         };
         let model = case::build::<D>(case)?.model;

@@ -1,6 +1,6 @@
 //! Rayleigh–Bénard convection in a square cavity heated from below with adiabatic sides:
 //! the onset of convection (`cases/convection_onset.toml`, at Ra below and above the
-//! critical 2585 of the box) and the paper's convection with a Pearson viscosity over five
+//! critical 2585 of the box) and the paper's convection with a Pearson viscosity over four
 //! decades (`cases/convection_pearson_2d.toml`). Both take `H` and `dT` from the case's
 //! `[heat.nusselt]` and the Nusselt numbers from its `heat.csv`.
 
@@ -43,9 +43,10 @@ struct Cell {
 }
 
 impl Cell {
-    /// How many cells the flow makes across the box: one more than the sign changes of `v`
-    /// on the mid-line where it runs at a tenth of its largest or more.
-    fn cells(&self) -> usize {
+    /// How many rolls the flow makes across the box: the sign changes of `v` on the
+    /// mid-line where it runs at a tenth of its largest or more (one roll rises on one side
+    /// and sinks on the other).
+    fn rolls(&self) -> usize {
         let peak = self.v_mid.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
         let signs: Vec<bool> = self
             .v_mid
@@ -53,7 +54,7 @@ impl Cell {
             .filter(|p| p.1.abs() >= 0.1 * peak)
             .map(|p| p.1 > 0.0)
             .collect();
-        1 + signs.windows(2).filter(|w| w[0] != w[1]).count()
+        signs.windows(2).filter(|w| w[0] != w[1]).count()
     }
 
     /// The kinetic energy at the end over its value at `fraction` of the run.
@@ -235,7 +236,7 @@ fn panels_of(c: &Cell, name: &str) -> Vec<Panel> {
             &format!(
                 "{name}: isotherms, Nu {:.3}, {} cell(s)",
                 c.nu_floor,
-                c.cells()
+                c.rolls()
             ),
             &c.field,
         ),
@@ -271,12 +272,12 @@ pub fn validate_onset(
         let c = with_replaced(case, "expansion", beta)?;
         let cell = cell(&c, ra, &dir.join(format!("ra{ra}")), ctl, &mut on_step)?;
         eprintln!(
-            "{}: Ra {ra}: Nu floor {:.4} lid {:.4}, largest speed {:.3e} kappa/H, {} cell(s), kinetic energy at the end over half-way {:.3e}",
+            "{}: Ra {ra}: Nu floor {:.4} lid {:.4}, largest speed {:.3e} kappa/H, {} roll(s), kinetic energy at the end over half-way {:.3e}",
             case.name(),
             cell.nu_floor,
             cell.nu_lid,
             cell.speed,
-            cell.cells(),
+            cell.rolls(),
             cell.kinetic_ratio(0.5)
         );
         cells.push(cell);
@@ -291,7 +292,7 @@ pub fn validate_onset(
         r.value(&format!("{tag}_Nu_floor"), format!("{:.4}", c.nu_floor));
         r.value(&format!("{tag}_Nu_lid"), format!("{:.4}", c.nu_lid));
         r.value(&format!("{tag}_speed"), format!("{:.3e}", c.speed));
-        r.value(&format!("{tag}_cells"), c.cells());
+        r.value(&format!("{tag}_rolls"), c.rolls());
         r.value(
             &format!("{tag}_kinetic_end_over_half"),
             format!("{:.3e}", c.kinetic_ratio(0.5)),
@@ -307,10 +308,10 @@ pub fn validate_onset(
         r.passed &= c.kinetic_ratio(0.5) < 1.0 && speed_ratio < DECAYED_SPEED;
     }
     for c in &above {
-        r.passed &= c.cells() == 1 && c.nu_floor >= CONVECTING_NU;
+        r.passed &= c.rolls() == 1 && c.nu_floor >= CONVECTING_NU;
     }
     r.notes.push(format!(
-        "below Ra 2585 the kinetic energy must fall over the second half of the run and the largest speed at the end stay under {} % of the convecting run's; above it one cell (v on y = H/2 changes sign once) and the floor's Nu (heat.csv, mean over the last tenth) at least {CONVECTING_NU}",
+        "below Ra 2585 the kinetic energy must fall over the second half of the run and the largest speed at the end stay under {} % of the convecting run's; above it one roll (v on y = H/2 changes sign once) and the floor's Nu (heat.csv, mean over the last tenth) at least {CONVECTING_NU}",
         100.0 * DECAYED_SPEED
     ));
     std::fs::create_dir_all(dir)?;
@@ -388,7 +389,7 @@ pub fn validate_pearson(
     r.value("Nu_floor", format!("{:.4}", c.nu_floor));
     r.value("Nu_lid", format!("{:.4}", c.nu_lid));
     r.value("heat_imbalance", format!("{imbalance:.2e}"));
-    r.value("cells", c.cells());
+    r.value("rolls", c.rolls());
     r.value("speed", format!("{:.3e}", c.speed));
     r.value(
         "kinetic_end_over_0.8",
@@ -396,9 +397,9 @@ pub fn validate_pearson(
     );
     r.value("limiting", c.limiting());
     r.passed =
-        imbalance < HEAT_BALANCE && c.cells() == 1 && c.nu_floor > 1.0 && c.limiting() == "viscous";
+        imbalance < HEAT_BALANCE && c.rolls() == 1 && c.nu_floor > 1.0 && c.limiting() == "viscous";
     r.notes.push(format!(
-        "Nu of floor and lid: heat.csv, mean over the last tenth; bars: the heat in at the floor and out at the lid within {} %, one cell, Nu above 1 (convecting), dt limited by viscosity over most of the run",
+        "Nu of floor and lid: heat.csv, mean over the last tenth; bars: the heat in at the floor and out at the lid within {} %, one roll, Nu above 1 (convecting), dt limited by viscosity over most of the run",
         100.0 * HEAT_BALANCE
     ));
     std::fs::create_dir_all(dir)?;

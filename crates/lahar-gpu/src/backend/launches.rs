@@ -37,6 +37,9 @@ impl<R: Runtime> Gpu<R> {
     }
 
     pub(super) fn wall<const D: usize>(&self, model: &Model<D>) {
+        // A case without wall schedules binds the zeros it never reads.
+        let scheduled = (!model.scheduled_temperatures.is_empty())
+            .then(|| self.f32_buf(&f32s(&model.scheduled_temperatures)));
         wall::wall::launch::<f32, R>(
             &self.client,
             Self::blocks(self.n),
@@ -48,6 +51,7 @@ impl<R: Runtime> Gpu<R> {
             model.kernel.w_norm as f32,
             u32::from(model.physics.clamp_wall_pressure),
             model.physics.min_density_ratio() as f32,
+            scheduled.as_ref().unwrap_or(&self.scratch).arg(),
             D as u32,
         );
     }

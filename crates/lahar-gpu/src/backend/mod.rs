@@ -39,13 +39,14 @@ use std::time::Instant;
 
 /// The fields a case registers only where it needs them (`Particles::enable_shear_rate`,
 /// `enable_heat`), which kernels bind in every case.
-const OPTIONAL: [&str; 6] = [
+const OPTIONAL: [&str; 7] = [
     "shear_rate",
     "conductivity",
     "specific_heat",
     "temperature_rate",
     "wall_thermal",
     "wall_heat_flux",
+    "wall_schedule",
 ];
 
 /// Threads per workgroup: at 256, 16 M particles stay within the 65 535 workgroups one

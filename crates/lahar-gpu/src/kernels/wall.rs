@@ -27,6 +27,8 @@ bound! {
         p: F = "pressure",
         rho: F = "density",
         v_mirror: F = "wall_velocity",
+        t: F = "temperature",
+        schedule: u32 = "wall_schedule",
         rho0: F = "rho0",
         stiffness: F = "stiffness",
         gamma: F = "gamma",
@@ -76,7 +78,9 @@ impl<F: Real> Gather<F> for Particles<F> {
 }
 
 /// `external` is gravity plus the body force (length `dim`), `clamp` (1) keeps wall
-/// pressures non-negative, `min_density_ratio` sets the suction floor when they are not.
+/// pressures non-negative, `min_density_ratio` sets the suction floor when they are not;
+/// `scheduled` holds the temperature now of each wall schedule, which a wall particle with
+/// `schedule` s > 0 takes (entry s - 1).
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn wall<F: Real>(
@@ -87,6 +91,7 @@ pub fn wall<F: Real>(
     w_norm: F,
     clamp: u32,
     min_density_ratio: F,
+    scheduled: &Array<F>,
     #[comptime] dim: u32,
 ) {
     let w = ABSOLUTE_POS;
@@ -122,5 +127,9 @@ pub fn wall<F: Real>(
         s.rho[w] = cole_density::<F>(pw, eos.rho0, eos.stiffness, eos.gamma);
         let mirror = wall_mirror_velocity::<F>(&sums, load::<F>(&s.v, w, dim), dim);
         store::<F>(&mut s.v_mirror, w, mirror, dim);
+        let schedule = s.schedule[w];
+        if schedule > 0 {
+            s.t[w] = scheduled[schedule as usize - 1];
+        }
     }
 }

@@ -17,7 +17,8 @@ use super::sensors::{build_probes, gauges};
 use super::sizing::{GIB, available_memory, bytes_per_particle, estimate_count};
 use super::thermal;
 use crate::geometry::{Region, face};
-use crate::materials::Fluid;
+use crate::heat::WallSchedule;
+use crate::materials::{Fluid, WallHeat};
 use crate::model::{
     ArtificialViscosity, DensityDiffusion, DtCoefficients, LeavingPolicy, Model, Physics, Shifting,
     search_radius,
@@ -169,10 +170,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     let mut particles = particles::<D>(&pieces, &fluids, &initial, &up, g_hydrostatic);
     let conducts = fluids.iter().any(|fl| fl.thermal.is_some());
     let nusselt = thermal::nusselt_flux(&mut cx, f, &fluids)?;
-    let (piece_heat, heat_walls) =
-        thermal::wall_heat::<D>(&cx, &f.geometry, conducts, nusselt, &mut warnings)?;
+    let walls_heat = thermal::wall_heat::<D>(&cx, &f.geometry, conducts, nusselt, &mut warnings)?;
     if conducts {
-        thermal_walls::<D>(&mut particles, &piece_heat);
+        thermal_walls::<D>(&mut particles, &walls_heat.pieces, &walls_heat.schedules);
     }
     let space = space(&cx, &particles, dmin, dmax, periodic, h)?;
     let mut physics = physics(
@@ -205,8 +205,11 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         physics,
         leaving: LeavingPolicy { max_fraction },
         initial_fluid,
-        heat_walls,
+        heat_walls: walls_heat.exchanging,
+        wall_schedules: walls_heat.schedules,
+        scheduled_temperatures: Vec::new(),
     };
+    model.schedule_walls(0.0);
     if let Some(heat) = model.particles.heat {
         // The thermal energy and limit of the initial state read them before any pass.
         crate::passes::viscosity::heat_properties(&mut model, heat);
@@ -600,7 +603,11 @@ fn particles<const D: usize>(
 /// Registers heat conduction's fields and gives each wall particle the condition of its
 /// piece's face (an isothermal wall's temperature is its own); a tank's corner takes the
 /// face there that exchanges heat (`PieceHeat::corner_face`).
-fn thermal_walls<const D: usize>(particles: &mut Particles, pieces: &[thermal::PieceHeat]) {
+fn thermal_walls<const D: usize>(
+    particles: &mut Particles,
+    pieces: &[thermal::PieceHeat],
+    schedules: &[WallSchedule],
+) {
     let heat = particles.enable_heat();
     let c = particles.core;
     let f = &mut particles.fields;
@@ -615,8 +622,13 @@ fn thermal_walls<const D: usize>(particles: &mut Particles, pieces: &[thermal::P
             f.vector_mut::<D>(c.normal)[i] = face::box_normal(code, -1.0);
             f.scalar_mut(c.depth)[i] = depth;
         }
-        let (code, temperature, flux) = piece.on(f.ints(c.face)[i]).code();
+        let condition = piece.on(f.ints(c.face)[i]);
+        let (code, temperature, flux) = condition.code();
         f.ints_mut(heat.wall)[i] = code;
+        if let WallHeat::Scheduled(s) = condition {
+            f.ints_mut(heat.schedule)[i] = s + 1;
+            f.scalar_mut(c.t)[i] = schedules[s as usize].at(0.0);
+        }
         f.scalar_mut(heat.flux)[i] = flux;
         if let Some(t) = temperature {
             f.scalar_mut(c.t)[i] = t;

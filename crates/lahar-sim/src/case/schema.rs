@@ -161,10 +161,19 @@ pub enum ExpansionForm {
 pub enum ThermalSpec {
     /// No heat through it.
     Adiabatic,
-    /// Its face held at `temperature` (K).
-    Isothermal { temperature: f64 },
+    /// Its face held at `temperature` (K): a number, or a table in time.
+    Isothermal { temperature: WallTemperatureSpec },
     /// `flux` (W/m^2) into the fluid through its face.
     HeatFlux { flux: f64 },
+}
+
+/// An isothermal wall's temperature: constant, or `{ time = [...], value = [...] }` (s, K),
+/// piecewise linear in time and held at the end values outside.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum WallTemperatureSpec {
+    Constant(f64),
+    Table { time: Vec<f64>, value: Vec<f64> },
 }
 
 /// The Herschel–Bulkley family, `tau = tau0 + K gd^n`.

@@ -7,9 +7,9 @@ use super::context::Ctx;
 use super::error::CaseError;
 use super::pieces::face_named;
 use super::rheology::{Range, parameter};
-use super::schema::{CaseFile, FluidSpec, Shape, ThermalSpec};
+use super::schema::{CaseFile, FluidSpec, Shape, ThermalSpec, WallTemperatureSpec};
 use crate::geometry::face;
-use crate::heat::HeatWall;
+use crate::heat::{HeatWall, WallSchedule};
 use crate::materials::{Fluid, Parameter, Thermal, WallHeat};
 use crate::model::Boussinesq;
 
@@ -115,9 +115,14 @@ pub(super) fn boussinesq(
             | Shape::Sphere { thermal, .. } => thermal.iter().collect(),
             Shape::FluidBox { .. } => Vec::new(),
         };
-        temperatures.extend(specs.into_iter().filter_map(|s| match s {
-            ThermalSpec::Isothermal { temperature } => Some(*temperature),
-            _ => None,
+        temperatures.extend(specs.into_iter().flat_map(|s| match s {
+            ThermalSpec::Isothermal {
+                temperature: WallTemperatureSpec::Constant(t),
+            } => vec![*t],
+            ThermalSpec::Isothermal {
+                temperature: WallTemperatureSpec::Table { value, .. },
+            } => value.clone(),
+            _ => Vec::new(),
         }));
     }
     let lo = temperatures.iter().copied().fold(f64::INFINITY, f64::min);
@@ -235,7 +240,13 @@ impl PieceHeat {
     }
 }
 
-fn condition(cx: &Ctx, key: &str, spec: &ThermalSpec) -> Result<WallHeat, CaseError> {
+/// A wall's condition; a temperature table joins `schedules`.
+fn condition(
+    cx: &Ctx,
+    key: &str,
+    spec: &ThermalSpec,
+    schedules: &mut Vec<WallSchedule>,
+) -> Result<WallHeat, CaseError> {
     let finite = |name: &str, v: f64| {
         if v.is_finite() {
             Ok(v)
@@ -248,8 +259,40 @@ fn condition(cx: &Ctx, key: &str, spec: &ThermalSpec) -> Result<WallHeat, CaseEr
     };
     Ok(match spec {
         ThermalSpec::Adiabatic => WallHeat::Adiabatic,
-        ThermalSpec::Isothermal { temperature } => {
-            WallHeat::Isothermal(finite("temperature", *temperature)?)
+        ThermalSpec::Isothermal {
+            temperature: WallTemperatureSpec::Constant(t),
+        } => WallHeat::Isothermal(finite("temperature", *t)?),
+        ThermalSpec::Isothermal {
+            temperature: WallTemperatureSpec::Table { time, value },
+        } => {
+            let tkey = format!("{key}.temperature");
+            if time.len() != value.len() || time.len() < 2 {
+                return Err(cx.err(
+                    &tkey,
+                    format!(
+                        "a table needs time and value lists of the same length, at least 2 (found {} and {})",
+                        time.len(),
+                        value.len()
+                    ),
+                ));
+            }
+            for (i, t) in time.iter().enumerate() {
+                finite("temperature.time", *t)?;
+                if i > 0 && *t <= time[i - 1] {
+                    return Err(cx.err(
+                        &format!("{tkey}.time"),
+                        format!("times must increase, found {} then {t}", time[i - 1]),
+                    ));
+                }
+            }
+            for v in value {
+                finite("temperature.value", *v)?;
+            }
+            schedules.push(WallSchedule {
+                time: time.clone(),
+                value: value.clone(),
+            });
+            WallHeat::Scheduled(schedules.len() as u32 - 1)
         }
         ThermalSpec::HeatFlux { flux } => WallHeat::HeatFlux(finite("flux", *flux)?),
     })
@@ -288,6 +331,16 @@ pub(super) fn nusselt_flux(
     Ok(Some(k * dt / length))
 }
 
+/// What the walls of a case do to heat.
+pub(super) struct WallsHeat {
+    /// Each `[[geometry]]` entry's conditions.
+    pub pieces: Vec<PieceHeat>,
+    /// The walls that exchange heat.
+    pub exchanging: Vec<HeatWall>,
+    /// The isothermal walls' temperature tables (`WallHeat::Scheduled` indices).
+    pub schedules: Vec<WallSchedule>,
+}
+
 /// Each `[[geometry]]` entry's thermal walls, and those that exchange heat (named
 /// `geometry<i>`, or `geometry<i>_<face>` for a tank's face); refused where the case conducts
 /// no heat. With a Nusselt reference flux `k dT / L`, each exchanging tank face takes the
@@ -299,9 +352,10 @@ pub(super) fn wall_heat<const D: usize>(
     conducts: bool,
     nusselt: Option<f64>,
     warnings: &mut Vec<String>,
-) -> Result<(Vec<PieceHeat>, Vec<HeatWall>), CaseError> {
+) -> Result<WallsHeat, CaseError> {
     let mut out = Vec::with_capacity(shapes.len());
     let mut exchanging = Vec::new();
+    let mut schedules = Vec::new();
     for (i, shape) in shapes.iter().enumerate() {
         let key = format!("geometry[{i}].thermal");
         let heat = match shape {
@@ -311,7 +365,7 @@ pub(super) fn wall_heat<const D: usize>(
             | Shape::Cylinder { thermal, .. }
             | Shape::Sphere { thermal, .. } => match thermal {
                 Some(spec) => {
-                    let w = condition(cx, &key, spec)?;
+                    let w = condition(cx, &key, spec, &mut schedules)?;
                     if w != WallHeat::Adiabatic {
                         if nusselt.is_some() {
                             warnings.push(format!(
@@ -346,7 +400,10 @@ pub(super) fn wall_heat<const D: usize>(
                         ));
                     }
                     let (axis, side) = face_named::<D>(cx, &fkey, name)?;
-                    let (code, w) = (face::of_box(axis, side), condition(cx, &fkey, spec)?);
+                    let (code, w) = (
+                        face::of_box(axis, side),
+                        condition(cx, &fkey, spec, &mut schedules)?,
+                    );
                     if w != WallHeat::Adiabatic {
                         let area: f64 = (0..D)
                             .filter(|&k| k != axis)
@@ -376,5 +433,9 @@ pub(super) fn wall_heat<const D: usize>(
         }
         out.push(heat);
     }
-    Ok((out, exchanging))
+    Ok(WallsHeat {
+        pieces: out,
+        exchanging,
+        schedules,
+    })
 }

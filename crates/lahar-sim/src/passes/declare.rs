@@ -41,7 +41,8 @@ pub const EOS: Pass = Pass {
     limits: &[],
 };
 
-/// Walls read their fluid neighbours' pressure and density and write their own.
+/// Walls read their fluid neighbours' pressure and density and write their own; an
+/// isothermal wall that follows a table takes its temperature now.
 pub const WALL: Pass = Pass {
     name: "wall",
     shape: Shape::Gather,
@@ -53,8 +54,9 @@ pub const WALL: Pass = Pass {
         "fluid",
         "pressure",
         "density",
+        "wall_schedule",
     ],
-    writes: &["pressure", "density", "wall_velocity"],
+    writes: &["pressure", "density", "wall_velocity", "temperature"],
     limits: &[],
 };
 

@@ -64,4 +64,24 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     f.restore(c.p, p);
     f.restore(c.rho, rho);
     f.restore(c.v_mirror, vm);
+    scheduled_temperatures(model);
+}
+
+/// Gives each isothermal wall particle that follows a table its temperature now.
+fn scheduled_temperatures<const D: usize>(model: &mut Model<D>) {
+    let Some(heat) = model.particles.heat else {
+        return;
+    };
+    if model.wall_schedules.is_empty() {
+        return;
+    }
+    let c = model.particles.core;
+    let mut t = model.particles.fields.take(c.t);
+    let schedule = model.particles.fields.ints(heat.schedule);
+    for (t, &s) in t.iter_mut().zip(schedule) {
+        if s > 0 {
+            *t = model.scheduled_temperatures[s as usize - 1];
+        }
+    }
+    model.particles.fields.restore(c.t, t);
 }
