@@ -395,6 +395,16 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
                     .join(", ")
             }
         );
+        for (i, s) in m.wall_schedules.iter().enumerate() {
+            println!(
+                "  wall temperature table {i}: {} points from t = {} s to {} s, {} K to {} K (held at the ends)",
+                s.time.len(),
+                s.time[0],
+                s.time[s.time.len() - 1],
+                s.value[0],
+                s.value[s.value.len() - 1]
+            );
+        }
     }
     for l in &setup.lattices {
         let what = if l.kind == Kind::FLUID {
