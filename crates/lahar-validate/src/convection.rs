@@ -354,23 +354,24 @@ pub fn validate_pearson(
     ctl: &Control,
     mut on_step: impl FnMut(f64, f64),
 ) -> ValidationResult {
-    let mut model = case::build::<2>(case)?.model;
-    let mut case = case.clone();
-    if let Some(ra) = ra {
-        let s = Scales::of(&case, &model)?;
-        let fluid = &model.fluids[0];
-        let nu_lid = fluid.rheology.viscosity(0.0, s.lid(&model)?) / fluid.rho0;
-        let beta = ra * nu_lid * s.kappa / (s.g * s.dt * s.height.powi(3));
-        case = with_replaced(&case, "expansion", beta)?;
-        model = case::build::<2>(&case)?.model;
-    }
-    let case = &case;
+    let model = case::build::<2>(case)?.model;
     let s = Scales::of(case, &model)?;
     let lid = s.lid(&model)?;
     let fluid = &model.fluids[0];
-    let beta = fluid.thermal.as_ref().map_or(0.0, |t| t.expansion);
     let viscosity = |t: f64| fluid.rheology.viscosity(0.0, t) / fluid.rho0;
     let (nu_lid, nu_floor) = (viscosity(lid), viscosity(lid + s.dt));
+    // The expansion that gives `ra` at the lid, where one is asked for; else the case's.
+    let (case, beta) = match ra {
+        Some(ra) => {
+            let beta = ra * nu_lid * s.kappa / (s.g * s.dt * s.height.powi(3));
+            (with_replaced(case, "expansion", beta)?, beta)
+        }
+        None => (
+            case.clone(),
+            fluid.thermal.as_ref().map_or(0.0, |t| t.expansion),
+        ),
+    };
+    let case = &case;
     let ra = s.rayleigh(beta, nu_lid);
     eprintln!(
         "{}: Ra {ra:.4e} at the lid's viscosity {nu_lid:.3e} m^2/s ({:.3e} at the floor's: {:.1} decades)",
