@@ -380,7 +380,13 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
                 th.specific_heat,
                 k / (f.rho0 * cp)
             );
+            if th.expansion > 0.0 {
+                println!("  thermal expansion coefficient: {} 1/K", th.expansion);
+            }
         }
+    }
+    if let Some(e) = m.physics.expansion {
+        print_expansion(m, e);
     }
     if m.particles.heat.is_some() {
         println!(
@@ -479,4 +485,38 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
         println!("  {name} limit {:.4e} s", l.dt);
     }
     Ok(())
+}
+
+/// The form of thermal expansion a case takes, and what it makes of the case's temperatures.
+fn print_expansion<const D: usize>(m: &lahar_sim::model::Model<D>, e: lahar_sim::model::Expansion) {
+    use lahar_sim::model::ExpansionForm;
+    let c = m.particles.core;
+    let f = &m.particles.fields;
+    let t = f.scalar(c.t);
+    let (lo, hi) = t
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| {
+            (lo.min(t), hi.max(t))
+        });
+    let t_ref = e.reference_temperature;
+    match e.form {
+        ExpansionForm::Boussinesq => println!(
+            "thermal expansion: Boussinesq, the buoyancy -beta (T - T_ref) g with T_ref = {t_ref} K; gravity acts through it alone (the uniform rho0 g is absorbed in the pressure) and the automatic c0 follows g beta dT"
+        ),
+        ExpansionForm::RestDensity => {
+            println!(
+                "thermal expansion: rest density rho0 (1 - alpha (T - T_ref)) in the equation of state, T_ref = {t_ref} K; B = rho0 c0^2 / gamma of the reference rho0 at every temperature; gravity acts whole"
+            );
+            for fl in &m.fluids {
+                let (alpha, _) = m.physics.rest_expansion(fl);
+                let rest = |t: f64| fl.rho0 * (1.0 - alpha * (t - t_ref));
+                println!(
+                    "  fluid {}: rest density {:.6} kg/m^3 at {hi} K to {:.6} kg/m^3 at {lo} K (the particles' initial temperatures)",
+                    fl.name,
+                    rest(hi),
+                    rest(lo)
+                );
+            }
+        }
+    }
 }

@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args)]
 pub struct Args {
     /// hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis,
-    /// convection_onset, convection_pearson (its 2-D case), or a Poiseuille case: poiseuille_2d,
+    /// de_vahl_davis_rest_density, convection_onset, convection_pearson (its 2-D case), or a
+    /// Poiseuille case: poiseuille_2d,
     /// poiseuille_bingham (2-D, or its narrow 3-D box with --dim 3), poiseuille_power_law_2d,
     /// poiseuille_shear_thickening_2d, poiseuille_herschel_bulkley_2d (or a case file of one).
     case: String,
@@ -28,7 +29,8 @@ pub struct Args {
     /// poiseuille_bingham: 2 (default) or 3 (the narrow periodic box).
     #[arg(long, default_value_t = 2)]
     dim: u32,
-    /// de_vahl_davis: the Rayleigh numbers (rows of the benchmark); default 1e3,1e4,1e5.
+    /// de_vahl_davis: the Rayleigh numbers (rows of the benchmark); default 1e3,1e4,1e5
+    /// (de_vahl_davis_rest_density: 1e3,1e4).
     /// convection_onset: default 2000,5000 (one each side of the critical 2585).
     /// convection_pearson: one value, Ra at the lid's viscosity (default the case's 1e6).
     #[arg(long, value_delimiter = ',')]
@@ -134,14 +136,14 @@ pub fn run(args: &Args) -> CliResult {
             };
             conduction::validate::<2>(&case, &resolutions, &dir, &ctl, &mut progress)?
         }
-        "de_vahl_davis" => {
+        "de_vahl_davis" | "de_vahl_davis_rest_density" => {
             let reference = args.reference.clone().unwrap_or_else(|| {
                 default_reference("natural_convection", cavity::REFERENCE_FILE)
             });
-            let ras = if args.ra.is_empty() {
-                vec![1e3, 1e4, 1e5]
-            } else {
-                args.ra.clone()
+            let ras = match (args.ra.is_empty(), name.as_str()) {
+                (false, _) => args.ra.clone(),
+                (true, "de_vahl_davis") => vec![1e3, 1e4, 1e5],
+                (true, _) => vec![1e3, 1e4],
             };
             let case = match args.resolutions.as_slice() {
                 [] => case,
@@ -172,7 +174,7 @@ pub fn run(args: &Args) -> CliResult {
             });
             spheric::validate(&case, &reference, &dir, &ctl, &mut progress)?
         }
-        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis, convection_onset, convection_pearson, poiseuille_*)").into()),
+        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis, de_vahl_davis_rest_density, convection_onset, convection_pearson, poiseuille_*)").into()),
     };
     for (k, v) in &report.values {
         println!("{k:>24} = {v}");

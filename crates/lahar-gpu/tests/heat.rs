@@ -3,6 +3,7 @@
 //! the same steps on both backends.
 #![cfg(feature = "wgpu")]
 
+use lahar_gpu::parity;
 use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
@@ -93,4 +94,33 @@ fn cpu_and_lavapipe_follow_the_same_plate_temperature_table() {
     parity(&slab(
         r#"{ condition = "isothermal", temperature = { time = [0.0, 1.0], value = [0.0, 0.5] } }"#,
     ));
+}
+
+/// The rest-density form of thermal expansion: the shipped cavity with a temperature field
+/// that varies the rest density by 5 % and drives the flow from the first step, so that the
+/// rest densities reach the equation of state, the walls (`wall_seen_by`), the density
+/// diffusion and the instability check on both backends.
+#[test]
+fn cpu_and_lavapipe_agree_under_the_rest_density_form() {
+    let base = shipped("de_vahl_davis_rest_density");
+    let source = base.source.replacen(
+        "\ntemperature = 0.5\n",
+        "\ntemperature = \"0.5 + 0.5 * cos(PI * x) * cos(PI * y)\"\n",
+        1,
+    );
+    let case = Case::parse(&base.path, source).unwrap();
+    let d = parity::compare::<2>(&case, Box::new(lavapipe()), 100).unwrap();
+    eprintln!("{d}");
+    // The flow after 0.9 s is what is left of gravity against the hydrostatic pressure
+    // gradient, 3e-3 of sqrt(g H), so f32 rounding of those terms weighs about 1 / (alpha dT)
+    // times more in it than in the dam breaks the energy bar was measured on (lavapipe: 8.2e-5
+    // of the kinetic energy, 1.1e-4 of the peak speed). A kinetic energy differs by at most
+    // twice its velocities' relative difference: it is held to that.
+    let failures: Vec<String> = d
+        .failures()
+        .into_iter()
+        .filter(|f| !f.starts_with("kinetic energy"))
+        .collect();
+    assert!(failures.is_empty(), "{d}: {failures:?}");
+    assert!(d.energy < 2.0 * parity::VELOCITY_BAR, "{d}");
 }

@@ -144,7 +144,12 @@ fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
     ))
 }
 
-fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, thermal: bool, dim: u32) -> String {
+fn force_source(
+    gpu: &Gpu<WgpuRuntime>,
+    several_rest_densities: bool,
+    thermal: bool,
+    dim: u32,
+) -> String {
     let (settings, mut l) = launcher();
     let state = force::State::<f32>::register(force::State::<f32>::bind(gpu), &mut l);
     let grid = Grid::<f32>::register(gpu.cells(), &mut l);
@@ -169,7 +174,7 @@ fn force_source(gpu: &Gpu<WgpuRuntime>, several_fluids: bool, thermal: bool, dim
         (),
         out,
         packed,
-        several_fluids,
+        several_rest_densities,
         thermal,
         dim,
     ))
@@ -648,9 +653,9 @@ fn nvrtc_compiles_the_physics_pass_kernels() {
                 let name = format!(
                     "force_{dim}d_{}{}",
                     if several {
-                        "several_fluids"
+                        "several_rest_densities"
                     } else {
-                        "one_fluid"
+                        "one_rest_density"
                     },
                     if thermal { "_thermal" } else { "" }
                 );

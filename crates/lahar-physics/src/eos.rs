@@ -1,4 +1,5 @@
-//! Cole (Tait) equation of state, per fluid (PHYSICS.md §2).
+//! Cole (Tait) equation of state, per fluid (PHYSICS.md §2), with the rest-density form of
+//! thermal expansion.
 
 use crate::math::Real;
 use cubecl::prelude::*;
@@ -10,6 +11,30 @@ pub struct Eos<F: Float> {
     /// `B`.
     pub stiffness: F,
     pub gamma: F,
+    /// `alpha` (1/K) of the rest-density form of thermal expansion ([`rest_density`]), zero
+    /// under any other form, and the `T_ref` it is measured from.
+    pub expansion: F,
+    pub reference_temperature: F,
+}
+
+/// The rest density of a particle at temperature `t`: `rho0 (1 - alpha (T - T_ref))`. With
+/// `alpha` zero (no thermal expansion, or the Boussinesq form) it is `rho0` exactly, so that
+/// callers apply it unconditionally.
+///
+/// The stiffness `B = rho0 c0^2 / gamma` stays the reference's: a particle's pressure is
+/// `B [(rho / rho0(T))^gamma - 1]`, zero at its own rest density, with one B for every
+/// temperature (as multi-fluid WCSPH keeps one B for every fluid), so that the pressure
+/// field stays continuous where the rest density varies.
+#[cube]
+pub fn rest_density<F: Float>(rho0: F, alpha: F, t: F, t_ref: F) -> F {
+    rho0 * (F::new(1.0) - alpha * (t - t_ref))
+}
+
+/// The sound speed at rest density `rest` under the reference's stiffness: `c^2 = gamma B /
+/// rest`, that is `c0 sqrt(rho0 / rest)` (`c0` exactly at `rest = rho0`).
+#[cube]
+pub fn rest_sound_speed<F: Real>(c0: F, rho0: F, rest: F) -> F {
+    c0 * F::sqrt_of(rho0 / rest)
 }
 
 /// `P = B [(rho/rho0)^gamma - 1]`.

@@ -1,6 +1,8 @@
 //! The formulas against analytic values, called from host code as the CPU passes call them.
 
-use lahar_physics::eos::{cole_density, cole_pressure, sound_speed, stiffness};
+use lahar_physics::eos::{
+    cole_density, cole_pressure, rest_density, rest_sound_speed, sound_speed, stiffness,
+};
 use lahar_physics::kernel::{KernelConsts, wendland_f, wendland_w};
 use lahar_physics::pair::{
     density_diffusion, hydrostatic_density_difference, morris_laplacian, pressure,
@@ -156,6 +158,35 @@ fn cole_eos_round_trips_and_gives_c0_at_rest() {
     assert!((dpdrho - c0 * c0).abs() < 1e-4 * c0 * c0);
     assert!((sound_speed(rho0, rho0, c0, gamma) - c0).abs() < 1e-12);
     assert_eq!(cole_density(-2.0 * b, rho0, b, gamma), 0.0);
+}
+
+/// The rest-density form: `rho0` exactly without expansion, linear in T, and a sound speed
+/// that is the EOS's own `sqrt(dP/drho)` at the rest density under the reference's B.
+#[test]
+fn the_rest_density_falls_linearly_with_temperature_under_one_stiffness() {
+    let (rho0, c0, gamma, alpha, t_ref): (f64, f64, f64, f64, f64) =
+        (1000.0, 40.0, 7.0, 2e-3, 300.0);
+    assert_eq!(rest_density(rho0, 0.0, 350.0, 0.0), rho0);
+    assert_eq!(rest_density(rho0, alpha, t_ref, t_ref), rho0);
+    assert!((rest_density(rho0, alpha, 350.0, t_ref) - 900.0).abs() < 1e-9);
+    assert!((rest_density(rho0, alpha, 250.0, t_ref) - 1100.0).abs() < 1e-9);
+    assert_eq!(rest_sound_speed(c0, rho0, rho0), c0);
+    let b = stiffness(rho0, c0, gamma);
+    for t in [250.0, 300.0, 350.0] {
+        let rest = rest_density(rho0, alpha, t, t_ref);
+        assert_eq!(cole_pressure(rest, rest, b, gamma), 0.0);
+        let e = 1e-4;
+        let dpdrho = (cole_pressure(rest + e, rest, b, gamma)
+            - cole_pressure(rest - e, rest, b, gamma))
+            / (2.0 * e);
+        let c = rest_sound_speed(c0, rho0, rest);
+        assert!(
+            (dpdrho - c * c).abs() < 1e-6 * c * c,
+            "T {t}: {dpdrho} vs {}",
+            c * c
+        );
+        assert!((sound_speed(rest, rest, c, gamma) - c).abs() < 1e-12);
+    }
 }
 
 #[test]

@@ -101,6 +101,8 @@ fn a_wall_clamps_each_contribution_and_keeps_above_the_suction_floor() {
         rho0: 1000.0,
         stiffness: 2.0e5,
         gamma: 7.0,
+        expansion: 0.0,
+        reference_temperature: 0.0,
     };
     let wall = |clamp: u32, tension: f64| {
         let mut s = wall_sums();
@@ -236,13 +238,14 @@ fn water_consts(k: &KernelConsts) -> lahar_physics::interaction::force::ForceCon
         wall_alpha_h: 0.0,
         wall_normal: 0,
         gravity: V3::of(&[0.0, -9.81]),
-        several_fluids: false,
+        several_rest_densities: false,
         stiffness: 1e5,
         gamma: 7.0,
         correct: 0,
         measure: 0,
         thermal: false,
         expansion: 0.0,
+        rest_expansion: 0.0,
         reference_temperature: 0.0,
     }
 }

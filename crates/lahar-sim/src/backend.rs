@@ -13,7 +13,7 @@ use crate::passes::{
 };
 use crate::probes::{Sample, SamplePoint};
 use crate::vector::{Vector, dot, is_finite, sub};
-use lahar_physics::eos::Eos;
+use lahar_physics::eos::{Eos, rest_density};
 use lahar_physics::interaction::force::ForceSums;
 use lahar_physics::interaction::sample::{sample_pair, sample_sums};
 use lahar_physics::timestep::LIMITS;
@@ -179,7 +179,8 @@ pub fn unstable_particle<const D: usize>(m: &Model<D>) -> Option<(usize, String)
         if kind[i] != Kind::FLUID {
             continue;
         }
-        let rho0 = m.fluids[fluid[i] as usize].rho0;
+        let e = m.eos(fluid[i] as usize);
+        let rho0 = rest_density(e.rho0, e.expansion, t[i], e.reference_temperature);
         let what = if !is_finite(&x[i]) {
             Some(format!("position is {:?}", x[i]))
         } else if !is_finite(&v[i]) {
@@ -188,8 +189,13 @@ pub fn unstable_particle<const D: usize>(m: &Model<D>) -> Option<(usize, String)
             Some(format!("temperature is {}", t[i]))
         } else if !rho[i].is_finite() || (rho[i] / rho0 - 1.0).abs() > max_dev {
             Some(format!(
-                "density {} outside rho0 (1 ± {max_dev}) = {rho0} (1 ± {max_dev})",
-                rho[i]
+                "density {} outside rho0 (1 ± {max_dev}) = {rho0} (1 ± {max_dev}){}",
+                rho[i],
+                if e.expansion != 0.0 {
+                    format!(" (its rest density at T = {})", t[i])
+                } else {
+                    String::new()
+                }
             ))
         } else {
             None
@@ -487,10 +493,15 @@ impl<const D: usize> Backend<D> for Cpu<D> {
     fn sample(&self, model: &Model<D>, points: &[SamplePoint<D>]) -> Vec<Sample<D>> {
         let c = model.particles.core;
         let f = &model.particles.fields;
-        let (v, rho, m) = (f.vector::<D>(c.v), f.scalar(c.rho), f.scalar(c.m));
+        let (v, rho, m, t) = (
+            f.vector::<D>(c.v),
+            f.scalar(c.rho),
+            f.scalar(c.m),
+            f.scalar(c.t),
+        );
         let (kind, fluid) = (f.ints(c.kind), f.ints(c.fluid));
         let k = model.kernel;
-        let eos: Vec<Eos<f64>> = model.fluids.iter().map(|f| f.eos()).collect();
+        let eos: Vec<Eos<f64>> = (0..model.fluids.len()).map(|i| model.eos(i)).collect();
         let accel = V3::of(&model.physics.external_acceleration());
         let walker = Walker::of(model);
         points
@@ -504,6 +515,7 @@ impl<const D: usize> Backend<D> for Cpu<D> {
                         kind[b],
                         m[b],
                         rho[b],
+                        t[b],
                         V3::of(&v[b]),
                         &eos[fluid[b] as usize],
                         add(offset, r, D as u32),

@@ -263,12 +263,15 @@ impl Fluid {
         })
     }
 
-    /// The equation of state as the interactions read it.
-    pub fn eos(&self) -> Eos<f64> {
+    /// The equation of state as the interactions read it, with the rest-density form's
+    /// `(alpha, T_ref)` (`Physics::rest_expansion`).
+    pub fn eos(&self, (expansion, reference_temperature): (f64, f64)) -> Eos<f64> {
         Eos {
             rho0: self.rho0,
             stiffness: self.stiffness(),
             gamma: self.gamma,
+            expansion,
+            reference_temperature,
         }
     }
 }

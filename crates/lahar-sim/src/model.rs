@@ -6,6 +6,7 @@ use crate::materials::Fluid;
 use crate::particles::Particles;
 use crate::space::Space;
 use crate::vector::Vector;
+use lahar_physics::eos::Eos;
 use lahar_physics::kernel::KernelConsts;
 use lahar_physics::timestep::LIMITS;
 
@@ -61,11 +62,22 @@ pub struct Shifting {
     pub velocity: f64,
 }
 
-/// The Boussinesq form of thermal expansion: gravity acts only through the buoyancy
-/// `-beta (T - T_ref) g` of each fluid particle (`lahar_physics::interaction::heat::buoyancy`),
-/// the uniform `rho0 g` being absorbed in the pressure.
+/// How the fluids' thermal expansion coefficients act (`[heat] expansion`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExpansionForm {
+    /// Gravity acts only through the buoyancy `-beta (T - T_ref) g` of each fluid particle
+    /// (`lahar_physics::interaction::heat::buoyancy`), the uniform `rho0 g` being absorbed in
+    /// the pressure.
+    Boussinesq,
+    /// Each fluid particle's rest density is `rho0 (1 - alpha (T - T_ref))` in its equation
+    /// of state (`lahar_physics::eos::rest_density`), and gravity acts whole.
+    RestDensity,
+}
+
+/// Thermal expansion: its form and the temperature it is measured from.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Boussinesq {
+pub struct Expansion {
+    pub form: ExpansionForm,
     pub reference_temperature: f64,
 }
 
@@ -86,8 +98,8 @@ pub struct Physics<const D: usize> {
     pub measured_gradient: bool,
     /// Particle shifting after each step (`lahar_physics::interaction::shifting`).
     pub shifting: Option<Shifting>,
-    /// Thermal expansion as Boussinesq buoyancy, where the case takes that form.
-    pub boussinesq: Option<Boussinesq>,
+    /// Thermal expansion, where a fluid expands.
+    pub expansion: Option<Expansion>,
     pub dt: DtCoefficients,
     /// Largest |rho/rho0 - 1| before the run is stopped as unstable.
     pub max_density_deviation: f64,
@@ -100,10 +112,36 @@ impl<const D: usize> Physics<D> {
         (1.0 - self.max_density_deviation).max(0.0)
     }
 
+    /// The reference temperature of the Boussinesq form, where the case takes it.
+    pub fn boussinesq(&self) -> Option<f64> {
+        self.expansion
+            .filter(|e| e.form == ExpansionForm::Boussinesq)
+            .map(|e| e.reference_temperature)
+    }
+
+    /// The rest-density form's `(alpha, T_ref)` of fluid `fluid`, `(0, 0)` under any other
+    /// (`lahar_physics::eos::rest_density` then gives `rho0` exactly).
+    pub fn rest_expansion(&self, fluid: &Fluid) -> (f64, f64) {
+        match (self.expansion, &fluid.thermal) {
+            (
+                Some(Expansion {
+                    form: ExpansionForm::RestDensity,
+                    reference_temperature,
+                }),
+                Some(th),
+            ) => (th.expansion, reference_temperature),
+            _ => (0.0, 0.0),
+        }
+    }
+
     /// Gravity plus the constant body force: the acceleration every fluid particle feels
     /// (the body force alone under the Boussinesq form, where gravity acts as buoyancy).
     pub fn external_acceleration(&self) -> Vector<D> {
-        let g = if self.boussinesq.is_some() { 0.0 } else { 1.0 };
+        let g = if self.boussinesq().is_some() {
+            0.0
+        } else {
+            1.0
+        };
         std::array::from_fn(|k| g * self.gravity[k] + self.body_force[k])
     }
 }
@@ -143,6 +181,23 @@ impl<const D: usize> Model<D> {
 
     pub fn h(&self) -> f64 {
         self.kernel.h
+    }
+
+    /// Whether fluid particles' rest densities differ: several fluids, or the rest-density
+    /// form of thermal expansion (`ForceConsts::several_rest_densities`).
+    pub fn several_rest_densities(&self) -> bool {
+        self.fluids.len() > 1
+            || self
+                .physics
+                .expansion
+                .is_some_and(|e| e.form == ExpansionForm::RestDensity)
+    }
+
+    /// Fluid `fluid`'s equation of state, with its rest-density expansion where the case
+    /// takes that form.
+    pub fn eos(&self, fluid: usize) -> Eos<f64> {
+        let fl = &self.fluids[fluid];
+        fl.eos(self.physics.rest_expansion(fl))
     }
 
     /// Renormalises the kernel gradient by the mean moment `moment / count` that its current

@@ -3,10 +3,11 @@
 //! the hot wall's mean Nusselt number and the largest velocities on the mid-lines, `u` on
 //! the vertical one and `v` on the horizontal one, in units of `kappa / L`.
 
-use super::{Control, Report, ValidationResult, run_to_end, with_replaced};
+use super::{Control, Report, ValidationResult, run_to_end, with_replaced, with_value};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::backend::Backend;
 use lahar_sim::case::{self, Case};
+use lahar_sim::model::ExpansionForm;
 use lahar_sim::particles::Kind;
 use lahar_sim::probes::SamplePoint;
 use std::path::Path;
@@ -117,12 +118,36 @@ fn cavity(
         .map(|g| g * g)
         .sum::<f64>()
         .sqrt();
-    // The unit cavity between plates at 1 and 0: Ra = g beta / (nu kappa).
-    let beta = reference.ra * nu * kappa / g;
+    // The unit cavity between plates at 1 and 0: Ra = g beta / (nu kappa). The Boussinesq
+    // form sets beta for it; the rest-density form keeps alpha dT (the departure from
+    // Boussinesq) and sets g.
+    let rest_density = model
+        .physics
+        .expansion
+        .is_some_and(|e| e.form == ExpansionForm::RestDensity);
+    let mut c = if rest_density {
+        let alpha = fluid.thermal.as_ref().map_or(0.0, |t| t.expansion);
+        let g = reference.ra * nu * kappa / alpha;
+        let c = with_value(case, "forces.gravity", &format!("[0.0, {:e}]", -g))?;
+        // The particles shift at the buoyant speed `sqrt(g alpha (dT / 2) L)`, the rate that
+        // the Boussinesq form's `c0 / 10` gives them (c0 follows the hydrostatic head here).
+        match c.file.shifting.as_ref().and_then(|s| s.velocity) {
+            Some(_) => {
+                let u = (0.5 * g * alpha).sqrt();
+                with_value(&c, "shifting.velocity", &format!("{u:e}"))?
+            }
+            None => c,
+        }
+    } else {
+        with_replaced(case, "expansion", reference.ra * nu * kappa / g)?
+    };
     let scale = kappa;
-    let mut c = with_replaced(case, "expansion", beta)?;
     // The sound speed from the benchmark's largest speed, with a third more.
-    c = with_replaced(&c, "velocity", 1.35 * reference.v_max * scale)?;
+    c = with_value(
+        &c,
+        "sound_speed.velocity",
+        &format!("{:e}", 1.35 * reference.v_max * scale),
+    )?;
     let run = run_to_end::<2>(&c, dir, Some(0.05 * c.file.time.end), ctl, |r| {
         on_step(r.sim.time, r.settings.end_time)
     })?;

@@ -113,11 +113,11 @@ impl Scales {
 
     /// The lid's temperature: the Boussinesq reference, midway between the plates.
     fn lid(&self, model: &Model<2>) -> Result<f64, Box<dyn std::error::Error>> {
-        let b = model
+        let reference = model
             .physics
-            .boussinesq
+            .boussinesq()
             .ok_or("the cavity has no Boussinesq buoyancy")?;
-        Ok(b.reference_temperature - 0.5 * self.dt)
+        Ok(reference - 0.5 * self.dt)
     }
 
     /// `Ra = g beta dT H^3 / (nu kappa)` at the viscosity `nu`.

@@ -117,17 +117,35 @@ pub fn run_to_end<const D: usize>(
     }
 }
 
-/// Replaces `old` by `new` in a case's source (resolution overrides) and re-parses it.
+/// Sets the first `key = ...` line of a case's source to `value` (resolution overrides) and
+/// re-parses it.
 pub fn with_replaced(
     case: &Case,
     key: &str,
     value: f64,
 ) -> Result<Case, Box<dyn std::error::Error>> {
+    with_value(case, key, &format!("{value:e}"))
+}
+
+/// Sets the first `key = ...` line of a case's source to the TOML value `value` and re-parses
+/// it; `table.key` sets the first within `[table]`.
+pub fn with_value(case: &Case, key: &str, value: &str) -> Result<Case, Box<dyn std::error::Error>> {
+    let (table, name) = match key.rsplit_once('.') {
+        Some((t, k)) => (Some(format!("[{t}]")), k),
+        None => (None, key),
+    };
+    let mut inside = table.is_none();
     let mut out = String::new();
     let mut done = false;
     for line in case.source.lines() {
-        if !done && line.trim_start().starts_with(&format!("{key} =")) {
-            out.push_str(&format!("{key} = {value:e}\n"));
+        let trimmed = line.trim_start();
+        if let Some(t) = &table
+            && trimmed.starts_with('[')
+        {
+            inside = trimmed.trim_end() == t;
+        }
+        if !done && inside && trimmed.starts_with(&format!("{name} =")) {
+            out.push_str(&format!("{name} = {value}\n"));
             done = true;
         } else {
             out.push_str(line);

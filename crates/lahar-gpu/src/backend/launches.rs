@@ -119,7 +119,7 @@ impl<R: Runtime> Gpu<R> {
             u32::from(measure),
             force::Rates::<f32>::bind(self),
             packed.arg(),
-            model.fluids.len() > 1,
+            model.several_rest_densities(),
             model.particles.heat.is_some(),
             D as u32,
         );

@@ -242,6 +242,11 @@ impl<R: Runtime> Gpu<R> {
             model.fluids.iter().map(|f| g(f) as f32).collect()
         };
         let t = RheologyTables::of(&model.fluids);
+        let rest: Vec<(f64, f64)> = model
+            .fluids
+            .iter()
+            .map(|f| model.physics.rest_expansion(f))
+            .collect();
         let named = vec![
             ("rheology_law", self.u32_buf(&t.law)),
             ("rheology_c0", self.f32_buf(&t.c0)),
@@ -260,6 +265,14 @@ impl<R: Runtime> Gpu<R> {
             ("stiffness", self.f32_buf(&per_fluid(&|f| f.stiffness()))),
             ("gamma", self.f32_buf(&per_fluid(&|f| f.gamma))),
             ("c0", self.f32_buf(&per_fluid(&|f| f.c0))),
+            (
+                "rest_expansion",
+                self.f32_buf(&f32s(&rest.iter().map(|e| e.0).collect::<Vec<_>>())),
+            ),
+            (
+                "expansion_reference",
+                self.f32_buf(&f32s(&rest.iter().map(|e| e.1).collect::<Vec<_>>())),
+            ),
             (
                 "force_constants",
                 self.f32_buf(

@@ -7,8 +7,10 @@ use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
+use lahar_physics::eos::rest_density;
 use lahar_physics::interaction::force::{
-    ForceConsts, ForcePoint, ForceSums, acceleration, density_rate, force_pair, force_sums, packing,
+    ForceConsts, ForcePoint, ForceSums, acceleration, at_rest_density, density_rate, force_pair,
+    force_sums, packing,
 };
 use lahar_physics::interaction::heat::{buoyancy, temperature_rate};
 use lahar_physics::interaction::{in_support, lends_mirror_velocity};
@@ -40,17 +42,19 @@ bound! {
 }
 
 /// The entries of each fluid's row of `force_constants`, `CONSTANTS` a row: the physics
-/// terms' constants and the EOS constants walls read in a case with several fluids. One
-/// array rather than one per constant: lavapipe lets a kernel bind 32 storage buffers.
-pub const CONSTANTS: usize = 7;
+/// terms' constants and the EOS constants walls read in a case with several rest densities.
+/// One array rather than one per constant: lavapipe lets a kernel bind 32 storage buffers.
+pub const CONSTANTS: usize = 8;
 pub const DELTA_H_C0: usize = 0;
 pub const RHO0: usize = 1;
 pub const C0: usize = 2;
 pub const STIFFNESS: usize = 3;
 pub const GAMMA: usize = 4;
-/// The Boussinesq `beta` (zero without that form) and `T_ref`.
+/// The Boussinesq `beta` (zero without that form), `T_ref` and the rest-density `alpha` (zero
+/// without that form).
 pub const EXPANSION: usize = 5;
 pub const REFERENCE_TEMPERATURE: usize = 6;
+pub const REST_EXPANSION: usize = 7;
 
 /// Row `fluid` of `force_constants` as the host uploads it.
 pub fn constants_row(k: &ForceConsts<f64>) -> [f32; CONSTANTS] {
@@ -62,6 +66,7 @@ pub fn constants_row(k: &ForceConsts<f64>) -> [f32; CONSTANTS] {
     row[GAMMA] = k.gamma as f32;
     row[EXPANSION] = k.expansion as f32;
     row[REFERENCE_TEMPERATURE] = k.reference_temperature as f32;
+    row[REST_EXPANSION] = k.rest_expansion as f32;
     row
 }
 
@@ -90,15 +95,15 @@ pub struct Home<F: Float> {
     pub consts: ForceConsts<F>,
 }
 
-/// Particle `i`; its fluid's `rho0` only where the case has several fluids, its heat only where
-/// it is `thermal`, a wall's normal and depth only where `wall_normal` (the wall pairs'
-/// artificial viscosity reads them) or `thermal`.
+/// Particle `i`; its rest density only where the case has several rest densities, its heat
+/// only where it is `thermal`, a wall's normal and depth only where `wall_normal` (the wall
+/// pairs' artificial viscosity reads them) or `thermal`.
 #[cube]
 fn point<F: Float>(
     s: &State<F>,
     i: usize,
     wall_normal: u32,
-    #[comptime] several_fluids: bool,
+    #[comptime] several_rest_densities: bool,
     #[comptime] thermal: bool,
     #[comptime] dim: u32,
 ) -> ForcePoint<F> {
@@ -106,10 +111,6 @@ fn point<F: Float>(
     let mut v_viscous = v;
     if lends_mirror_velocity(s.kind[i]) {
         v_viscous = load::<F>(&s.v_mirror, i, dim);
-    }
-    let mut rho0 = F::new(0.0);
-    if several_fluids {
-        rho0 = s.constants[s.fluid[i] as usize * CONSTANTS + RHO0];
     }
     let mut normal = zero::<F>();
     let mut depth = F::new(0.0);
@@ -128,6 +129,19 @@ fn point<F: Float>(
         } else {
             wall_thermal = s.thermal[i];
             q = s.q[i];
+        }
+    }
+    let mut rho0 = F::new(0.0);
+    if several_rest_densities {
+        let row = s.fluid[i] as usize * CONSTANTS;
+        rho0 = s.constants[row + RHO0];
+        if s.kind[i] == FLUID {
+            rho0 = rest_density::<F>(
+                rho0,
+                s.constants[row + REST_EXPANSION],
+                t,
+                s.constants[row + REFERENCE_TEMPERATURE],
+            );
         }
     }
     ForcePoint::<F> {
@@ -169,7 +183,7 @@ impl<F: Real> Gather<F> for State<F> {
                 this,
                 b,
                 home.consts.wall_normal,
-                home.consts.several_fluids,
+                home.consts.several_rest_densities,
                 home.consts.thermal,
                 dim,
             );
@@ -180,8 +194,9 @@ impl<F: Real> Gather<F> for State<F> {
 
 /// `diffusion`, `hydrostatic`, `artificial`, `wall_normal`, `correct` and `measure` are 0 or 1;
 /// `alpha` is the artificial viscosity's alpha, `wall_alpha` its alpha in pairs with walls,
-/// `wall_normal` whether those damp only the relative velocity along the wall's normal; `several_fluids`
-/// whether the case has more than one fluid, `thermal` whether it conducts heat (then it writes
+/// `wall_normal` whether those damp only the relative velocity along the wall's normal;
+/// `several_rest_densities` whether fluid particles' rest densities differ
+/// (`ForceConsts::several_rest_densities`), `thermal` whether it conducts heat (then it writes
 /// `temperature_rate`). Where `measure` is 1, `packed[2 a ..]` is particle `a`'s [`packing`]
 /// ((0, 0) for a wall particle).
 #[cube(launch)]
@@ -202,7 +217,7 @@ pub fn force<F: Real>(
     measure: u32,
     out: &mut Rates<F>,
     packed: &mut Array<F>,
-    #[comptime] several_fluids: bool,
+    #[comptime] several_rest_densities: bool,
     #[comptime] thermal: bool,
     #[comptime] dim: u32,
 ) {
@@ -217,34 +232,38 @@ pub fn force<F: Real>(
         if correct == 1u32 {
             l = load_upper::<F>(&s.l, a, dim);
         }
+        // The home particle is fluid: it has no wall normal to load.
+        let home_point = point::<F>(s, a, 0u32, several_rest_densities, thermal, dim);
+        let mut consts = ForceConsts::<F> {
+            h,
+            f_norm,
+            support2: F::new(4.0) * h * h,
+            h2: h * h,
+            diffusion,
+            hydrostatic,
+            delta_h_c0: s.constants[row + DELTA_H_C0],
+            rho0: s.constants[row + RHO0],
+            c0: s.constants[row + C0],
+            artificial,
+            alpha_h: alpha * h,
+            wall_alpha_h: wall_alpha * h,
+            wall_normal,
+            gravity: load::<F>(&terms.forces, 0usize, dim),
+            several_rest_densities,
+            stiffness: s.constants[row + STIFFNESS],
+            gamma: s.constants[row + GAMMA],
+            correct,
+            measure,
+            thermal,
+            expansion: s.constants[row + EXPANSION],
+            rest_expansion: s.constants[row + REST_EXPANSION],
+            reference_temperature: s.constants[row + REFERENCE_TEMPERATURE],
+        };
+        at_rest_density::<F>(&mut consts, home_point.rho0);
         let home = Home::<F> {
-            // The home particle is fluid: it has no wall normal to load.
-            point: point::<F>(s, a, 0u32, several_fluids, thermal, dim),
+            point: home_point,
             l,
-            consts: ForceConsts::<F> {
-                h,
-                f_norm,
-                support2: F::new(4.0) * h * h,
-                h2: h * h,
-                diffusion,
-                hydrostatic,
-                delta_h_c0: s.constants[row + DELTA_H_C0],
-                rho0: s.constants[row + RHO0],
-                c0: s.constants[row + C0],
-                artificial,
-                alpha_h: alpha * h,
-                wall_alpha_h: wall_alpha * h,
-                wall_normal,
-                gravity: load::<F>(&terms.forces, 0usize, dim),
-                several_fluids,
-                stiffness: s.constants[row + STIFFNESS],
-                gamma: s.constants[row + GAMMA],
-                correct,
-                measure,
-                thermal,
-                expansion: s.constants[row + EXPANSION],
-                reference_temperature: s.constants[row + REFERENCE_TEMPERATURE],
-            },
+            consts,
         };
         let mut sums = force_sums::<F>(load::<F>(&terms.forces, 1usize, dim));
         if thermal {

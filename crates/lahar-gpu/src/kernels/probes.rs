@@ -15,12 +15,15 @@ bound! {
         x: F = "position32",
         v: F = "velocity",
         rho: F = "density",
+        t: F = "temperature",
         m: F = "mass",
         kind: u32 = "kind",
         fluid: u32 = "fluid",
         rho0: F = "rho0",
         stiffness: F = "stiffness",
         gamma: F = "gamma",
+        expansion: F = "rest_expansion",
+        reference_temperature: F = "expansion_reference",
         external: F = "external",
     }
 }
@@ -52,12 +55,15 @@ impl<F: Real> Gather<F> for Fluid<F> {
             rho0: this.rho0[f],
             stiffness: this.stiffness[f],
             gamma: this.gamma[f],
+            expansion: this.expansion[f],
+            reference_temperature: this.reference_temperature[f],
         };
         sample_pair::<F>(
             sums,
             this.kind[b],
             this.m[b],
             this.rho[b],
+            this.t[b],
             load::<F>(&this.v, b, dim),
             &eos,
             add::<F>(home.offset, r, dim),

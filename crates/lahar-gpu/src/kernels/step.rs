@@ -6,6 +6,7 @@ use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
+use lahar_physics::eos::rest_density;
 use lahar_physics::timestep::{LimitInputs, particle_limit};
 
 /// Squared length of particle `i`'s vector.
@@ -74,11 +75,13 @@ bound! {
         kind: u32 = "kind",
         fluid: u32 = "fluid",
         rho0: F = "rho0",
+        expansion: F = "rest_expansion",
+        reference_temperature: F = "expansion_reference",
     }
 }
 
 /// 0 for a fluid particle whose position, velocity or temperature is not finite or whose
-/// density is outside `rho0 (1 ± max_dev)`, 1 elsewhere. NaN fails every ordered comparison, so a
+/// density is outside `rho0 (1 ± max_dev)` (its rest density at its temperature), 1 elsewhere. NaN fails every ordered comparison, so a
 /// component is finite exactly when `|c| <= big` holds.
 #[cube(launch)]
 pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
@@ -104,7 +107,13 @@ pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
             if !t_finite {
                 good = 0u32;
             }
-            let rho0 = s.rho0[s.fluid[i] as usize];
+            let m = s.fluid[i] as usize;
+            let rho0 = rest_density::<F>(
+                s.rho0[m],
+                s.expansion[m],
+                s.t[i],
+                s.reference_temperature[m],
+            );
             let in_range = F::abs(s.rho[i] / rho0 - F::new(1.0)) <= max_dev;
             if !in_range {
                 good = 0u32;

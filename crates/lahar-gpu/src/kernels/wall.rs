@@ -121,6 +121,11 @@ pub fn wall<F: Real>(
             rho0: s.rho0[m],
             stiffness: s.stiffness[m],
             gamma: s.gamma[m],
+            // A wall's density is that of its fluid at the reference rest density, whatever
+            // its temperature; fluid particles of other rest densities see it through
+            // `interaction::force::wall_seen_by`.
+            expansion: F::new(0.0),
+            reference_temperature: F::new(0.0),
         };
         let pw = wall_pressure::<F>(&sums, suction_floor::<F>(&eos, clamp, min_density_ratio));
         s.p[w] = pw;

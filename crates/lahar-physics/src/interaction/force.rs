@@ -28,8 +28,10 @@ pub struct ForcePoint<F: Float> {
     pub c: F,
     pub kind: u32,
     pub fluid: u32,
-    /// `rho0` of the particle's fluid (of the fluid a wall was built with), loaded only
-    /// where walls serve several fluids (else unused).
+    /// A fluid particle's rest density (its fluid's `rho0`, at its temperature under the
+    /// rest-density form of thermal expansion), a wall's the `rho0` of the fluid it was built
+    /// with; loaded only where fluid particles' rest densities differ ([`wall_seen_by`]),
+    /// else zero.
     pub rho0: F,
     /// A wall particle's unit normal into the fluid and how far it lies behind its face (zero
     /// for a fluid particle, and where the interaction reads neither: no wall-normal
@@ -68,11 +70,12 @@ pub struct ForceConsts<F: Float> {
     pub wall_normal: u32,
     /// Gravity alone: hydrostatic equilibrium follows it, a body force drives flow instead.
     pub gravity: V3<F>,
-    /// Whether the case has several fluids: a wall then shows each fluid particle its
-    /// pressure at that fluid's density ([`wall_seen_by`]). Known when a kernel is compiled,
-    /// so that a single-fluid kernel carries none of it.
+    /// Whether fluid particles' rest densities differ, between fluids or with temperature
+    /// (the rest-density form of thermal expansion): a wall then shows each fluid particle
+    /// its pressure at that particle's rest density ([`wall_seen_by`]). Known when a kernel
+    /// is compiled, so that a kernel of one rest density carries none of it.
     #[cube(comptime)]
-    pub several_fluids: bool,
+    pub several_rest_densities: bool,
     /// The stiffness `B` and exponent `gamma` of the particle's fluid.
     pub stiffness: F,
     pub gamma: F,
@@ -84,9 +87,11 @@ pub struct ForceConsts<F: Float> {
     /// without heat carries none of it.
     #[cube(comptime)]
     pub thermal: bool,
-    /// The Boussinesq expansion `beta` of the particle's fluid (zero without that form) and
-    /// the temperature it is measured from (`interaction::heat::buoyancy`).
+    /// The Boussinesq expansion `beta` of the particle's fluid (zero without that form,
+    /// `interaction::heat::buoyancy`), its rest-density expansion `alpha` (zero without that
+    /// form, `eos::rest_density`) and the temperature either is measured from.
     pub expansion: F,
+    pub rest_expansion: F,
     pub reference_temperature: F,
 }
 
@@ -125,18 +130,34 @@ pub fn force_sums<F: Float>(external: V3<F>) -> ForceSums<F> {
     }
 }
 
-/// The density and mass a wall particle `b` shows a fluid particle of another fluid than
-/// the one it was built with: its pressure at that fluid's density (the EOS of the particle
-/// it interacts with, inverted) and the mass of its volume in that fluid. Its own values
-/// otherwise.
+/// The constants of fluid particle `a` of rest density `rest` (`ForcePoint::rho0`) where rest
+/// densities differ: its hydrostatic correction and density diffusion take its own rest
+/// density and sound speed (`eos::rest_sound_speed`), so that a fluid at a uniform
+/// temperature behaves as a fluid of its rest density. Its fluid's where they do not.
+#[cube]
+#[inline(always)]
+pub fn at_rest_density<F: Real>(k: &mut ForceConsts<F>, rest: F) {
+    if k.several_rest_densities {
+        let ratio = F::sqrt_of(k.rho0 / rest);
+        k.c0 *= ratio;
+        k.delta_h_c0 *= ratio;
+        k.rho0 = rest;
+    }
+}
+
+/// The density and mass a wall particle `b` shows a fluid particle `a` of another rest
+/// density than the fluid the wall was built with (another fluid, or the same at another
+/// temperature under the rest-density form): its pressure at `a`'s density (`a`'s EOS at its
+/// rest density, inverted) and the mass of its volume at that density, so that the wall's
+/// volume and pressure are the same to every fluid particle. Its own values otherwise.
 #[cube]
 #[inline(always)]
 pub fn wall_seen_by<F: Real>(a: &ForcePoint<F>, b: &ForcePoint<F>, k: &ForceConsts<F>) -> (F, F) {
     let mut rho = b.rho;
     let mut m = b.m;
-    if b.fluid != a.fluid {
-        rho = cole_density::<F>(b.p, k.rho0, k.stiffness, k.gamma);
-        m = b.m * (k.rho0 / b.rho0);
+    if b.fluid != a.fluid || b.rho0 != a.rho0 {
+        rho = cole_density::<F>(b.p, a.rho0, k.stiffness, k.gamma);
+        m = b.m * (a.rho0 / b.rho0);
     }
     (rho, m)
 }
@@ -161,7 +182,7 @@ pub fn force_pair<F: Real>(
         let rel = relation(a.fluid, b.kind, b.fluid);
         let mut rho_b = b.rho;
         let mut m_b = b.m;
-        if k.several_fluids && rel == WALL_NEIGHBOUR {
+        if k.several_rest_densities && rel == WALL_NEIGHBOUR {
             let seen = wall_seen_by::<F>(a, b, k);
             rho_b = seen.0;
             m_b = seen.1;
@@ -182,6 +203,12 @@ pub fn force_pair<F: Real>(
                     dot::<F>(k.gravity, r, dim),
                     k.c0,
                 );
+            }
+            // Between rest densities, what diffuses is each particle's excess over its own,
+            // which is what its pressure follows: the rest densities' difference is no
+            // gradient to smooth.
+            if k.several_rest_densities {
+                hydro += a.rho0 - b.rho0;
             }
             s.diffusion +=
                 pair::density_diffusion::<F>(k.delta_h_c0, a.rho, b.rho, hydro, b.m / b.rho, fab);

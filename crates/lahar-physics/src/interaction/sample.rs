@@ -8,7 +8,7 @@
 //! a corner the fluid can fill only the rest, and wetness is the fluid's share of that rest.
 
 use crate::codes::FLUID;
-use crate::eos::{Eos, cole_pressure};
+use crate::eos::{Eos, cole_pressure, rest_density};
 use crate::kernel::wendland_w;
 use crate::math::Real;
 use crate::vector::{V3, add_scaled, dot, zero};
@@ -45,6 +45,7 @@ pub fn sample_pair<F: Real>(
     kind_b: u32,
     m_b: F,
     rho_b: F,
+    t_b: F,
     v_b: V3<F>,
     eos: &Eos<F>,
     reach: V3<F>,
@@ -60,7 +61,8 @@ pub fn sample_pair<F: Real>(
         if kind_b != FLUID {
             s.wall += vw;
         } else {
-            let p = cole_pressure::<F>(rho_b, eos.rho0, eos.stiffness, eos.gamma);
+            let rest = rest_density::<F>(eos.rho0, eos.expansion, t_b, eos.reference_temperature);
+            let p = cole_pressure::<F>(rho_b, rest, eos.stiffness, eos.gamma);
             s.weight += vw;
             s.pressure += adami_numerator::<F>(p, rho_b, dot::<F>(accel, reach, dim), vw);
             add_scaled::<F>(&mut s.velocity, vw, v_b, dim);

@@ -20,14 +20,14 @@ use crate::geometry::{Region, face};
 use crate::heat::WallSchedule;
 use crate::materials::{Fluid, WallHeat};
 use crate::model::{
-    ArtificialViscosity, DensityDiffusion, DtCoefficients, LeavingPolicy, Model, Physics, Shifting,
-    search_radius,
+    ArtificialViscosity, DensityDiffusion, DtCoefficients, ExpansionForm, LeavingPolicy, Model,
+    Physics, Shifting, search_radius,
 };
 use crate::particles::{Kind, Particles};
 use crate::probes::{Gauge, Probe};
 use crate::space::Space;
 use crate::vector::{Vector, dot, norm};
-use lahar_physics::eos::cole_density;
+use lahar_physics::eos::{Eos, cole_density, rest_density};
 use lahar_physics::kernel::KernelConsts;
 use std::collections::HashMap;
 
@@ -147,11 +147,14 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
             (lo, hi)
         })
         .collect();
-    let boussinesq = thermal::boussinesq(&mut cx, f, &spans)?;
+    let expansion = thermal::expansion(&mut cx, f, &spans, &case.path, &mut warnings)?;
+    let boussinesq = expansion
+        .as_ref()
+        .filter(|e| e.form.form == ExpansionForm::Boussinesq);
     // Under the Boussinesq form gravity acts as the buoyancy `g beta dT` alone: the sound
     // speed follows that, and the fluid starts without a hydrostatic profile.
-    let (g_seen, g_hydrostatic) = match &boussinesq {
-        Some(b) => (gravity.map(|g| g * b.buoyant), 0.0),
+    let (g_seen, g_hydrostatic) = match boussinesq {
+        Some(b) => (gravity.map(|g| g * b.expanded), 0.0),
         None => (gravity, g_norm),
     };
     let (fluids, diffusion) = materials(
@@ -167,14 +170,6 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         boussinesq.is_some(),
         &initial,
     )?;
-    let mut particles = particles::<D>(&pieces, &fluids, &initial, &up, g_hydrostatic);
-    let conducts = fluids.iter().any(|fl| fl.thermal.is_some());
-    let nusselt = thermal::nusselt_flux(&mut cx, f, &fluids)?;
-    let walls_heat = thermal::wall_heat::<D>(&cx, &f.geometry, conducts, nusselt, &mut warnings)?;
-    if conducts {
-        thermal_walls::<D>(&mut particles, &walls_heat.pieces, &walls_heat.schedules);
-    }
-    let space = space(&cx, &particles, dmin, dmax, periodic, h)?;
     let mut physics = physics(
         &mut cx,
         f,
@@ -184,8 +179,20 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         boundary.clamp,
         measured_gradient,
     )?;
+    physics.expansion = expansion.map(|e| e.form);
+    let eos: Vec<_> = fluids
+        .iter()
+        .map(|fl| fl.eos(physics.rest_expansion(fl)))
+        .collect();
+    let mut particles = particles::<D>(&pieces, &fluids, &eos, &initial, &up, g_hydrostatic);
+    let conducts = fluids.iter().any(|fl| fl.thermal.is_some());
+    let nusselt = thermal::nusselt_flux(&mut cx, f, &fluids)?;
+    let walls_heat = thermal::wall_heat::<D>(&cx, &f.geometry, conducts, nusselt, &mut warnings)?;
+    if conducts {
+        thermal_walls::<D>(&mut particles, &walls_heat.pieces, &walls_heat.schedules);
+    }
+    let space = space(&cx, &particles, dmin, dmax, periodic, h)?;
     physics.shifting = shifting(&mut cx, f, &fluids)?;
-    physics.boussinesq = boussinesq.map(|b| b.form);
     if physics.shifting.is_some() {
         particles.enable_shift();
     }
@@ -542,10 +549,12 @@ fn materials<const D: usize>(
 }
 
 /// The particles of the pieces, with hydrostatic initial density below each fluid piece's
-/// free surface.
+/// free surface; under the rest-density form of thermal expansion a fluid particle's mass
+/// and density start from its rest density at its initial temperature.
 fn particles<const D: usize>(
     pieces: &[Piece<D>],
     fluids: &[Fluid],
+    eos: &[Eos<f64>],
     initial: &Initial<D>,
     up: &Vector<D>,
     g_norm: f64,
@@ -567,24 +576,25 @@ fn particles<const D: usize>(
             .fold(f64::NEG_INFINITY, f64::max)
             + half_cell_up;
         let volume: f64 = p.spacing.iter().product();
-        let mat = &fluids[p.fluid as usize];
+        let (mat, e) = (&fluids[p.fluid as usize], &eos[p.fluid as usize]);
         for (point, x) in p.points.iter().enumerate() {
             let fl = &mut particles.fields;
             fl.vector_mut::<D>(c.x)[i] = *x;
+            let t = initial.temperature(piece, point).unwrap_or(mat.temperature);
+            let rest = if p.kind == Kind::FLUID {
+                rest_density(e.rho0, e.expansion, t, e.reference_temperature)
+            } else {
+                e.rho0
+            };
             let rho = if p.kind == Kind::FLUID && g_norm > 0.0 {
                 let depth = top - dot(x, up);
-                cole_density(
-                    mat.rho0 * g_norm * depth,
-                    mat.rho0,
-                    mat.stiffness(),
-                    mat.gamma,
-                )
+                cole_density(e.rho0 * g_norm * depth, rest, e.stiffness, e.gamma)
             } else {
-                mat.rho0
+                rest
             };
             fl.scalar_mut(c.rho)[i] = rho;
-            fl.scalar_mut(c.m)[i] = mat.rho0 * volume;
-            fl.scalar_mut(c.t)[i] = initial.temperature(piece, point).unwrap_or(mat.temperature);
+            fl.scalar_mut(c.m)[i] = rest * volume;
+            fl.scalar_mut(c.t)[i] = t;
             fl.vector_mut::<D>(c.v)[i] = initial.velocity(piece, point);
             fl.ints_mut(c.id)[i] = i as u32;
             fl.ints_mut(c.kind)[i] = p.kind;
@@ -753,7 +763,7 @@ fn physics<const D: usize>(
         kernel_correction,
         measured_gradient,
         shifting: None,
-        boussinesq: None,
+        expansion: None,
         dt,
         max_density_deviation: max_dev,
     })

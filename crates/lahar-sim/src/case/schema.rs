@@ -148,11 +148,14 @@ pub struct NusseltSpec {
     pub conductivity: Option<f64>,
 }
 
-/// `boussinesq`: the buoyancy `-beta (T - T_ref) g` alone, for small `beta dT`.
+/// `boussinesq`: the buoyancy `-beta (T - T_ref) g` alone, for small `beta dT`;
+/// `rest_density`: the rest density `rho0 (1 - alpha (T - T_ref))` in the equation of state,
+/// with gravity acting whole.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ExpansionForm {
     Boussinesq,
+    RestDensity,
 }
 
 /// What a wall does to heat, in a case that conducts it (default `adiabatic`).

@@ -7,11 +7,13 @@ use super::context::Ctx;
 use super::error::CaseError;
 use super::pieces::face_named;
 use super::rheology::{Range, parameter};
-use super::schema::{CaseFile, FluidSpec, Shape, ThermalSpec, WallTemperatureSpec};
+use super::schema::{
+    CaseFile, ExpansionForm as ExpansionSpec, FluidSpec, Shape, ThermalSpec, WallTemperatureSpec,
+};
 use crate::geometry::face;
 use crate::heat::{HeatWall, WallSchedule};
 use crate::materials::{Fluid, Parameter, Thermal, WallHeat};
-use crate::model::Boussinesq;
+use crate::model::{Expansion, ExpansionForm};
 
 /// Fluid `fl`'s conduction, or `None` where it gives none.
 pub(super) fn fluid_thermal(
@@ -68,22 +70,27 @@ pub(super) fn fluid_thermal(
     }))
 }
 
-/// The Boussinesq form where a fluid expands, with the buoyant acceleration's factor
-/// `beta dT` (largest `beta`, the span of the case's temperatures) that sets the sound speed.
-pub(super) struct BoussinesqSetup {
-    pub form: Boussinesq,
-    pub buoyant: f64,
+/// Thermal expansion where a fluid expands, with `beta dT` (largest `beta`, the span of the
+/// case's temperatures from `T_ref`), by which the Boussinesq form scales gravity for the
+/// sound speed.
+pub(super) struct ExpansionSetup {
+    pub form: Expansion,
+    pub expanded: f64,
 }
 
 /// Thermal expansion, where a fluid gives `expansion`: refused where that fluid conducts no
-/// heat (its temperature would never change) and where `beta dT` is not small.
+/// heat (its temperature would never change) and where `alpha dT` reaches 1 (the rest
+/// density would reach zero; the Boussinesq form needs it small, and is warned about above
+/// 0.1).
 ///
 /// `spans` holds each fluid's least and largest initial temperature.
-pub(super) fn boussinesq(
+pub(super) fn expansion(
     cx: &mut Ctx,
     f: &CaseFile,
     spans: &[(f64, f64)],
-) -> Result<Option<BoussinesqSetup>, CaseError> {
+    path: &std::path::Path,
+    warnings: &mut Vec<String>,
+) -> Result<Option<ExpansionSetup>, CaseError> {
     let mut beta: f64 = 0.0;
     for (i, fl) in f.fluids.iter().enumerate() {
         if let Some(b) = fl.expansion {
@@ -130,10 +137,15 @@ pub(super) fn boussinesq(
         .iter()
         .copied()
         .fold(f64::NEG_INFINITY, f64::max);
-    if f.heat.expansion.is_none() {
-        cx.defaults
-            .push(("heat.expansion".into(), "\"boussinesq\"".into()));
-    }
+    let form = match f.heat.expansion {
+        Some(ExpansionSpec::Boussinesq) => ExpansionForm::Boussinesq,
+        Some(ExpansionSpec::RestDensity) => ExpansionForm::RestDensity,
+        None => {
+            cx.defaults
+                .push(("heat.expansion".into(), "\"boussinesq\"".into()));
+            ExpansionForm::Boussinesq
+        }
+    };
     let reference = cx.default_f64(
         "heat.reference_temperature",
         f.heat.reference_temperature,
@@ -146,20 +158,39 @@ pub(super) fn boussinesq(
         ));
     }
     let span = (hi - reference).max(reference - lo);
-    let buoyant = beta * span;
-    if buoyant >= 1.0 {
-        return Err(cx.err(
-            "heat",
-            format!(
-                "beta dT = {buoyant:.3} (beta {beta} 1/K over the {span} K between T_ref and the furthest of the case's temperatures) is not small: the Boussinesq form needs beta dT well below 1"
-            ),
-        ));
+    let expanded = beta * span;
+    let what = format!(
+        "(beta {beta} 1/K over the {span} K between T_ref = {reference} K and the furthest of the case's temperatures)"
+    );
+    match form {
+        ExpansionForm::Boussinesq if expanded >= 1.0 => {
+            return Err(cx.err(
+                "heat",
+                format!(
+                    "beta dT = {expanded:.3} {what} is not small: the Boussinesq form needs beta dT well below 1"
+                ),
+            ));
+        }
+        ExpansionForm::Boussinesq if expanded > 0.1 => warnings.push(format!(
+            "{}: beta dT = {expanded:.3} {what}: the Boussinesq form neglects density changes of that size; [heat] expansion = \"rest_density\" keeps them",
+            path.display()
+        )),
+        ExpansionForm::RestDensity if expanded >= 1.0 => {
+            return Err(cx.err(
+                "heat",
+                format!(
+                    "alpha dT = {expanded:.3} {what}: the rest density rho0 (1 - alpha (T - T_ref)) would reach zero"
+                ),
+            ));
+        }
+        _ => {}
     }
-    Ok(Some(BoussinesqSetup {
-        form: Boussinesq {
+    Ok(Some(ExpansionSetup {
+        form: Expansion {
+            form,
             reference_temperature: reference,
         },
-        buoyant,
+        expanded,
     }))
 }
 

@@ -36,7 +36,7 @@ impl Pass {
 pub const EOS: Pass = Pass {
     name: "eos",
     shape: Shape::PerParticle,
-    reads: &["density", "kind", "fluid"],
+    reads: &["density", "temperature", "kind", "fluid"],
     writes: &["pressure", "sound_speed"],
     limits: &[],
 };
@@ -138,7 +138,15 @@ pub const DT: Pass = Pass {
 pub const SAMPLE: Pass = Pass {
     name: "sample",
     shape: Shape::Gather,
-    reads: &["position", "velocity", "density", "mass", "kind", "fluid"],
+    reads: &[
+        "position",
+        "velocity",
+        "density",
+        "temperature",
+        "mass",
+        "kind",
+        "fluid",
+    ],
     writes: &[],
     limits: &[],
 };

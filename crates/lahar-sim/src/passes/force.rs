@@ -7,7 +7,8 @@ use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
 use crate::passes::gather::{HostParticles, Walker, force_consts};
 use lahar_physics::interaction::force::{
-    ForceConsts, ForceSums, acceleration, density_rate, force_pair, force_sums, packing,
+    ForceConsts, ForceSums, acceleration, at_rest_density, density_rate, force_pair, force_sums,
+    packing,
 };
 use lahar_physics::interaction::heat::{buoyancy, temperature_rate};
 use lahar_physics::interaction::in_support;
@@ -15,7 +16,7 @@ use lahar_physics::vector::V3;
 use rayon::prelude::*;
 
 /// The terms of fluid particle `a`'s rates at the current state, in a case with `SEVERAL`
-/// fluids or one, `THERMAL` or not: constants the loop is compiled for.
+/// rest densities or one, `THERMAL` or not: constants the loop is compiled for.
 #[inline(always)]
 fn sums_of<const D: usize, const SEVERAL: bool, const THERMAL: bool>(
     walker: &Walker<D>,
@@ -25,12 +26,14 @@ fn sums_of<const D: usize, const SEVERAL: bool, const THERMAL: bool>(
     nl: &NeighbourList,
     a: usize,
 ) -> ForceSums<f64> {
-    let consts = &ForceConsts {
-        several_fluids: SEVERAL,
+    let mut consts = ForceConsts {
+        several_rest_densities: SEVERAL,
         thermal: THERMAL,
         ..*consts
     };
     let home = particles.force_point::<SEVERAL, THERMAL>(a);
+    at_rest_density(&mut consts, home.rho0);
+    let consts = &consts;
     let l_a = particles.correction(a, consts.correct == 1);
     let mut s = force_sums(external);
     if THERMAL {
@@ -56,7 +59,7 @@ fn sums<const D: usize>(
     nl: &NeighbourList,
     a: usize,
 ) -> ForceSums<f64> {
-    match (consts.several_fluids, consts.thermal) {
+    match (consts.several_rest_densities, consts.thermal) {
         (true, true) => sums_of::<D, true, true>(walker, particles, consts, external, nl, a),
         (true, false) => sums_of::<D, true, false>(walker, particles, consts, external, nl, a),
         (false, true) => sums_of::<D, false, true>(walker, particles, consts, external, nl, a),

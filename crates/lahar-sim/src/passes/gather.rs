@@ -4,11 +4,12 @@
 //! interaction's types.
 
 use crate::materials::Fluid;
-use crate::model::Model;
+use crate::model::{Model, Physics};
 use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
 use crate::space::Space;
 use crate::vector::{Vector, dot};
+use lahar_physics::eos::rest_density;
 use lahar_physics::interaction::force::{ForceConsts, ForcePoint};
 use lahar_physics::interaction::lends_mirror_velocity;
 use lahar_physics::matrix::{M3, identity, upper_len};
@@ -94,6 +95,7 @@ pub struct HostParticles<'a, const D: usize> {
     pub kind: &'a [u32],
     pub fluid: &'a [u32],
     pub fluids: &'a [Fluid],
+    pub physics: &'a Physics<D>,
 }
 
 impl<'a, const D: usize> HostParticles<'a, D> {
@@ -124,7 +126,20 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             kind: f.ints(c.kind),
             fluid: f.ints(c.fluid),
             fluids: &model.fluids,
+            physics: &model.physics,
         }
+    }
+
+    /// Particle `i`'s rest density: its fluid's `rho0`, at its temperature under the
+    /// rest-density form for a fluid particle (`eos::rest_density`).
+    #[inline(always)]
+    pub fn rest_density(&self, i: usize) -> f64 {
+        let fl = &self.fluids[self.fluid[i] as usize];
+        if self.kind[i] == Kind::WALL {
+            return fl.rho0;
+        }
+        let (alpha, t_ref) = self.physics.rest_expansion(fl);
+        rest_density(fl.rho0, alpha, self.t[i], t_ref)
     }
 
     /// The velocity particle `i` shows viscous terms (a wall's mirror velocity).
@@ -137,9 +152,9 @@ impl<'a, const D: usize> HostParticles<'a, D> {
         }
     }
 
-    /// Particle `i` as the force interaction reads it; its fluid's `rho0` only where the
-    /// case has `SEVERAL` fluids, its heat only where it is `THERMAL` (constants, so that a
-    /// loop carries none of what its case lacks).
+    /// Particle `i` as the force interaction reads it; its rest density only where the case
+    /// has `SEVERAL` rest densities (`ForceConsts::several_rest_densities`), its heat only
+    /// where it is `THERMAL` (constants, so that a loop carries none of what its case lacks).
     #[inline(always)]
     pub fn force_point<const SEVERAL: bool, const THERMAL: bool>(
         &self,
@@ -166,11 +181,7 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             c: self.c[i],
             kind: self.kind[i],
             fluid: self.fluid[i],
-            rho0: if SEVERAL {
-                self.fluids[self.fluid[i] as usize].rho0
-            } else {
-                0.0
-            },
+            rho0: if SEVERAL { self.rest_density(i) } else { 0.0 },
             normal,
             depth,
             t,
@@ -197,6 +208,7 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
     let phys = &model.physics;
     let mat = &model.fluids[fluid];
     let diffusion = phys.density_diffusion;
+    let rest = phys.rest_expansion(mat);
     ForceConsts {
         h,
         f_norm: model.kernel.f_norm,
@@ -217,16 +229,17 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
                 .is_some_and(|av| av.wall_normal_only),
         ),
         gravity: V3::of(&phys.gravity),
-        several_fluids: model.fluids.len() > 1,
+        several_rest_densities: model.several_rest_densities(),
         stiffness: mat.stiffness(),
         gamma: mat.gamma,
         correct: u32::from(phys.kernel_correction),
         measure: u32::from(phys.measured_gradient),
         thermal: model.particles.heat.is_some(),
-        expansion: match (phys.boussinesq, &mat.thermal) {
+        expansion: match (phys.boussinesq(), &mat.thermal) {
             (Some(_), Some(th)) => th.expansion,
             _ => 0.0,
         },
-        reference_temperature: phys.boussinesq.map_or(0.0, |b| b.reference_temperature),
+        rest_expansion: rest.0,
+        reference_temperature: phys.expansion.map_or(0.0, |e| e.reference_temperature),
     }
 }

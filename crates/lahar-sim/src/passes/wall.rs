@@ -55,7 +55,7 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                     D as u32,
                 );
             }
-            let eos = m.fluids[fluid[w] as usize].eos();
+            let eos = m.eos(fluid[w] as usize);
             *p_w = wall_pressure(&s, suction_floor(&eos, clamp, min_ratio));
             *rho_w = cole_density(*p_w, eos.rho0, eos.stiffness, eos.gamma);
             vm_w.copy_from_slice(&wall_mirror_velocity(&s, V3::of(&v[w]), D as u32).to::<D>());
