@@ -80,8 +80,8 @@ pub(super) struct ExpansionSetup {
 
 /// Thermal expansion, where a fluid gives `expansion`: refused where that fluid conducts no
 /// heat (its temperature would never change) and where `alpha dT` reaches 1 (the rest
-/// density would reach zero; the Boussinesq form needs it small, and is warned about above
-/// 0.1).
+/// density would reach zero; the Boussinesq form needs it small). Warned about: the
+/// Boussinesq form above 0.1, the rest-density form below.
 ///
 /// `spans` holds each fluid's least and largest initial temperature.
 pub(super) fn expansion(
@@ -160,7 +160,7 @@ pub(super) fn expansion(
     let span = (hi - reference).max(reference - lo);
     let expanded = beta * span;
     let what = format!(
-        "(beta {beta} 1/K over the {span} K between T_ref = {reference} K and the furthest of the case's temperatures)"
+        "(expansion {beta} 1/K over the {span} K between T_ref = {reference} K and the furthest of the case's temperatures)"
     );
     match form {
         ExpansionForm::Boussinesq if expanded >= 1.0 => {
@@ -183,6 +183,10 @@ pub(super) fn expansion(
                 ),
             ));
         }
+        ExpansionForm::RestDensity if expanded < 0.1 => warnings.push(format!(
+            "{}: alpha dT = {expanded:.3} {what}: under the rest-density form so small a buoyancy is what is left of gravity against the pressure gradient, and its flow is noisy (README, Known limitations); the Boussinesq form suits it",
+            path.display()
+        )),
         _ => {}
     }
     Ok(Some(ExpansionSetup {
