@@ -631,9 +631,11 @@ fn oil_tanks() -> (Case, Case) {
     let oil = shipped_with(
         "hydrostatic_2d",
         &[
+            // The oil's c0 given (water's automatic one), so that it keeps it beside the
+            // water rather than share the water's stiffness.
             (
                 "name = \"water\"\nrho0 = 1000.0",
-                "name = \"oil\"\nrho0 = 800.0",
+                "name = \"oil\"\nrho0 = 800.0\nc0 = 31.3209",
             ),
             ("fluid = \"water\"", "fluid = \"oil\""),
         ],
@@ -646,6 +648,37 @@ fn oil_tanks() -> (Case, Case) {
     );
     let both = Case::parse(&oil.path, src).unwrap();
     (oil, both)
+}
+
+/// Several fluids share the largest stiffness `B = rho0 c0^2 / gamma` their automatic sound
+/// speeds ask for; a given `c0` is kept.
+#[test]
+fn several_fluids_share_one_stiffness_unless_a_c0_is_given() {
+    let (_, given) = oil_tanks();
+    let shared = Case::parse(
+        &given.path,
+        given.source.replace("\nc0 = 31.3209", "").replacen(
+            "rho0 = 800.0",
+            "rho0 = 1.2\ngamma = 1.4",
+            1,
+        ),
+    )
+    .unwrap();
+    let fluids = |case: &Case| case::build::<2>(case).unwrap().model.fluids;
+    let (kept, air) = (fluids(&given), fluids(&shared));
+    assert_eq!(kept[1].c0, 31.3209);
+    assert!((kept[0].c0 - 31.3209).abs() < 1e-4, "{}", kept[0].c0);
+    let (b_water, b_air) = (air[0].stiffness(), air[1].stiffness());
+    assert!(
+        (b_air / b_water - 1.0).abs() < 1e-12,
+        "{b_air} vs {b_water}"
+    );
+    // sqrt(gamma B / rho0): 12.9 times the water's, for air.
+    let ratio = air[1].c0 / air[0].c0;
+    assert!(
+        (ratio - (1.4 * 1000.0 / (7.0 * 1.2f64)).sqrt()).abs() < 1e-9,
+        "{ratio}"
+    );
 }
 
 #[test]

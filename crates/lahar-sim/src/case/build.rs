@@ -533,6 +533,7 @@ fn materials<const D: usize>(
             thermal: thermal::fluid_thermal(cx, &key, fl)?,
         });
     }
+    share_stiffness(cx, f, &mut fluids);
     let named: Vec<_> = fluids
         .iter()
         .map(|fl| (fl.name.clone(), fl.thermal.clone()))
@@ -546,6 +547,28 @@ fn materials<const D: usize>(
             hydrostatic_correction,
         }),
     ))
+}
+
+/// Several fluids share one stiffness `B = rho0 c0^2 / gamma`, the largest their own sound
+/// speeds ask for: each fluid without a given `c0` takes `sqrt(gamma B / rho0)`, so that
+/// the pressure a relative compression gives is the same on both sides of an interface
+/// (the paper's multi-fluid WCSPH; air with gamma 1.4 then gets the larger c0). A given
+/// `c0` is kept, and counts towards `B`.
+fn share_stiffness(cx: &mut Ctx, f: &CaseFile, fluids: &mut [Fluid]) {
+    if fluids.len() < 2 {
+        return;
+    }
+    let b = fluids.iter().map(Fluid::stiffness).fold(0.0, f64::max);
+    for (i, fl) in fluids.iter_mut().enumerate() {
+        if f.fluids[i].c0.is_some() {
+            continue;
+        }
+        fl.c0 = (fl.gamma * b / fl.rho0).sqrt();
+        let key = format!("fluid[{i}].c0");
+        if let Some(entry) = cx.defaults.iter_mut().find(|(k, _)| *k == key) {
+            entry.1 = format!("{:.4} (the fluids' shared B = {b:.4e} Pa)", fl.c0);
+        }
+    }
 }
 
 /// The particles of the pieces, with hydrostatic initial density below each fluid piece's
