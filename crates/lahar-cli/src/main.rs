@@ -507,9 +507,9 @@ fn print_expansion<const D: usize>(m: &lahar_sim::model::Model<D>, e: lahar_sim:
             println!(
                 "thermal expansion: rest density rho0 (1 - alpha (T - T_ref)) in the equation of state, T_ref = {t_ref} K; B = rho0 c0^2 / gamma of the reference rho0 at every temperature; gravity acts whole"
             );
-            for fl in &m.fluids {
-                let (alpha, _) = m.physics.rest_expansion(fl);
-                let rest = |t: f64| fl.rho0 * (1.0 - alpha * (t - t_ref));
+            for (i, fl) in m.fluids.iter().enumerate() {
+                let eos = m.eos(i);
+                let rest = |t: f64| eos.rest_at(t);
                 println!(
                     "  fluid {}: rest density {:.6} kg/m^3 at {hi} K to {:.6} kg/m^3 at {lo} K (the particles' initial temperatures)",
                     fl.name,

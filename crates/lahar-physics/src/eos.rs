@@ -61,6 +61,13 @@ pub fn sound_speed<F: Real>(rho: F, rho0: F, c0: F, gamma: F) -> F {
     c0 * F::powf_of(rho / rho0, (gamma - F::new(1.0)) * F::new(0.5))
 }
 
+impl Eos<f64> {
+    /// [`rest_density`] of this fluid at temperature `t`, as the host reads it.
+    pub fn rest_at(&self, t: f64) -> f64 {
+        rest_density(self.rho0, self.expansion, t, self.reference_temperature)
+    }
+}
+
 /// `B = rho0 c0^2 / gamma`.
 pub fn stiffness(rho0: f64, c0: f64, gamma: f64) -> f64 {
     rho0 * c0 * c0 / gamma

@@ -13,7 +13,7 @@ use crate::passes::{
 };
 use crate::probes::{Sample, SamplePoint};
 use crate::vector::{Vector, dot, is_finite, sub};
-use lahar_physics::eos::{Eos, rest_density};
+use lahar_physics::eos::Eos;
 use lahar_physics::interaction::force::ForceSums;
 use lahar_physics::interaction::sample::{sample_pair, sample_sums};
 use lahar_physics::timestep::LIMITS;
@@ -180,7 +180,7 @@ pub fn unstable_particle<const D: usize>(m: &Model<D>) -> Option<(usize, String)
             continue;
         }
         let e = m.eos(fluid[i] as usize);
-        let rho0 = rest_density(e.rho0, e.expansion, t[i], e.reference_temperature);
+        let rho0 = e.rest_at(t[i]);
         let what = if !is_finite(&x[i]) {
             Some(format!("position is {:?}", x[i]))
         } else if !is_finite(&v[i]) {

@@ -27,7 +27,7 @@ use crate::particles::{Kind, Particles};
 use crate::probes::{Gauge, Probe};
 use crate::space::Space;
 use crate::vector::{Vector, dot, norm};
-use lahar_physics::eos::{Eos, cole_density, rest_density};
+use lahar_physics::eos::{Eos, cole_density};
 use lahar_physics::kernel::KernelConsts;
 use std::collections::HashMap;
 
@@ -605,7 +605,7 @@ fn particles<const D: usize>(
             fl.vector_mut::<D>(c.x)[i] = *x;
             let t = initial.temperature(piece, point).unwrap_or(mat.temperature);
             let rest = if p.kind == Kind::FLUID {
-                rest_density(e.rho0, e.expansion, t, e.reference_temperature)
+                e.rest_at(t)
             } else {
                 e.rho0
             };

@@ -3,7 +3,7 @@
 
 use crate::model::Model;
 use crate::particles::Kind;
-use lahar_physics::eos::{cole_pressure, rest_density, rest_sound_speed, sound_speed};
+use lahar_physics::eos::{cole_pressure, rest_sound_speed, sound_speed};
 use rayon::prelude::*;
 
 pub fn run<const D: usize>(model: &mut Model<D>) {
@@ -22,7 +22,7 @@ pub fn run<const D: usize>(model: &mut Model<D>) {
             let m = fluid[i] as usize;
             let (e, c0) = (&eos[m], fluids[m].c0);
             if kind[i] == Kind::FLUID {
-                let rest = rest_density(e.rho0, e.expansion, t[i], e.reference_temperature);
+                let rest = e.rest_at(t[i]);
                 *p = cole_pressure(rho[i], rest, e.stiffness, e.gamma);
                 *cs = sound_speed(rho[i], rest, rest_sound_speed(c0, e.rho0, rest), e.gamma);
             } else {

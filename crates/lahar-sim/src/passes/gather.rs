@@ -9,7 +9,6 @@ use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
 use crate::space::Space;
 use crate::vector::{Vector, dot};
-use lahar_physics::eos::rest_density;
 use lahar_physics::interaction::force::{ForceConsts, ForcePoint};
 use lahar_physics::interaction::lends_mirror_velocity;
 use lahar_physics::matrix::{M3, identity, upper_len};
@@ -138,8 +137,7 @@ impl<'a, const D: usize> HostParticles<'a, D> {
         if self.kind[i] == Kind::WALL {
             return fl.rho0;
         }
-        let (alpha, t_ref) = self.physics.rest_expansion(fl);
-        rest_density(fl.rho0, alpha, self.t[i], t_ref)
+        fl.eos(self.physics.rest_expansion(fl)).rest_at(self.t[i])
     }
 
     /// The velocity particle `i` shows viscous terms (a wall's mirror velocity).
