@@ -5,13 +5,13 @@ use crate::CliResult;
 use crate::progress::Progress;
 use crate::resolve;
 use lahar_validate::{
-    Control, Report, cavity, conduction, convection, hydrostatic, poiseuille, spheric,
+    Control, Report, cavity, conduction, convection, hydrostatic, poiseuille, spheric, two_layers,
 };
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis,
+    /// hydrostatic_2d, hydrostatic_3d, two_layers, spheric_test2, conduction_slab, de_vahl_davis,
     /// de_vahl_davis_rest_density, convection_onset, convection_pearson (its 2-D case), or a
     /// Poiseuille case: poiseuille_2d,
     /// poiseuille_bingham (2-D, or its narrow 3-D box with --dim 3), poiseuille_power_law_2d,
@@ -117,6 +117,7 @@ pub fn run(args: &Args) -> CliResult {
     let report: Report = match name.as_str() {
         "hydrostatic_2d" => hydrostatic::validate::<2>(&case, &dir, &ctl, &mut progress)?,
         "hydrostatic_3d" => hydrostatic::validate::<3>(&case, &dir, &ctl, &mut progress)?,
+        "two_layers" => two_layers::validate(&case, &dir, &ctl, &mut progress)?,
         _ if poiseuille => {
             let resolutions = match (args.resolutions.is_empty(), name.as_str()) {
                 (false, _) => args.resolutions.clone(),
@@ -174,7 +175,7 @@ pub fn run(args: &Args) -> CliResult {
             });
             spheric::validate(&case, &reference, &dir, &ctl, &mut progress)?
         }
-        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, spheric_test2, conduction_slab, de_vahl_davis, de_vahl_davis_rest_density, convection_onset, convection_pearson, poiseuille_*)").into()),
+        other => return Err(format!("no validation for `{other}` (hydrostatic_2d, hydrostatic_3d, two_layers, spheric_test2, conduction_slab, de_vahl_davis, de_vahl_davis_rest_density, convection_onset, convection_pearson, poiseuille_*)").into()),
     };
     for (k, v) in &report.values {
         println!("{k:>24} = {v}");

@@ -13,8 +13,9 @@ use std::fmt;
 /// The shipped cases and sizes parity is checked on: (case, dp, steps). The Poiseuille
 /// cases start from the analytic steady profile, so that the viscosity varies with the shear
 /// rate from the first step (from rest it sits at its cap everywhere).
-pub const CASES: [(&str, f64, usize); 4] = [
+pub const CASES: [(&str, f64, usize); 5] = [
     ("dam_break_2d", 0.02, 300),
+    ("two_layers", 0.05, 200),
     ("dam_break_3d", 0.05, 60),
     ("poiseuille_bingham_2d", 1.0 / 16.0, 200),
     ("poiseuille_bingham_narrow", 1.0 / 16.0, 100),
@@ -54,9 +55,18 @@ pub const TIME_BAR: f64 = 2e-6;
 /// volume relative to the CPU's. Measured for [`CASES`]: at most 5.6e-7 and 3.2e-8.
 pub const ENERGY_BAR: f64 = 5e-6;
 pub const VOLUME_BAR: f64 = 5e-7;
+/// What the velocity bar is multiplied by in a case of several fluids, whose kinetic-energy
+/// bar is then twice that velocity bar (the energy goes as the square of the speeds).
+/// A light fluid's acceleration beside a heavy one is the heavy fluid's pressure difference
+/// over the light density: at 1:1000 the f32 rounding of water's pressure (6e-8 of 5 kPa)
+/// over air's density is 0.01 m/s^2 over a particle spacing, 1e-4 m/s over the run. Measured
+/// for `two_layers` after 200 steps: velocity 3.2e-4 of the peak speed, kinetic energy
+/// 1.8e-4, where positions (5.9e-6 dp), densities (1.1e-6) and each fluid's volume (1.9e-8)
+/// and centroid (2.0e-7 dp) keep their bars.
+pub const SEVERAL_FLUIDS_FACTOR: f64 = 10.0;
 
 /// Largest differences after `steps` steps: position (in dp), velocity (of the largest CPU
-/// speed), density (of rho0), elapsed time (relative).
+/// speed, or of `|g| t` where that is larger: a fluid at rest), density (of each particle's fluid's rho0), elapsed time (relative).
 #[derive(Clone, Debug)]
 pub struct Differences {
     pub case: String,
@@ -68,9 +78,16 @@ pub struct Differences {
     pub v: f64,
     pub rho: f64,
     pub elapsed: f64,
-    /// Relative differences of the kinetic energy and the fluid volume (diagnostics).
+    /// Relative differences of the kinetic energy (of that of the speed `|g| t` where the
+    /// fluid is at rest) and the fluid volume (diagnostics).
     pub energy: f64,
     pub volume: f64,
+    /// With several fluids, the largest relative difference of a fluid's volume and of its
+    /// centroid (in dp) in the diagnostics; zero with one.
+    pub fluid_volume: f64,
+    pub centroid: f64,
+    /// Whether the case has several fluids ([`SEVERAL_FLUIDS_FACTOR`]).
+    pub several_fluids: bool,
     /// Sorts the other backend did on the device and on the host.
     pub sorts: (usize, usize),
 }
@@ -78,13 +95,21 @@ pub struct Differences {
 impl Differences {
     /// Which bars are exceeded (empty when none).
     pub fn failures(&self) -> Vec<String> {
+        let (velocity_bar, energy_bar) = if self.several_fluids {
+            let v = VELOCITY_BAR * SEVERAL_FLUIDS_FACTOR;
+            (v, 2.0 * v)
+        } else {
+            (VELOCITY_BAR, ENERGY_BAR)
+        };
         [
             ("position", self.x, POSITION_BAR),
-            ("velocity", self.v, VELOCITY_BAR),
+            ("velocity", self.v, velocity_bar),
             ("density", self.rho, DENSITY_BAR),
             ("elapsed time", self.elapsed, TIME_BAR),
-            ("kinetic energy", self.energy, ENERGY_BAR),
+            ("kinetic energy", self.energy, energy_bar),
             ("volume", self.volume, VOLUME_BAR),
+            ("a fluid's volume", self.fluid_volume, VOLUME_BAR),
+            ("a fluid's centroid", self.centroid, POSITION_BAR),
         ]
         .iter()
         .filter(|(_, d, bar)| d.is_nan() || d >= bar)
@@ -97,7 +122,7 @@ impl fmt::Display for Differences {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} ({}-D, {} particles, {} steps to t = {:.4e} s): max |dx| {:.2e} dp, |dv| {:.2e} of the peak speed, |drho| {:.2e} rho0, elapsed time {:.1e}, kinetic energy {:.1e}, volume {:.1e}; sorts on the device {}, on the host {}",
+            "{} ({}-D, {} particles, {} steps to t = {:.4e} s): max |dx| {:.2e} dp, |dv| {:.2e} of the peak speed, |drho| {:.2e} rho0, elapsed time {:.1e}, kinetic energy {:.1e}, volume {:.1e}, each fluid's volume {:.1e} and centroid {:.1e} dp; sorts on the device {}, on the host {}",
             self.case,
             self.dim,
             self.particles,
@@ -109,13 +134,15 @@ impl fmt::Display for Differences {
             self.elapsed,
             self.energy,
             self.volume,
+            self.fluid_volume,
+            self.centroid,
             self.sorts.0,
             self.sorts.1
         )
     }
 }
 
-/// Fluid positions, velocities and densities by particle id.
+/// Fluid positions, velocities and densities (of the fluid's rho0) by particle id.
 fn by_id<const D: usize>(model: &Model<D>) -> Vec<(u32, [f64; D], [f64; D], f64)> {
     let c = model.particles.core;
     let f = &model.particles.fields;
@@ -126,7 +153,7 @@ fn by_id<const D: usize>(model: &Model<D>) -> Vec<(u32, [f64; D], [f64; D], f64)
                 f.ints(c.id)[i],
                 f.vector::<D>(c.x)[i],
                 f.vector::<D>(c.v)[i],
-                f.scalar(c.rho)[i],
+                f.scalar(c.rho)[i] / model.fluids[f.ints(c.fluid)[i] as usize].rho0,
             )
         })
         .collect();
@@ -180,12 +207,44 @@ pub fn compare<const D: usize>(
     if a.len() != b.len() || a.iter().zip(&b).any(|(p, q)| p.0 != q.0) {
         return Err("the fluid particles differ".into());
     }
-    let speed = a
+    // Where the fluid stays at rest, its velocity is what is left of gravity against the
+    // pressure gradient, and the f32 rounding of those two terms is measured against the
+    // speed gravity alone gives over the run, `|g| t`: the kinetic energy too, against that
+    // speed's.
+    let peak = a
         .iter()
         .map(|p| p.2.iter().map(|v| v * v).sum::<f64>().sqrt())
         .fold(0.0, f64::max);
-    let rho0 = cpu.model.fluids[0].rho0;
+    let fallen = cpu
+        .model
+        .physics
+        .gravity
+        .iter()
+        .map(|g| g * g)
+        .sum::<f64>()
+        .sqrt()
+        * cpu.time;
+    let speed = peak.max(fallen);
+    let energy_scale = if fallen > peak {
+        let c = cpu.model.particles.core;
+        let f = &cpu.model.particles.fields;
+        let mass: f64 = (0..f.len())
+            .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
+            .map(|i| f.scalar(c.m)[i])
+            .sum();
+        0.5 * mass * fallen * fallen
+    } else {
+        s_cpu.kinetic_energy
+    };
     let dp = cpu.model.dp;
+    let (mut fluid_volume, mut centroid) = (0.0f64, 0.0f64);
+    for (p, q) in s_cpu.fluids.iter().zip(&s_dev.fluids) {
+        fluid_volume = fluid_volume.max((q.volume / p.volume - 1.0).abs());
+        let dc: f64 = (0..D)
+            .map(|k| (q.centroid[k] - p.centroid[k]).powi(2))
+            .sum();
+        centroid = centroid.max(dc.sqrt() / dp);
+    }
     let mut d = Differences {
         case: case.name(),
         dim: D,
@@ -196,8 +255,11 @@ pub fn compare<const D: usize>(
         v: 0.0,
         rho: 0.0,
         elapsed: (dev.time / cpu.time - 1.0).abs(),
-        energy: (s_dev.kinetic_energy / s_cpu.kinetic_energy - 1.0).abs(),
+        energy: (s_dev.kinetic_energy - s_cpu.kinetic_energy).abs() / energy_scale,
         volume: (s_dev.volume / s_cpu.volume - 1.0).abs(),
+        fluid_volume,
+        centroid,
+        several_fluids: cpu.model.fluids.len() > 1,
         sorts: dev.backend.sorts(),
     };
     for (p, q) in a.iter().zip(&b) {
@@ -208,7 +270,7 @@ pub fn compare<const D: usize>(
             .sum::<f64>()
             .sqrt();
         d.v = d.v.max(dv / speed);
-        d.rho = d.rho.max((p.3 - q.3).abs() / rho0);
+        d.rho = d.rho.max((p.3 - q.3).abs());
     }
     Ok(d)
 }

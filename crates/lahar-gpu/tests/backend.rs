@@ -34,6 +34,12 @@ fn dam_break_2d_matches_the_cpu_after_300_steps() {
     parity_of("dam_break_2d");
 }
 
+/// Water under air, 1:1000, in the number-density form with the interface repulsion.
+#[test]
+fn two_layers_match_the_cpu_after_200_steps() {
+    parity_of("two_layers");
+}
+
 #[test]
 fn dam_break_3d_matches_the_cpu_after_60_steps() {
     parity_of("dam_break_3d");

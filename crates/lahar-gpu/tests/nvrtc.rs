@@ -172,6 +172,8 @@ fn force_source(
         (),
         (),
         (),
+        (),
+        (),
         out,
         packed,
         several_rest_densities,

@@ -190,6 +190,8 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     let oil = Case::parse(&water_tank.path, oil).unwrap();
     assert_eq!(oil.file.fluids[1].name, "oil");
     force_parity::<2>("oil in water walls", &oil);
+    // Water under air, 1:1000: the number-density form and the interface repulsion.
+    force_parity::<2>("two_layers", &shipped("two_layers"));
 }
 
 /// `case` with the kernel-gradient correction on.
@@ -587,7 +589,13 @@ fn every_kernel_binds_what_its_pass_declares() {
         (&SAMPLE, fields(&[probes::Fluid::<f32>::NAMES])),
         (&STABILITY, fields(&[step::Checked::<f64, f32>::NAMES])),
         (&LISTS_CHECK, fields(&[step::Moved::<f64>::NAMES])),
-        (&SUMMARY, fields(&[reduce::Summed::<f32>::NAMES])),
+        (
+            &SUMMARY,
+            fields(&[
+                reduce::Summed::<f32>::NAMES,
+                reduce::Shared::<f32, f64>::NAMES,
+            ]),
+        ),
     ];
     for (pass, bound) in cases {
         assert_eq!(bound, declared(pass), "pass {}", pass.name);

@@ -16,6 +16,59 @@ pub fn pressure<F: Float>(m_b: F, p_a: F, rho_a: F, p_b: F, rho_b: F, f: F) -> F
     F::new(0.0) - m_b * (p_a / (rho_a * rho_a) + p_b / (rho_b * rho_b)) * f
 }
 
+/// Pressure gradient in the number-density form (Hu & Adams 2006, Grenier et al. 2009),
+/// coefficient of `r_ab`: `-(P_a/sigma_a^2 + P_b/sigma_b^2) F_ab / m_a`, with the number
+/// densities `sigma = rho / m` (inverse volumes). A neighbour weighs by its volume, not its
+/// mass, so that a particle of air beside water feels the water's pressure over the air's
+/// own volume: the mass form gives it the water's mass a thousand times over. Equal to
+/// [`pressure`] between particles of equal mass.
+#[cube]
+pub fn number_density_pressure<F: Float>(
+    m_a: F,
+    p_a: F,
+    sigma_a: F,
+    p_b: F,
+    sigma_b: F,
+    f: F,
+) -> F {
+    F::new(0.0) - (p_a / (sigma_a * sigma_a) + p_b / (sigma_b * sigma_b)) * f / m_a
+}
+
+/// Grenier et al.'s (2009) repulsion between particles of different fluids, coefficient of
+/// `r_ab`: `-epsilon (|P_a|/sigma_a^2 + |P_b|/sigma_b^2) F_ab / m_a`, a push apart (`F_ab` is
+/// negative) of a small fraction `epsilon` of the pressure term, which keeps particles of one
+/// fluid from slipping in among the other's where the interface is sheared.
+#[cube]
+pub fn interface_repulsion<F: Float>(
+    epsilon: F,
+    m_a: F,
+    p_a: F,
+    sigma_a: F,
+    p_b: F,
+    sigma_b: F,
+    f: F,
+) -> F {
+    epsilon
+        * number_density_pressure::<F>(
+            m_a,
+            magnitude::<F>(p_a),
+            sigma_a,
+            magnitude::<F>(p_b),
+            sigma_b,
+            f,
+        )
+}
+
+/// `|x|` by comparison: `F::abs` exists only as a device expansion.
+#[cube]
+fn magnitude<F: Float>(x: F) -> F {
+    let mut m = x;
+    if x < F::new(0.0) {
+        m = F::new(0.0) - x;
+    }
+    m
+}
+
 /// The Morris Laplacian with the harmonic mean of the two particles' diffusivities, the
 /// coefficient of the difference it acts on: `m_b 4 mu_a mu_b / ((mu_a + mu_b) rho_a rho_b)
 /// F_ab`. With viscosities it is the viscous term (coefficient of `v_ab`); with

@@ -247,6 +247,8 @@ fn water_consts(k: &KernelConsts) -> lahar_physics::interaction::force::ForceCon
         expansion: 0.0,
         rest_expansion: 0.0,
         reference_temperature: 0.0,
+        number_density: 0,
+        repulsion: 0.0,
     }
 }
 

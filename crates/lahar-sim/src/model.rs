@@ -81,6 +81,13 @@ pub struct Expansion {
     pub reference_temperature: f64,
 }
 
+/// Several fluids in the number-density form (`lahar_physics::interaction::force`), with
+/// Grenier's repulsion `interface_repulsion` between particles of different fluids.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NumberDensity {
+    pub interface_repulsion: f64,
+}
+
 /// The physics terms and their parameters. An absent term is `None` and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Physics<const D: usize> {
@@ -100,6 +107,9 @@ pub struct Physics<const D: usize> {
     pub shifting: Option<Shifting>,
     /// Thermal expansion, where a fluid expands.
     pub expansion: Option<Expansion>,
+    /// The number-density form of continuity and the pressure term (several fluids); the
+    /// mass form where `None`.
+    pub number_density: Option<NumberDensity>,
     pub dt: DtCoefficients,
     /// Largest |rho/rho0 - 1| before the run is stopped as unstable.
     pub max_density_deviation: f64,

@@ -2,7 +2,8 @@
 //! written as a user's run writes it (VTU, probes, gauges, diagnostics, checkpoint) and one
 //! neighbour rebuild forced half-way, and a row of diagnostics and probe values recorded
 //! every 50 steps (with the thermal energy, the fluid's temperature range and the heat through
-//! each thermal wall where the case conducts heat). The series are stored beside the tests; a stored series that the code no
+//! each thermal wall where the case conducts heat, and each fluid's volume and centroid where
+//! there are several). The series are stored beside the tests; a stored series that the code no
 //! longer reproduces to [`TOLERANCE`] is a drift.
 //!
 //! CPU runs are deterministic at any thread count, so the tolerance is tight: it lets a
@@ -153,6 +154,12 @@ fn series_dim<const D: usize>(case: &Case, dir: &Path) -> Result<Series, String>
                 .map(|w| format!("{}_W", w.name)),
         );
     }
+    if run.sim.model.fluids.len() > 1 {
+        for fl in &run.sim.model.fluids {
+            columns.push(format!("volume_{}", fl.name));
+            columns.extend((0..D).map(|k| format!("{}_{}", ["x", "y", "z"][k], fl.name)));
+        }
+    }
     let mut rows = vec![row(&run)];
     let never = AtomicBool::new(false);
     for k in 1..=STEPS / EVERY {
@@ -208,6 +215,10 @@ fn row<const D: usize>(run: &Run<D, Cpu<D>>) -> Vec<f64> {
         out.push(fluid.clone().map(|i| t[i]).fold(f64::INFINITY, f64::min));
         out.push(fluid.map(|i| t[i]).fold(f64::NEG_INFINITY, f64::max));
         out.extend(sim.backend.wall_heat(m));
+    }
+    for share in &s.fluids {
+        out.push(share.volume);
+        out.extend(&share.centroid[..D]);
     }
     out
 }

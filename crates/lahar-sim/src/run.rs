@@ -292,9 +292,10 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             gauges_csv: (!self.gauges.is_empty()).then(|| series("gauges.csv", gauge_header, 1)),
             diag_csv: series(
                 "diagnostics.csv",
-                diagnostics_header(
+                diagnostics_header::<D>(
                     &self.sim.backend.limit_names(),
                     self.sim.model.particles.heat.is_some(),
+                    &self.sim.model.fluids,
                 ),
                 2,
             ),
@@ -517,6 +518,12 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
         if self.sim.model.particles.heat.is_some() {
             row.push_str(&format!(",{:.15e}", s.thermal_energy));
         }
+        for share in &s.fluids {
+            row.push_str(&format!(",{:.9e}", share.volume));
+            for x in &share.centroid[..D] {
+                row.push_str(&format!(",{x:.9e}"));
+            }
+        }
         o.diag_csv.push(row);
         if let Some(csv) = o.heat_csv.as_mut() {
             let flows = self.sim.backend.wall_heat(&self.sim.model);
@@ -624,12 +631,26 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
 /// The columns of `diagnostics.csv`: one `dt_<name>` per dt limit; the fluid removed so far
 /// (all, then by how it left), the fluid behind the walls' no-slip planes now (how many,
 /// and the deepest in dp), the moment the plain kernel gradient is divided by and, where the
-/// case conducts heat, the fluid's thermal energy `sum m cp T`.
-fn diagnostics_header(limit_names: &[&str], thermal: bool) -> String {
+/// case conducts heat, the fluid's thermal energy `sum m cp T`; with several fluids, each
+/// one's volume and the centroid of that volume (`volume_<fluid>`, `x_<fluid>`, ...).
+fn diagnostics_header<const D: usize>(
+    limit_names: &[&str],
+    thermal: bool,
+    fluids: &[crate::materials::Fluid],
+) -> String {
     let limits: String = limit_names.iter().map(|n| format!(",dt_{n}")).collect();
+    let mut shares = String::new();
+    if fluids.len() > 1 {
+        for fl in fluids {
+            shares.push_str(&format!(",volume_{}", fl.name));
+            for axis in &["x", "y", "z"][..D] {
+                shares.push_str(&format!(",{axis}_{}", fl.name));
+            }
+        }
+    }
     format!(
         "t,step,dt,limit,limit_particle{limits},kinetic_energy,fluid_particles,removed,volume,\
-         left_open_side,left_over_wall,left_through_wall,behind_walls,behind_walls_depth_dp,kernel_moment{}",
+         left_open_side,left_over_wall,left_through_wall,behind_walls,behind_walls_depth_dp,kernel_moment{}{shares}",
         if thermal { ",thermal_energy" } else { "" }
     )
 }

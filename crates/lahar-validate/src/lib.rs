@@ -9,6 +9,7 @@ pub mod plot;
 pub mod poiseuille;
 pub mod spheric;
 mod table;
+pub mod two_layers;
 
 pub use table::Table;
 

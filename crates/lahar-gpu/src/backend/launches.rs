@@ -117,6 +117,11 @@ impl<R: Runtime> Gpu<R> {
             u32::from(av.is_some_and(|av| av.wall_normal_only)),
             u32::from(model.physics.kernel_correction),
             u32::from(measure),
+            u32::from(model.physics.number_density.is_some()),
+            model
+                .physics
+                .number_density
+                .map_or(0.0, |n| n.interface_repulsion) as f32,
             force::Rates::<f32>::bind(self),
             packed.arg(),
             model.several_rest_densities(),

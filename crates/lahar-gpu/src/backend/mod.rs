@@ -24,7 +24,7 @@ use cubecl::server::Handle;
 use lahar_physics::interaction::force::ForceSums;
 use lahar_physics::timestep::LIMITS;
 use lahar_sim::backend::{self, Backend, Departure, PassTimings};
-use lahar_sim::diagnostics::Summary;
+use lahar_sim::diagnostics::{FluidShare, Summary};
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
@@ -602,7 +602,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
     }
 
     /// Summed on the device in f64, in stages of fixed shape.
-    fn summary(&self, _model: &Model<D>) -> Summary {
+    fn summary(&self, model: &Model<D>) -> Summary {
         let threads = self.n.div_ceil(REDUCE_SPAN).max(1);
         let rows = reduce::SUMMARY_ROWS as usize;
         let partial = self.empty(rows * threads, 8);
@@ -623,6 +623,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             volume: s[2],
             momentum: [s[3], s[4], s[5]],
             thermal_energy: s[6],
+            fluids: self.fluid_shares(model),
         }
     }
 }

@@ -67,6 +67,32 @@ impl<R: Runtime> Gpu<R> {
         input
     }
 
+    /// Each fluid's volume and centroid where the case has several fluids; none with one.
+    pub(super) fn fluid_shares<const D: usize>(&self, model: &Model<D>) -> Vec<FluidShare> {
+        let fluids = model.fluids.len();
+        if fluids < 2 {
+            return Vec::new();
+        }
+        let threads = self.n.div_ceil(REDUCE_SPAN).max(1);
+        let rows = fluids * reduce::SHARE_ROWS as usize;
+        let partial = self.empty(rows * threads, 8);
+        reduce::shares_stage::launch::<f32, f64, R>(
+            &self.client,
+            Self::blocks(threads),
+            Self::dim(),
+            reduce::Shared::<f32, f64>::bind(self),
+            threads as u32,
+            partial.arg(),
+            fluids as u32,
+            D as u32,
+        );
+        let total = self.sum_rows::<f64>(partial, threads, rows, 8);
+        let s = self.read::<f64>(&[&total]).remove(0);
+        s.chunks_exact(reduce::SHARE_ROWS as usize)
+            .map(|r| FluidShare::of_sums(r[0], [r[1], r[2], r[3]]))
+            .collect()
+    }
+
     /// Whether every entry of a 0/1 flag array is 1.
     pub(super) fn all_ok(&self, flags: Buf) -> bool {
         let keys = flags.clone();

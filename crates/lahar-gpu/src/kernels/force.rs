@@ -192,7 +192,8 @@ impl<F: Real> Gather<F> for State<F> {
     }
 }
 
-/// `diffusion`, `hydrostatic`, `artificial`, `wall_normal`, `correct` and `measure` are 0 or 1;
+/// `diffusion`, `hydrostatic`, `artificial`, `wall_normal`, `correct`, `measure` and
+/// `number_density` are 0 or 1 (`repulsion` the interface repulsion of the number-density form);
 /// `alpha` is the artificial viscosity's alpha, `wall_alpha` its alpha in pairs with walls,
 /// `wall_normal` whether those damp only the relative velocity along the wall's normal;
 /// `several_rest_densities` whether fluid particles' rest densities differ
@@ -215,6 +216,8 @@ pub fn force<F: Real>(
     wall_normal: u32,
     correct: u32,
     measure: u32,
+    number_density: u32,
+    repulsion: F,
     out: &mut Rates<F>,
     packed: &mut Array<F>,
     #[comptime] several_rest_densities: bool,
@@ -258,6 +261,8 @@ pub fn force<F: Real>(
             expansion: s.constants[row + EXPANSION],
             rest_expansion: s.constants[row + REST_EXPANSION],
             reference_temperature: s.constants[row + REFERENCE_TEMPERATURE],
+            number_density,
+            repulsion,
         };
         at_rest_density::<F>(&mut consts, home_point.rho0);
         let home = Home::<F> {

@@ -112,6 +112,57 @@ pub fn summary_stage<F: Float, P: Float>(
     }
 }
 
+bound! {
+    /// What each fluid's volume and centroid read.
+    pub struct Shared<F, P> => SharedLaunch {
+        x: P = "position",
+        m: F = "mass",
+        rho: F = "density",
+        kind: u32 = "kind",
+        fluid: u32 = "fluid",
+    }
+}
+
+/// Rows of each fluid's sums: its volume `m / rho` and that volume's moment `V x` (three
+/// slots).
+pub const SHARE_ROWS: u32 = 4;
+
+/// First stage of each fluid's volume and centroid (`lahar_sim::diagnostics::FluidShare`):
+/// thread `t` of `threads` sums, in f64, over fluid particles `t, t + threads, ...` fluid
+/// `f`'s volume and moment into `out[(fluids t + f) SHARE_ROWS ..]`.
+#[cube(launch)]
+pub fn shares_stage<F: Float, P: Float>(
+    s: &Shared<F, P>,
+    threads: u32,
+    out: &mut Array<P>,
+    #[comptime] fluids: u32,
+    #[comptime] dim: u32,
+) {
+    let t = ABSOLUTE_POS as u32;
+    if t < threads {
+        let o = (t * fluids * SHARE_ROWS) as usize;
+        for k in 0..fluids * SHARE_ROWS {
+            out[o + k as usize] = P::new(0.0);
+        }
+        let mut i = t;
+        loop {
+            if i >= s.kind.len() as u32 {
+                break;
+            }
+            let iu = i as usize;
+            if s.kind[iu] == FLUID {
+                let vol = P::cast_from(s.m[iu]) / P::cast_from(s.rho[iu]);
+                let row = o + (s.fluid[iu] * SHARE_ROWS) as usize;
+                out[row] += vol;
+                for k in 0..dim {
+                    out[row + 1 + k as usize] += vol * s.x[iu * dim as usize + k as usize];
+                }
+            }
+            i += threads;
+        }
+    }
+}
+
 /// Later stages: thread `t` of `threads` sums rows `t, t + threads, ...` of `comps` columns.
 #[cube(launch)]
 pub fn sum_stage<P: Float>(

@@ -3,10 +3,27 @@
 //! artificial viscosity, gravity and body force) and, in a case that conducts heat, its
 //! temperature rate (`interaction::heat`), gathered term by term so that an instability can
 //! be traced to the term that produced it.
+//!
+//! Several fluids (PHYSICS.md §7) take the number-density form of Grenier et al. (2009) and
+//! Hu & Adams (2006), in rate form. Each particle's number density `sigma_a = rho_a / m_a`
+//! (its inverse volume) evolves by `d sigma_a/dt = sum_b v_ab . grad_a W_ab` over every
+//! neighbour of every fluid and the walls, that is `d rho_a/dt = m_a sum_b v_ab . grad_a W_ab`
+//! (the continuity sum weighs each neighbour by `a`'s own mass, not `b`'s), and the pressure
+//! term is `-(1/m_a) sum_b (P_a/sigma_a^2 + P_b/sigma_b^2) grad_a W_ab`, with Grenier's
+//! repulsion between different fluids beside it (`pair::number_density_pressure`,
+//! `pair::interface_repulsion`). Within one fluid of uniform mass both are the mass form.
+//! Grenier and GPUSPH take `sigma` as the kernel sum over all neighbours and the density as
+//! the same-fluid Shepard mass over a volume from continuity, `M / omega`; with a uniform
+//! mass per fluid that density is `m_a / omega_a`, which this rate form carries as `m_a
+//! sigma_a`. The rate form needs no second neighbour pass, and it keeps a free surface: a
+//! summed `sigma` is deficient there (the kernel is cut), which would put the surface in
+//! tension, so the summed form needs the whole domain filled with fluid. The Morris viscosity
+//! and the artificial viscosity already weigh a neighbour by `m_b / (rho_a rho_b)`, a volume
+//! over the home density, and are unchanged; density diffusion stays within one fluid.
 
 use super::correction::corrected;
 use super::heat::heat_pair;
-use super::{SAME_FLUID, WALL_NEIGHBOUR, in_support, relation};
+use super::{OTHER_FLUID, SAME_FLUID, WALL_NEIGHBOUR, in_support, relation};
 use crate::eos::cole_density;
 use crate::kernel::wendland_f;
 use crate::math::Real;
@@ -93,6 +110,10 @@ pub struct ForceConsts<F: Float> {
     pub expansion: F,
     pub rest_expansion: F,
     pub reference_temperature: F,
+    /// Whether continuity and the pressure term take the number-density form (several
+    /// fluids; the module's header), 0 or 1, and the interface repulsion's `epsilon` there.
+    pub number_density: u32,
+    pub repulsion: F,
 }
 
 /// The terms of one particle's rates, summed over its neighbours.
@@ -194,7 +215,11 @@ pub fn force_pair<F: Real>(
         }
         let v_ab = sub::<F>(a.v, b.v, dim);
         let v_dot_r = dot::<F>(v_ab, r, dim);
-        s.continuity += pair::continuity::<F>(m_b, dot::<F>(v_ab, dir, dim), fab);
+        let mut m_continuity = m_b;
+        if k.number_density == 1u32 {
+            m_continuity = a.m;
+        }
+        s.continuity += pair::continuity::<F>(m_continuity, dot::<F>(v_ab, dir, dim), fab);
         if k.diffusion == 1u32 && rel == SAME_FLUID {
             let mut hydro = F::new(0.0);
             if k.hydrostatic == 1u32 {
@@ -213,12 +238,24 @@ pub fn force_pair<F: Real>(
             s.diffusion +=
                 pair::density_diffusion::<F>(k.delta_h_c0, a.rho, b.rho, hydro, b.m / b.rho, fab);
         }
-        add_scaled::<F>(
-            &mut s.pressure,
-            pair::pressure::<F>(m_b, a.p, a.rho, b.p, rho_b, fab),
-            dir,
-            dim,
-        );
+        let mut p_coef = pair::pressure::<F>(m_b, a.p, a.rho, b.p, rho_b, fab);
+        if k.number_density == 1u32 {
+            let sigma_a = a.rho / a.m;
+            let sigma_b = rho_b / m_b;
+            p_coef = pair::number_density_pressure::<F>(a.m, a.p, sigma_a, b.p, sigma_b, fab);
+            if rel == OTHER_FLUID {
+                p_coef += pair::interface_repulsion::<F>(
+                    k.repulsion,
+                    a.m,
+                    a.p,
+                    sigma_a,
+                    b.p,
+                    sigma_b,
+                    fab,
+                );
+            }
+        }
+        add_scaled::<F>(&mut s.pressure, p_coef, dir, dim);
         // A wall lends the fluid particle its own viscosity and sound speed.
         let mut mu_b = b.mu;
         let mut c_b = b.c;

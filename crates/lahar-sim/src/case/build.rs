@@ -12,7 +12,7 @@ use super::pieces::{
     FluidNames, Frame, Piece, bounding_domain, check_wall_overlap, extent_along, pieces,
     resolve_overlaps, walls_outside,
 };
-use super::schema::{CaseFile, KernelGradient, WallDissipation};
+use super::schema::{CaseFile, Formulation, KernelGradient, WallDissipation};
 use super::sensors::{build_probes, gauges};
 use super::sizing::{GIB, available_memory, bytes_per_particle, estimate_count};
 use super::thermal;
@@ -21,7 +21,7 @@ use crate::heat::WallSchedule;
 use crate::materials::{Fluid, WallHeat};
 use crate::model::{
     ArtificialViscosity, DensityDiffusion, DtCoefficients, ExpansionForm, LeavingPolicy, Model,
-    Physics, Shifting, search_radius,
+    NumberDensity, Physics, Shifting, search_radius,
 };
 use crate::particles::{Kind, Particles};
 use crate::probes::{Gauge, Probe};
@@ -571,9 +571,11 @@ fn share_stiffness(cx: &mut Ctx, f: &CaseFile, fluids: &mut [Fluid]) {
     }
 }
 
-/// The particles of the pieces, with hydrostatic initial density below each fluid piece's
-/// free surface; under the rest-density form of thermal expansion a fluid particle's mass
-/// and density start from its rest density at its initial temperature.
+/// The particles of the pieces, with hydrostatic initial density: below each fluid piece's
+/// free surface with one fluid, under the weight of the fluids above in each particle's
+/// column with several ([`layered_pressures`]). Under the rest-density form of thermal
+/// expansion a fluid particle's mass and density start from its rest density at its initial
+/// temperature.
 fn particles<const D: usize>(
     pieces: &[Piece<D>],
     fluids: &[Fluid],
@@ -589,15 +591,9 @@ fn particles<const D: usize>(
     let total: usize = pieces.iter().map(|p| p.points.len()).sum();
     particles.fields.resize(total);
     let c = particles.core;
+    let mut rests = Vec::with_capacity(total);
     let mut i = 0;
     for (piece, p) in pieces.iter().enumerate() {
-        let half_cell_up: f64 = (0..D).map(|k| 0.5 * (up[k] * p.spacing[k]).abs()).sum();
-        let top = p
-            .points
-            .iter()
-            .map(|x| dot(x, up))
-            .fold(f64::NEG_INFINITY, f64::max)
-            + half_cell_up;
         let volume: f64 = p.spacing.iter().product();
         let (mat, e) = (&fluids[p.fluid as usize], &eos[p.fluid as usize]);
         for (point, x) in p.points.iter().enumerate() {
@@ -609,13 +605,7 @@ fn particles<const D: usize>(
             } else {
                 e.rho0
             };
-            let rho = if p.kind == Kind::FLUID && g_norm > 0.0 {
-                let depth = top - dot(x, up);
-                cole_density(e.rho0 * g_norm * depth, rest, e.stiffness, e.gamma)
-            } else {
-                rest
-            };
-            fl.scalar_mut(c.rho)[i] = rho;
+            rests.push(rest);
             fl.scalar_mut(c.m)[i] = rest * volume;
             fl.scalar_mut(c.t)[i] = t;
             fl.vector_mut::<D>(c.v)[i] = initial.velocity(piece, point);
@@ -629,8 +619,105 @@ fn particles<const D: usize>(
             i += 1;
         }
     }
-
+    let pressures = if g_norm == 0.0 {
+        vec![0.0; total]
+    } else if fluids.len() > 1 {
+        layered_pressures(pieces, &rests, up, g_norm)
+    } else {
+        piece_pressures(pieces, eos, up, g_norm)
+    };
+    let mut i = 0;
+    for p in pieces {
+        let e = &eos[p.fluid as usize];
+        for _ in &p.points {
+            let rho = &mut particles.fields.scalar_mut(c.rho)[i];
+            *rho = if p.kind == Kind::FLUID && g_norm > 0.0 {
+                cole_density(pressures[i], rests[i], e.stiffness, e.gamma)
+            } else {
+                rests[i]
+            };
+            i += 1;
+        }
+    }
     particles
+}
+
+/// Each fluid particle's hydrostatic pressure below its piece's free surface, `rho0 g depth`
+/// (zero for a wall particle).
+fn piece_pressures<const D: usize>(
+    pieces: &[Piece<D>],
+    eos: &[Eos<f64>],
+    up: &Vector<D>,
+    g_norm: f64,
+) -> Vec<f64> {
+    let mut out = Vec::new();
+    for p in pieces {
+        let half_cell_up: f64 = (0..D).map(|k| 0.5 * (up[k] * p.spacing[k]).abs()).sum();
+        let top = p
+            .points
+            .iter()
+            .map(|x| dot(x, up))
+            .fold(f64::NEG_INFINITY, f64::max)
+            + half_cell_up;
+        let rho0 = eos[p.fluid as usize].rho0;
+        out.extend(p.points.iter().map(|x| {
+            if p.kind == Kind::FLUID {
+                rho0 * g_norm * (top - dot(x, up))
+            } else {
+                0.0
+            }
+        }));
+    }
+    out
+}
+
+/// Each fluid particle's hydrostatic pressure under the fluid above it in its column (a
+/// lattice cell wide, across pieces): `g sum_j rho_j s_j` over the particles above it, `s_j`
+/// their lattice spacing up, plus half its own cell, so that layers of several fluids start
+/// in equilibrium with the pressure continuous across each interface. Zero for a wall
+/// particle.
+fn layered_pressures<const D: usize>(
+    pieces: &[Piece<D>],
+    rests: &[f64],
+    up: &Vector<D>,
+    g_norm: f64,
+) -> Vec<f64> {
+    let mut fluid = Vec::new();
+    let mut i = 0;
+    for p in pieces {
+        let s_up: f64 = (0..D).map(|k| (up[k] * p.spacing[k]).abs()).sum();
+        for x in &p.points {
+            if p.kind == Kind::FLUID {
+                fluid.push((i, *x, s_up));
+            }
+            i += 1;
+        }
+    }
+    let mut out = vec![0.0; i];
+    let Some(&(_, origin, _)) = fluid.first() else {
+        return out;
+    };
+    let dp = fluid.iter().map(|f| f.2).fold(f64::INFINITY, f64::min);
+    let mut columns: std::collections::HashMap<Vec<i64>, Vec<(f64, usize, f64)>> =
+        std::collections::HashMap::new();
+    for &(i, x, s_up) in &fluid {
+        let d: Vector<D> = std::array::from_fn(|k| x[k] - origin[k]);
+        let height = dot(&d, up);
+        let key = (0..D)
+            .map(|k| ((d[k] - height * up[k]) / dp).round() as i64)
+            .collect();
+        columns.entry(key).or_default().push((height, i, s_up));
+    }
+    for column in columns.values_mut() {
+        column.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut weight = 0.0;
+        for &(_, i, s_up) in column.iter() {
+            let layer = rests[i] * g_norm * s_up;
+            out[i] = weight + 0.5 * layer;
+            weight += layer;
+        }
+    }
+    out
 }
 
 /// Registers heat conduction's fields and gives each wall particle the condition of its
@@ -787,10 +874,45 @@ fn physics<const D: usize>(
         measured_gradient,
         shifting: None,
         expansion: None,
+        number_density: number_density(cx, f)?,
         dt,
         max_density_deviation: max_dev,
     })
 }
+
+/// The number-density form, the default of a case of several fluids.
+fn number_density(cx: &mut Ctx, f: &CaseFile) -> Result<Option<NumberDensity>, CaseError> {
+    let spec = &f.multifluid;
+    let several = f.fluids.len() > 1;
+    let formulation = spec.formulation.unwrap_or_else(|| {
+        if several {
+            cx.defaults
+                .push(("multifluid.formulation".into(), "\"number_density\"".into()));
+            Formulation::NumberDensity
+        } else {
+            Formulation::Mass
+        }
+    });
+    if formulation == Formulation::Mass {
+        if spec.interface_repulsion.is_some() {
+            return Err(cx.err(
+                "multifluid.interface_repulsion",
+                "the interface repulsion belongs to the number-density formulation: leave it out or set `formulation = \"number_density\"`",
+            ));
+        }
+        return Ok(None);
+    }
+    let key = "multifluid.interface_repulsion";
+    let epsilon = cx.default_f64(key, spec.interface_repulsion, INTERFACE_REPULSION);
+    cx.non_negative(key, epsilon)?;
+    Ok(Some(NumberDensity {
+        interface_repulsion: epsilon,
+    }))
+}
+
+/// Grenier et al. (2009) give the repulsion as a small fraction of the pressure term; at a
+/// hundredth it holds a sheared interface without opening a gap at one at rest.
+const INTERFACE_REPULSION: f64 = 0.01;
 
 fn run_settings(cx: &mut Ctx, f: &CaseFile) -> Result<RunSettings, CaseError> {
     let end = cx.positive("time.end", f.time.end)?;

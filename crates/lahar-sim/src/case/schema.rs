@@ -36,6 +36,8 @@ pub struct CaseFile {
     pub shifting: Option<ShiftingSpec>,
     #[serde(default)]
     pub heat: HeatSpec,
+    #[serde(default)]
+    pub multifluid: MultiFluidSpec,
     #[serde(rename = "geometry")]
     pub geometry: Vec<Shape>,
     #[serde(default, rename = "probe")]
@@ -321,6 +323,27 @@ pub struct ArtificialViscositySpec {
 pub enum WallDissipation {
     Normal,
     All,
+}
+
+/// How several fluids interact (`lahar_physics::interaction::force`).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MultiFluidSpec {
+    /// Default `number_density` in a case of several fluids.
+    pub formulation: Option<Formulation>,
+    /// Grenier's repulsion between particles of different fluids, a fraction of their
+    /// pressure term (default 0.01).
+    pub interface_repulsion: Option<f64>,
+}
+
+/// The SPH form of continuity and the pressure term.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Formulation {
+    /// Weighed by the neighbours' masses: PHYSICS.md §3.
+    Mass,
+    /// Weighed by the particles' volumes (Grenier et al. 2009): PHYSICS.md §7.
+    NumberDensity,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

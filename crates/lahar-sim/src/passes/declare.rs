@@ -177,17 +177,20 @@ pub const LISTS_CHECK: Pass = Pass {
     limits: &[],
 };
 
-/// The global diagnostics (kinetic energy, count, volume, momentum, thermal energy).
+/// The global diagnostics (kinetic energy, count, volume, momentum, thermal energy; each
+/// fluid's volume and centroid where there are several).
 pub const SUMMARY: Pass = Pass {
     name: "summary",
     shape: Shape::Reduction,
     reads: &[
+        "position",
         "velocity",
         "mass",
         "density",
         "temperature",
         "specific_heat",
         "kind",
+        "fluid",
     ],
     writes: &[],
     limits: &[],

@@ -239,5 +239,7 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         },
         rest_expansion: rest.0,
         reference_temperature: phys.expansion.map_or(0.0, |e| e.reference_temperature),
+        number_density: u32::from(phys.number_density.is_some()),
+        repulsion: phys.number_density.map_or(0.0, |n| n.interface_repulsion),
     }
 }

@@ -1,0 +1,209 @@
+//! Several fluids (`lahar_physics::interaction::force`, the number-density form): within one
+//! fluid of uniform mass it is the mass form; between fluids of a thousand to one its pair
+//! forces cancel, so momentum is conserved; layers start in hydrostatic equilibrium with the
+//! pressure continuous across the interface; and `diagnostics.csv` gives each fluid's volume
+//! and centroid.
+
+mod common;
+
+use common::*;
+use lahar_physics::eos::cole_pressure;
+use lahar_sim::backend::Backend;
+use lahar_sim::case::Case;
+use lahar_sim::model::Model;
+use lahar_sim::particles::Kind;
+
+fn fluid_state(model: &Model<2>) -> Vec<(u32, [f64; 2], f64)> {
+    let (c, f) = (model.particles.core, &model.particles.fields);
+    let mut v: Vec<(u32, [f64; 2], f64)> = (0..model.particles.len())
+        .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
+        .map(|i| (f.ints(c.id)[i], f.vector::<2>(c.x)[i], f.scalar(c.rho)[i]))
+        .collect();
+    v.sort_by_key(|p| p.0);
+    v
+}
+
+/// The water of the 1 m tank without gravity, set sloshing: its wall and fluid lattices have
+/// the same spacing, so every particle has the same mass, and the two forms are the same sums.
+#[test]
+fn the_number_density_form_is_the_mass_form_within_one_fluid() {
+    let mass = shipped_with(
+        "hydrostatic_2d",
+        &[
+            (
+                "kinematic_viscosity = 1.0e-6",
+                "kinematic_viscosity = 1.0e-6\nvelocity = [\"0.3 * cos(PI * x)\", 0.0]",
+            ),
+            ("[time]", "[forces]\ngravity = [0.0, 0.0]\n\n[time]"),
+        ],
+    );
+    let number = Case::parse(
+        &mass.path,
+        mass.source.clone() + "\n[multifluid]\nformulation = \"number_density\"\n",
+    )
+    .unwrap();
+    let mut runs = [quiet::<2>(&mass), quiet::<2>(&number)];
+    assert!(runs[0].sim.model.physics.number_density.is_none());
+    assert!(runs[1].sim.model.physics.number_density.is_some());
+    let m = &runs[0].sim.model;
+    let masses = m.particles.fields.scalar(m.particles.core.m);
+    assert!(masses.iter().all(|&x| x == masses[0]), "masses differ");
+    let x0 = fluid_state(m);
+    for run in &mut runs {
+        steps(run, 200);
+    }
+    let (a, b) = (
+        fluid_state(&runs[0].sim.model),
+        fluid_state(&runs[1].sim.model),
+    );
+    let dp = runs[0].sim.model.dp;
+    let (mut dx, mut drho, mut moved) = (0.0f64, 0.0f64, 0.0f64);
+    for ((p, q), o) in a.iter().zip(&b).zip(&x0) {
+        dx = dx.max((p.1[0] - q.1[0]).hypot(p.1[1] - q.1[1]) / dp);
+        drho = drho.max((p.2 - q.2).abs() / 1000.0);
+        moved = moved.max((p.1[0] - o.1[0]).hypot(p.1[1] - o.1[1]) / dp);
+    }
+    eprintln!("after 200 steps: max |dx| {dx:.2e} dp, |drho| {drho:.2e} rho0; moved {moved:.2} dp");
+    // The same sums in another order of operations: rounding only.
+    assert!(moved > 0.5, "the water moved {moved} dp");
+    assert!(dx < 1e-9 && drho < 1e-12, "dx {dx:e} dp, drho {drho:e}");
+}
+
+/// Water and air, 1:1000, in a periodic box without walls or gravity, sheared: every pair
+/// force of the number-density form (pressure, repulsion, viscosity) acts equally and
+/// oppositely, so the momentum stays what it was.
+#[test]
+fn water_and_air_in_a_periodic_box_conserve_momentum() {
+    let case = inline(
+        r#"
+dimension = 2
+[domain]
+min = [0.0, 0.0]
+max = [0.4, 0.4]
+periodic = ["x", "y"]
+[particles]
+dp = 0.02
+[[fluid]]
+name = "water"
+rho0 = 1000.0
+kinematic_viscosity = 1.0e-4
+velocity = ["0.1 * sin(2 * PI * y / 0.4)", "0.05 * cos(2 * PI * x / 0.4)"]
+[[fluid]]
+name = "air"
+rho0 = 1.0
+gamma = 1.4
+kinematic_viscosity = 1.5e-3
+velocity = ["0.1 * sin(2 * PI * y / 0.4)", "0.05 * cos(2 * PI * x / 0.4)"]
+[sound_speed]
+velocity = 0.2
+length = 0.4
+[forces]
+gravity = [0.0, 0.0]
+[time]
+end = 1.0
+[[geometry]]
+shape = "fluid_box"
+min = [0.0, 0.0]
+max = [0.4, 0.4]
+fluid = "water"
+[[geometry]]
+shape = "fluid_box"
+min = [0.1, 0.1]
+max = [0.3, 0.3]
+fluid = "air"
+"#,
+    )
+    .unwrap();
+    let mut run = quiet::<2>(&case);
+    let momentum = |run: &lahar_sim::run::Run<2, lahar_sim::backend::Cpu<2>>| {
+        let s = run.sim.backend.summary(&run.sim.model);
+        (s.momentum, s.fluids.clone())
+    };
+    let (p0, shares) = momentum(&run);
+    // The scale: the momentum of the water's shear alone.
+    let scale = 1000.0 * 0.1 * 0.4 * 0.4 * 2.0 / std::f64::consts::PI;
+    steps(&mut run, 100);
+    let (p1, _) = momentum(&run);
+    let drift = (p1[0] - p0[0]).hypot(p1[1] - p0[1]) / scale;
+    eprintln!("momentum {p0:?} -> {p1:?}: drift {drift:.2e} of the shear's");
+    assert!(drift < 1e-12, "{drift:e}");
+    // The air's square is centred in the box, and holds 0.2 x 0.2 of it.
+    assert!((shares[1].centroid[0] - 0.2).abs() < 1e-12);
+    assert!(
+        (shares[1].volume / 0.04 - 1.0).abs() < 1e-9,
+        "{}",
+        shares[1].volume
+    );
+}
+
+/// Water under air: the initial pressure is the weight of both layers above each particle,
+/// continuous across the interface; the case's diagnostics give each fluid's volume and
+/// centroid.
+#[test]
+fn layers_start_in_hydrostatic_equilibrium_and_report_their_shares() {
+    let case = shipped("two_layers");
+    let s = setup::<2>(&case);
+    let m = &s.model;
+    let (c, f) = (m.particles.core, &m.particles.fields);
+    let (x, rho, kind, fluid) = (
+        f.vector::<2>(c.x),
+        f.scalar(c.rho),
+        f.ints(c.kind),
+        f.ints(c.fluid),
+    );
+    let g = 9.81;
+    let mut worst = 0.0f64;
+    for i in (0..f.len()).filter(|&i| kind[i] == Kind::FLUID) {
+        let z = x[i][1];
+        let exact = if z < 0.5 {
+            1.0 * g * 0.5 + 1000.0 * g * (0.5 - z)
+        } else {
+            1.0 * g * (1.0 - z)
+        };
+        let e = m.eos(fluid[i] as usize);
+        let p = cole_pressure(rho[i], e.rho0, e.stiffness, e.gamma);
+        worst = worst.max((p - exact).abs());
+    }
+    // Relative to the air's weight at the interface: the pressure is continuous there.
+    assert!(worst < 1e-9 * 1000.0 * g * 0.5, "{worst} Pa");
+    let shares = lahar_sim::diagnostics::summary(m).fluids;
+    assert_eq!(shares.len(), 2);
+    for (share, y) in shares.iter().zip([0.25, 0.75]) {
+        assert!((share.centroid[1] - y).abs() < 1e-3, "{:?}", share.centroid);
+        assert!((share.centroid[0] - 0.5).abs() < 1e-12);
+    }
+    let dir = temp_dir("two-layers-diagnostics");
+    let mut run = lahar_sim::run::Run::create(
+        &case,
+        setup::<2>(&case),
+        lahar_sim::backend::Cpu::<2>::default(),
+        &dir,
+        None,
+    )
+    .unwrap();
+    run.stop_at_step = Some(2);
+    run.advance(1.0, &std::sync::atomic::AtomicBool::new(false), |_, _| {})
+        .unwrap();
+    drop(run);
+    let text = std::fs::read_to_string(dir.join("diagnostics.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for column in [
+        "volume_water",
+        "x_water",
+        "y_water",
+        "volume_air",
+        "x_air",
+        "y_air",
+    ] {
+        assert!(header.contains(&column), "{column} missing from {header:?}");
+    }
+    let first: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap_or(f64::NAN))
+        .collect();
+    let y_air = first[header.iter().position(|h| *h == "y_air").unwrap()];
+    assert!((y_air - shares[1].centroid[1]).abs() < 1e-6, "{y_air}");
+}
