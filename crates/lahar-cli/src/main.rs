@@ -388,6 +388,21 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
     if let Some(e) = m.physics.expansion {
         print_expansion(m, e);
     }
+    if let Some(n) = m.physics.number_density {
+        println!(
+            "several fluids: number-density form (Grenier et al. 2009), interface repulsion {}",
+            n.interface_repulsion
+        );
+    }
+    for i in &m.physics.interfaces {
+        println!(
+            "interface {} / {}: surface tension sigma = {} N/m (Adami, Hu & Adams 2010); capillary limit {:.4e} s over all interfaces",
+            m.fluids[i.fluids[0] as usize].name,
+            m.fluids[i.fluids[1] as usize].name,
+            i.sigma,
+            m.physics.dt.capillary
+        );
+    }
     if m.particles.heat.is_some() {
         println!(
             "heat: Cleary-Monaghan conduction, temperature integrated; walls adiabatic unless given; heat.csv: {}",

@@ -40,6 +40,12 @@ fn two_layers_match_the_cpu_after_200_steps() {
     parity_of("two_layers");
 }
 
+/// A drop with surface tension (10 particles across its radius).
+#[test]
+fn a_drop_with_surface_tension_matches_the_cpu_after_200_steps() {
+    parity_of("laplace_drop");
+}
+
 #[test]
 fn dam_break_3d_matches_the_cpu_after_60_steps() {
     parity_of("dam_break_3d");

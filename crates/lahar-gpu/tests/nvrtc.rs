@@ -14,7 +14,8 @@ use lahar_gpu::backend::Gpu;
 use lahar_gpu::bind::Named;
 use lahar_gpu::kernels::cells::Grid;
 use lahar_gpu::kernels::{
-    correction, eos, force, integrate, probes, reduce, shifting, sort, step, viscosity, wall,
+    correction, eos, force, integrate, probes, reduce, shifting, sort, step, surface, viscosity,
+    wall,
 };
 use lahar_sim::backend::Backend;
 use std::path::PathBuf;
@@ -174,6 +175,7 @@ fn force_source(
         (),
         (),
         (),
+        (),
         out,
         packed,
         several_rest_densities,
@@ -233,6 +235,25 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
             (),
             (),
             matrices,
+            dim,
+        )),
+    ));
+    let (st, mut l) = launcher();
+    let (state, grid, gradients) = (
+        surface::State::<f32>::register(surface::State::<f32>::bind(gpu), &mut l),
+        Grid::<f32>::register(gpu.cells(), &mut l),
+        surface::Gradients::<f32>::register(surface::Gradients::<f32>::bind(gpu), &mut l),
+    );
+    out.push((
+        format!("surface_{dim}d"),
+        cuda_source(surface::surface::Surface::<f32, WgpuRuntime>::new(
+            st,
+            c(),
+            state,
+            grid,
+            (),
+            (),
+            gradients,
             dim,
         )),
     ));

@@ -8,7 +8,9 @@ use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
-use lahar_sim::passes::declare::{CORRECTION, EOS, FORCE, Pass, SHIFTING, VISCOSITY, WALL};
+use lahar_sim::passes::declare::{
+    CORRECTION, EOS, FORCE, Pass, SHIFTING, SURFACE, VISCOSITY, WALL,
+};
 
 mod common;
 
@@ -192,6 +194,32 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     force_parity::<2>("oil in water walls", &oil);
     // Water under air, 1:1000: the number-density form and the interface repulsion.
     force_parity::<2>("two_layers", &shipped("two_layers"));
+    // A drop with surface tension: the curvature and the surface-tension acceleration.
+    force_parity::<2>("laplace_drop", &shipped("laplace_drop"));
+}
+
+/// The colour gradients of a moving, compressed drop (`interaction::surface`).
+#[test]
+fn surface_kernel_matches_the_cpu_pass() {
+    let (model, _) = cpu_state::<2>(&shipped("laplace_drop"));
+    let (cpu, gpu) = after_pass(&model, &SURFACE);
+    let id = model.particles.colour.unwrap();
+    let (g_cpu, g_gpu) = (
+        cpu.particles.fields.scalar(id),
+        gpu.particles.fields.scalar(id),
+    );
+    let scale = g_cpu.iter().fold(0.0f64, |s, g| s.max(g.abs()));
+    let worst = g_cpu
+        .iter()
+        .zip(g_gpu)
+        .fold(0.0f64, |w, (a, b)| w.max((a - b).abs()));
+    let carrying = g_cpu.chunks(2).filter(|g| g[0].hypot(g[1]) > 0.0).count();
+    eprintln!(
+        "laplace_drop: max |d grad C| = {worst:.3e} of {scale:.3e}; {carrying} particles carry one"
+    );
+    assert!(carrying > 100, "{carrying}");
+    // Sums of order 1/h from f32 positions, as the correction's.
+    assert!(worst < 1e-4 * scale, "colour gradients differ by {worst:e}");
 }
 
 /// `case` with the kernel-gradient correction on.
@@ -531,7 +559,7 @@ fn viscosity_kernel_matches_the_cpu_pass_in_2d_and_3d() {
 #[test]
 fn every_kernel_binds_what_its_pass_declares() {
     use lahar_gpu::kernels::{
-        correction, eos, force, probes, reduce, shifting, step, viscosity, wall,
+        correction, eos, force, probes, reduce, shifting, step, surface, viscosity, wall,
     };
     use lahar_sim::passes::declare::{DT, LISTS_CHECK, SAMPLE, STABILITY, SUMMARY};
     use std::collections::BTreeSet;
@@ -539,6 +567,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     registry.enable_shear_rate();
     registry.enable_shift();
     registry.enable_heat();
+    registry.enable_surface();
     let is_field = |n: &str| {
         registry.fields.real.iter().any(|f| f.name == n)
             || registry.fields.int.iter().any(|f| f.name == n)
@@ -553,7 +582,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     };
     let declared =
         |p: &Pass| -> BTreeSet<&'static str> { p.reads.iter().chain(p.writes).copied().collect() };
-    let cases: [(&Pass, BTreeSet<&str>); 11] = [
+    let cases: [(&Pass, BTreeSet<&str>); 12] = [
         (
             &EOS,
             fields(&[eos::State::<f32>::NAMES, eos::Pressure::<f32>::NAMES]),
@@ -571,6 +600,13 @@ fn every_kernel_binds_what_its_pass_declares() {
             fields(&[
                 correction::State::<f32>::NAMES,
                 correction::Matrices::<f32>::NAMES,
+            ]),
+        ),
+        (
+            &SURFACE,
+            fields(&[
+                surface::State::<f32>::NAMES,
+                surface::Gradients::<f32>::NAMES,
             ]),
         ),
         (

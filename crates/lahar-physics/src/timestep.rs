@@ -43,11 +43,22 @@ pub fn thermal_limit<F: Float>(c4: F, h: F, rho: F, cp: F, k: F, big: F) -> F {
 /// The dt limits, by name, in the order of their codes below: the diagnostics CSV, the
 /// progress bar and the `limit` column take their names from here, and every backend reduces
 /// each entry over the fluid particles.
-pub const LIMITS: [&str; 4] = ["force", "sound", "viscous", "thermal"];
+pub const LIMITS: [&str; 5] = ["force", "sound", "viscous", "thermal", "capillary"];
 pub const FORCE: u32 = 0;
 pub const SOUND: u32 = 1;
 pub const VISCOUS: u32 = 2;
 pub const THERMAL: u32 = 3;
+/// The capillary limit `C5 sqrt(rho_avg h^3 / (2 pi sigma))` of the case's interfaces is a
+/// constant of the case (each interface's sigma and its fluids' mean rest density), computed
+/// on the host ([`capillary_limit`]) and given as this entry's "coefficient": every fluid
+/// particle reports it.
+pub const CAPILLARY: u32 = 4;
+
+/// The capillary limit `c5 sqrt(rho_avg h^3 / (2 pi sigma))` of one interface (Brackbill et
+/// al. 1992; Adami et al. 2010).
+pub fn capillary_limit(c5: f64, rho_avg: f64, h: f64, sigma: f64) -> f64 {
+    c5 * (rho_avg * h * h * h / (2.0 * std::f64::consts::PI * sigma)).sqrt()
+}
 
 /// What the limits read of one particle.
 #[derive(CubeType, Clone, Copy, Debug, PartialEq)]
@@ -85,6 +96,8 @@ pub fn particle_limit<F: Real>(
         dt = viscous_limit::<F>(coefficient, h, p.rho, p.mu, big);
     } else if which == THERMAL {
         dt = thermal_limit::<F>(coefficient, h, p.rho, p.cp, p.k, big);
+    } else if which == CAPILLARY {
+        dt = F::min(coefficient, big);
     }
     dt
 }

@@ -249,6 +249,9 @@ fn water_consts(k: &KernelConsts) -> lahar_physics::interaction::force::ForceCon
         reference_temperature: 0.0,
         number_density: 0,
         repulsion: 0.0,
+        surface: 0,
+        partner: lahar_physics::interaction::surface::NO_PARTNER,
+        sigma: 0.0,
     }
 }
 
@@ -273,6 +276,7 @@ fn water_point(kind: u32) -> lahar_physics::interaction::force::ForcePoint<f64> 
         k: if wall { 0.0 } else { 0.6 },
         thermal: ADIABATIC,
         q: 0.0,
+        colour: V3::of(&[0.0, 0.0]),
     }
 }
 

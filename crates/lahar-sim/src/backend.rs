@@ -5,7 +5,9 @@ use crate::diagnostics::{self, Summary};
 use crate::model::Model;
 use crate::neighbours::{self, NeighbourList};
 use crate::particles::Kind;
-use crate::passes::declare::{CORRECTION, EOS, EVALUATION, FORCE, Pass, SHIFTING, VISCOSITY, WALL};
+use crate::passes::declare::{
+    CORRECTION, EOS, EVALUATION, FORCE, Pass, SHIFTING, SURFACE, VISCOSITY, WALL,
+};
 use crate::passes::gather::Walker;
 use crate::passes::{
     self,
@@ -412,6 +414,7 @@ impl<const D: usize> Backend<D> for Cpu<D> {
             WALL => passes::wall::run(model, nl),
             VISCOSITY => passes::viscosity::run(model, nl),
             CORRECTION => passes::correction::run(model, nl),
+            SURFACE => passes::surface::run(model, nl),
             FORCE => passes::force::run(model, nl),
             SHIFTING => passes::shifting::run(model, nl),
             _ => match self.further.iter().find(|p| p.declaration() == *pass) {

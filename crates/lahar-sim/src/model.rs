@@ -17,12 +17,21 @@ pub struct DtCoefficients {
     pub sound: f64,
     pub viscous: f64,
     pub thermal: f64,
+    /// The capillary limit itself, a constant of the case (`timestep::CAPILLARY`): the least
+    /// over its interfaces, unbounded without surface tension.
+    pub capillary: f64,
 }
 
 impl DtCoefficients {
     /// The coefficient of each entry of `lahar_physics::timestep::LIMITS`.
     pub fn of_limits(&self) -> [f64; LIMITS.len()] {
-        [self.force, self.sound, self.viscous, self.thermal]
+        [
+            self.force,
+            self.sound,
+            self.viscous,
+            self.thermal,
+            self.capillary,
+        ]
     }
 }
 
@@ -33,6 +42,7 @@ impl Default for DtCoefficients {
             sound: 0.3,
             viscous: 0.125,
             thermal: 0.1,
+            capillary: f64::INFINITY,
         }
     }
 }
@@ -88,6 +98,13 @@ pub struct NumberDensity {
     pub interface_repulsion: f64,
 }
 
+/// Surface tension `sigma` (N/m) between two fluids (`lahar_physics::interaction::surface`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interface {
+    pub fluids: [u32; 2],
+    pub sigma: f64,
+}
+
 /// The physics terms and their parameters. An absent term is `None` and costs nothing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Physics<const D: usize> {
@@ -110,6 +127,8 @@ pub struct Physics<const D: usize> {
     /// The number-density form of continuity and the pressure term (several fluids); the
     /// mass form where `None`.
     pub number_density: Option<NumberDensity>,
+    /// Surface tension between pairs of fluids; a fluid has at most one interface.
+    pub interfaces: Vec<Interface>,
     pub dt: DtCoefficients,
     /// Largest |rho/rho0 - 1| before the run is stopped as unstable.
     pub max_density_deviation: f64,
@@ -120,6 +139,15 @@ impl<const D: usize> Physics<D> {
     /// unstable, and a wall's pressure is not let below that density's (the suction floor).
     pub fn min_density_ratio(&self) -> f64 {
         (1.0 - self.max_density_deviation).max(0.0)
+    }
+
+    /// The interface partner of fluid `fluid` and the interface's sigma, where it has one.
+    pub fn partner(&self, fluid: u32) -> Option<(u32, f64)> {
+        self.interfaces.iter().find_map(|i| match i.fluids {
+            [a, b] if a == fluid => Some((b, i.sigma)),
+            [a, b] if b == fluid => Some((a, i.sigma)),
+            _ => None,
+        })
     }
 
     /// The reference temperature of the Boussinesq form, where the case takes it.

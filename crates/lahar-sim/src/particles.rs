@@ -78,6 +78,8 @@ pub struct Particles {
     pub shift: Option<Shift>,
     /// Heat conduction's fields, registered only when the case conducts heat.
     pub heat: Option<Heat>,
+    /// The colour gradient, registered only when the case has surface tension.
+    pub colour: Option<RealId>,
 }
 
 /// The fields of heat conduction (`lahar_physics::interaction::heat`): the temperature's
@@ -157,6 +159,7 @@ impl Particles {
             shear_rate: None,
             shift: None,
             heat: None,
+            colour: None,
         }
     }
 
@@ -177,6 +180,15 @@ impl Particles {
             temperature: f.add_real("shift_temperature", 1, Role::Scratch),
             velocity: f.add_real("shift_velocity", dim, Role::Scratch),
         })
+    }
+
+    /// Registers the colour gradient of surface tension (`lahar_physics::interaction::surface`),
+    /// once.
+    pub fn enable_surface(&mut self) -> RealId {
+        let dim = self.fields.real[self.core.x.0].comps;
+        *self
+            .colour
+            .get_or_insert_with(|| self.fields.add_real("colour_gradient", dim, Role::Scratch))
     }
 
     /// Registers heat conduction's fields and integrates the temperature, once.

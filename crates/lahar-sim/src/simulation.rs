@@ -211,7 +211,10 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         let terms = self.backend.particle_terms(&self.model, index);
         self.backend.restore_state(&mut self.model);
         self.backend.evaluate(&mut self.model);
-        let named = terms.named(self.model.particles.heat.is_some());
+        let named = terms.named(
+            self.model.particles.heat.is_some(),
+            !self.model.physics.interfaces.is_empty(),
+        );
         let term = named
             .iter()
             .copied()

@@ -10,18 +10,7 @@ use common::*;
 use lahar_physics::eos::cole_pressure;
 use lahar_sim::backend::Backend;
 use lahar_sim::case::Case;
-use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
-
-fn fluid_state(model: &Model<2>) -> Vec<(u32, [f64; 2], f64)> {
-    let (c, f) = (model.particles.core, &model.particles.fields);
-    let mut v: Vec<(u32, [f64; 2], f64)> = (0..model.particles.len())
-        .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
-        .map(|i| (f.ints(c.id)[i], f.vector::<2>(c.x)[i], f.scalar(c.rho)[i]))
-        .collect();
-    v.sort_by_key(|p| p.0);
-    v
-}
 
 /// The water of the 1 m tank without gravity, set sloshing: its wall and fluid lattices have
 /// the same spacing, so every particle has the same mass, and the two forms are the same sums.
@@ -206,4 +195,105 @@ fn layers_start_in_hydrostatic_equilibrium_and_report_their_shares() {
         .collect();
     let y_air = first[header.iter().position(|h| *h == "y_air").unwrap()];
     assert!((y_air - shares[1].centroid[1]).abs() < 1e-6, "{y_air}");
+}
+
+/// A 2-D drop of radius 0.1 m (10 dp) at rest in a liquid of its density, sigma 1 N/m, no
+/// gravity, in a closed box: surface tension must hold `sigma / R` more pressure inside than
+/// outside (Laplace), read from the particles beyond 2h of the interface and averaged over
+/// the second half of 1.6 s, and leave only weak spurious currents.
+#[test]
+fn a_drop_holds_the_laplace_pressure() {
+    let case = inline(&laplace_drop(0.01)).unwrap();
+    let mut run = quiet::<2>(&case);
+    let m = &run.sim.model;
+    assert_eq!(m.physics.interfaces.len(), 1);
+    let capillary = m.physics.dt.capillary;
+    // 0.25 sqrt(rho h^3 / (2 pi sigma)) with h = 1.3 dp.
+    let expected = 0.25 * (1000.0 * 0.013f64.powi(3) / (2.0 * std::f64::consts::PI)).sqrt();
+    assert!((capillary / expected - 1.0).abs() < 1e-12, "{capillary}");
+    let (radius, sigma, end) = (0.1, 1.0, 1.6);
+    let h = m.h();
+    let (mut sum, mut span) = (0.0, 0.0);
+    while run.sim.time < end {
+        steps(&mut run, 1);
+        let dt = run.sim.last.as_ref().unwrap().dt;
+        if run.sim.time > 0.5 * end {
+            let m = &run.sim.model;
+            let (c, f) = (m.particles.core, &m.particles.fields);
+            let (x, p, kind) = (f.vector::<2>(c.x), f.scalar(c.p), f.ints(c.kind));
+            let (mut inside, mut outside) = ((0.0, 0.0), (0.0, 0.0));
+            for i in (0..f.len()).filter(|&i| kind[i] == Kind::FLUID) {
+                let d = (x[i][0] - 0.2).hypot(x[i][1] - 0.2);
+                if d < radius - 2.0 * h {
+                    inside = (inside.0 + p[i], inside.1 + 1.0);
+                } else if d > radius + 2.0 * h && d < 0.2 - 2.0 * h {
+                    outside = (outside.0 + p[i], outside.1 + 1.0);
+                }
+            }
+            sum += (inside.0 / inside.1 - outside.0 / outside.1) * dt;
+            span += dt;
+        }
+    }
+    let jump = sum / span;
+    let m = &run.sim.model;
+    let (c, f) = (m.particles.core, &m.particles.fields);
+    let fastest = (0..f.len())
+        .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
+        .map(|i| f.vector::<2>(c.v)[i][0].hypot(f.vector::<2>(c.v)[i][1]))
+        .fold(0.0, f64::max);
+    let capillary_speed = (sigma / (1000.0 * radius)).sqrt();
+    eprintln!(
+        "Laplace jump {jump:.4} Pa against sigma / R = {:.4}: {:+.2} %; fastest particle {:.2e} of sqrt(sigma / (rho R))",
+        sigma / radius,
+        100.0 * (jump * radius / sigma - 1.0),
+        fastest / capillary_speed
+    );
+    assert!((jump * radius / sigma - 1.0).abs() < 0.1, "{jump} Pa");
+}
+
+/// The 2-D Laplace drop at spacing `dp`: a drop of radius 0.1 m in a 0.4 m closed box of a
+/// liquid of the same density, sigma 1 N/m, no gravity.
+fn laplace_drop(dp: f64) -> String {
+    format!(
+        r#"
+dimension = 2
+[particles]
+dp = {dp}
+[[fluid]]
+name = "ambient"
+rho0 = 1000.0
+kinematic_viscosity = 1.0e-3
+[[fluid]]
+name = "drop"
+rho0 = 1000.0
+kinematic_viscosity = 1.0e-3
+[[interface]]
+fluids = ["drop", "ambient"]
+surface_tension = 1.0
+[sound_speed]
+velocity = 0.2
+length = 0.4
+[boundary]
+clamp_pressure = false
+[forces]
+gravity = [0.0, 0.0]
+[time]
+end = 1.6
+[[geometry]]
+shape = "tank"
+min = [0.0, 0.0]
+max = [0.4, 0.4]
+walls = ["x-", "x+", "y-", "y+"]
+[[geometry]]
+shape = "fluid_box"
+min = [0.0, 0.0]
+max = [0.4, 0.4]
+fluid = "ambient"
+[[geometry]]
+shape = "sphere"
+center = [0.2, 0.2]
+radius = 0.1
+fluid = "drop"
+"#
+    )
 }

@@ -35,16 +35,6 @@ fn dam_break(rho0: f64, c0: f64, extra: &str) -> String {
     .source
 }
 
-fn fluid_state(model: &Model<2>) -> Vec<(u32, [f64; 2], f64)> {
-    let (c, f) = (model.particles.core, &model.particles.fields);
-    let mut v: Vec<(u32, [f64; 2], f64)> = (0..model.particles.len())
-        .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
-        .map(|i| (f.ints(c.id)[i], f.vector::<2>(c.x)[i], f.scalar(c.rho)[i]))
-        .collect();
-    v.sort_by_key(|p| p.0);
-    v
-}
-
 #[test]
 fn a_warm_fluid_behaves_as_a_fluid_of_its_rest_density() {
     let path = repo_root().join("cases/dam_break_2d.toml");

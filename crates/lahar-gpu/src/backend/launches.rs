@@ -91,6 +91,24 @@ impl<R: Runtime> Gpu<R> {
         );
     }
 
+    /// The surface pass; nothing where the case has no surface tension.
+    pub(super) fn surface<const D: usize>(&self, model: &Model<D>) {
+        if model.physics.interfaces.is_empty() {
+            return;
+        }
+        surface::surface::launch::<f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            surface::State::<f32>::bind(self),
+            self.grid(&self.cell_start),
+            model.h() as f32,
+            model.kernel.f_norm as f32,
+            surface::Gradients::<f32>::bind(self),
+            D as u32,
+        );
+    }
+
     /// The force pass; where the kernel gradient is measured, renormalises the kernel by its
     /// mean moment, summed on the device.
     pub(super) fn force<const D: usize>(&self, model: &mut Model<D>) {
@@ -122,6 +140,7 @@ impl<R: Runtime> Gpu<R> {
                 .physics
                 .number_density
                 .map_or(0.0, |n| n.interface_repulsion) as f32,
+            u32::from(!model.physics.interfaces.is_empty()),
             force::Rates::<f32>::bind(self),
             packed.arg(),
             model.several_rest_densities(),

@@ -16,12 +16,14 @@ mod resort;
 pub use further::{GpuPass, Launch};
 
 use crate::kernels::{
-    cells, correction, eos, force, integrate, probes, reduce, shifting, sort, step, viscosity, wall,
+    cells, correction, eos, force, integrate, probes, reduce, shifting, sort, step, surface,
+    viscosity, wall,
 };
 use crate::materials::RheologyTables;
 use cubecl::prelude::*;
 use cubecl::server::Handle;
 use lahar_physics::interaction::force::ForceSums;
+use lahar_physics::interaction::surface::NO_PARTNER;
 use lahar_physics::timestep::LIMITS;
 use lahar_sim::backend::{self, Backend, Departure, PassTimings};
 use lahar_sim::diagnostics::{FluidShare, Summary};
@@ -29,7 +31,7 @@ use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
 use lahar_sim::passes::declare::{
-    CORRECTION, EOS, EVALUATION, FORCE, Pass, SHIFTING, VISCOSITY, WALL,
+    CORRECTION, EOS, EVALUATION, FORCE, Pass, SHIFTING, SURFACE, VISCOSITY, WALL,
 };
 use lahar_sim::passes::gather::force_consts;
 use lahar_sim::passes::timestep::{DtLimits, Limit};
@@ -39,8 +41,9 @@ use std::time::Instant;
 
 /// The fields a case registers only where it needs them (`Particles::enable_shear_rate`,
 /// `enable_heat`), which kernels bind in every case.
-const OPTIONAL: [&str; 7] = [
+const OPTIONAL: [&str; 8] = [
     "shear_rate",
+    "colour_gradient",
     "conductivity",
     "specific_heat",
     "temperature_rate",
@@ -266,6 +269,14 @@ impl<R: Runtime> Gpu<R> {
             ("gamma", self.f32_buf(&per_fluid(&|f| f.gamma))),
             ("c0", self.f32_buf(&per_fluid(&|f| f.c0))),
             (
+                "interface_partners",
+                self.u32_buf(
+                    &(0..model.fluids.len() as u32)
+                        .map(|f| model.physics.partner(f).map_or(NO_PARTNER, |p| p.0))
+                        .collect::<Vec<_>>(),
+                ),
+            ),
+            (
                 "rest_expansion",
                 self.f32_buf(&f32s(&rest.iter().map(|e| e.0).collect::<Vec<_>>())),
             ),
@@ -441,6 +452,7 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             WALL => self.wall(model),
             VISCOSITY => self.viscosity(model),
             CORRECTION => self.correction(model),
+            SURFACE => self.surface(model),
             FORCE => self.force(model),
             SHIFTING => self.shifting(model),
             _ => match self.further.iter().find(|p| p.declaration() == *pass) {

@@ -9,10 +9,11 @@ use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
 use lahar_physics::eos::rest_density;
 use lahar_physics::interaction::force::{
-    ForceConsts, ForcePoint, ForceSums, acceleration, at_rest_density, density_rate, force_pair,
-    force_sums, packing,
+    ForceConsts, ForcePoint, ForceSums, acceleration, at_rest_density, density_rate, finish,
+    force_pair, force_sums, packing,
 };
 use lahar_physics::interaction::heat::{buoyancy, temperature_rate};
+use lahar_physics::interaction::surface::NO_PARTNER;
 use lahar_physics::interaction::{in_support, lends_mirror_velocity};
 use lahar_physics::matrix::{M3, identity};
 use lahar_physics::vector::{V3, zero};
@@ -38,13 +39,14 @@ bound! {
         k: F = "conductivity",
         thermal: u32 = "wall_thermal",
         q: F = "wall_heat_flux",
+        colour: F = "colour_gradient",
     }
 }
 
 /// The entries of each fluid's row of `force_constants`, `CONSTANTS` a row: the physics
 /// terms' constants and the EOS constants walls read in a case with several rest densities.
 /// One array rather than one per constant: lavapipe lets a kernel bind 32 storage buffers.
-pub const CONSTANTS: usize = 8;
+pub const CONSTANTS: usize = 10;
 pub const DELTA_H_C0: usize = 0;
 pub const RHO0: usize = 1;
 pub const C0: usize = 2;
@@ -55,6 +57,10 @@ pub const GAMMA: usize = 4;
 pub const EXPANSION: usize = 5;
 pub const REFERENCE_TEMPERATURE: usize = 6;
 pub const REST_EXPANSION: usize = 7;
+/// The fluid's interface partner (`surface::NO_PARTNER` for none, as a float: fluid numbers
+/// are small) and that interface's sigma.
+pub const PARTNER: usize = 8;
+pub const SIGMA: usize = 9;
 
 /// Row `fluid` of `force_constants` as the host uploads it.
 pub fn constants_row(k: &ForceConsts<f64>) -> [f32; CONSTANTS] {
@@ -67,6 +73,12 @@ pub fn constants_row(k: &ForceConsts<f64>) -> [f32; CONSTANTS] {
     row[EXPANSION] = k.expansion as f32;
     row[REFERENCE_TEMPERATURE] = k.reference_temperature as f32;
     row[REST_EXPANSION] = k.rest_expansion as f32;
+    row[PARTNER] = if k.partner == NO_PARTNER {
+        -1.0
+    } else {
+        k.partner as f32
+    };
+    row[SIGMA] = k.sigma as f32;
     row
 }
 
@@ -97,12 +109,15 @@ pub struct Home<F: Float> {
 
 /// Particle `i`; its rest density only where the case has several rest densities, its heat
 /// only where it is `thermal`, a wall's normal and depth only where `wall_normal` (the wall
-/// pairs' artificial viscosity reads them) or `thermal`.
+/// pairs' artificial viscosity reads them) or `thermal`, a fluid particle's colour gradient
+/// only where the case has surface tension (`surface`).
 #[cube]
+#[allow(clippy::too_many_arguments)]
 fn point<F: Float>(
     s: &State<F>,
     i: usize,
     wall_normal: u32,
+    surface: u32,
     #[comptime] several_rest_densities: bool,
     #[comptime] thermal: bool,
     #[comptime] dim: u32,
@@ -144,7 +159,12 @@ fn point<F: Float>(
             );
         }
     }
+    let mut colour = zero::<F>();
+    if surface == 1u32 && s.kind[i] == FLUID {
+        colour = load::<F>(&s.colour, i, dim);
+    }
     ForcePoint::<F> {
+        colour,
         v,
         v_viscous,
         rho: s.rho[i],
@@ -162,6 +182,16 @@ fn point<F: Float>(
         thermal: wall_thermal,
         q,
     }
+}
+
+/// A fluid's interface partner from its row of `force_constants` (negative for none).
+#[cube]
+fn partner_of<F: Float>(stored: F) -> u32 {
+    let mut p = NO_PARTNER.runtime();
+    if stored >= F::new(0.0) {
+        p = u32::cast_from(stored);
+    }
+    p
 }
 
 #[cube]
@@ -183,6 +213,7 @@ impl<F: Real> Gather<F> for State<F> {
                 this,
                 b,
                 home.consts.wall_normal,
+                home.consts.surface,
                 home.consts.several_rest_densities,
                 home.consts.thermal,
                 dim,
@@ -193,7 +224,8 @@ impl<F: Real> Gather<F> for State<F> {
 }
 
 /// `diffusion`, `hydrostatic`, `artificial`, `wall_normal`, `correct`, `measure` and
-/// `number_density` are 0 or 1 (`repulsion` the interface repulsion of the number-density form);
+/// `number_density` and `surface` are 0 or 1 (`repulsion` the interface repulsion of the
+/// number-density form, `surface` whether the case has surface tension);
 /// `alpha` is the artificial viscosity's alpha, `wall_alpha` its alpha in pairs with walls,
 /// `wall_normal` whether those damp only the relative velocity along the wall's normal;
 /// `several_rest_densities` whether fluid particles' rest densities differ
@@ -218,6 +250,7 @@ pub fn force<F: Real>(
     measure: u32,
     number_density: u32,
     repulsion: F,
+    surface: u32,
     out: &mut Rates<F>,
     packed: &mut Array<F>,
     #[comptime] several_rest_densities: bool,
@@ -236,7 +269,7 @@ pub fn force<F: Real>(
             l = load_upper::<F>(&s.l, a, dim);
         }
         // The home particle is fluid: it has no wall normal to load.
-        let home_point = point::<F>(s, a, 0u32, several_rest_densities, thermal, dim);
+        let home_point = point::<F>(s, a, 0u32, surface, several_rest_densities, thermal, dim);
         let mut consts = ForceConsts::<F> {
             h,
             f_norm,
@@ -263,6 +296,9 @@ pub fn force<F: Real>(
             reference_temperature: s.constants[row + REFERENCE_TEMPERATURE],
             number_density,
             repulsion,
+            surface,
+            partner: partner_of::<F>(s.constants[row + PARTNER]),
+            sigma: s.constants[row + SIGMA],
         };
         at_rest_density::<F>(&mut consts, home_point.rho0);
         let home = Home::<F> {
@@ -283,6 +319,7 @@ pub fn force<F: Real>(
             grid,
             dim,
         );
+        finish::<F>(&mut sums, &home.point, &home.consts, dim);
         store::<F>(&mut out.acc, a, acceleration::<F>(&sums, dim), dim);
         out.drho[a] = density_rate::<F>(&sums);
         if thermal {

@@ -11,5 +11,6 @@ pub mod reduce;
 pub mod shifting;
 pub mod sort;
 pub mod step;
+pub mod surface;
 pub mod viscosity;
 pub mod wall;

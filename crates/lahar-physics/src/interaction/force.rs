@@ -23,6 +23,7 @@
 
 use super::correction::corrected;
 use super::heat::heat_pair;
+use super::surface::{curvature_pair, surface_acceleration};
 use super::{OTHER_FLUID, SAME_FLUID, WALL_NEIGHBOUR, in_support, relation};
 use crate::eos::cole_density;
 use crate::kernel::wendland_f;
@@ -61,6 +62,9 @@ pub struct ForcePoint<F: Float> {
     pub k: F,
     pub thermal: u32,
     pub q: F,
+    /// The colour gradient toward the interface partner of the particle's fluid (zero where
+    /// the case has no surface tension, and for walls: `interaction::surface`).
+    pub colour: V3<F>,
 }
 
 /// The constants of the interaction for a particle of one fluid. Flags are 0 or 1.
@@ -114,6 +118,11 @@ pub struct ForceConsts<F: Float> {
     /// fluids; the module's header), 0 or 1, and the interface repulsion's `epsilon` there.
     pub number_density: u32,
     pub repulsion: F,
+    /// Whether the case has surface tension (0 or 1), the interface partner of the particle's
+    /// fluid (`surface::NO_PARTNER` for none) and the interface's sigma.
+    pub surface: u32,
+    pub partner: u32,
+    pub sigma: F,
 }
 
 /// The terms of one particle's rates, summed over its neighbours.
@@ -131,6 +140,10 @@ pub struct ForceSums<F: Float> {
     pub first: V3<F>,
     /// `cp_a dT_a/dt` (`interaction::heat`).
     pub heat: F,
+    /// The curvature sums and the surface-tension acceleration (`interaction::surface`).
+    pub curvature: F,
+    pub curvature_norm: F,
+    pub surface: V3<F>,
 }
 
 /// Empty sums, with the external acceleration (gravity plus body force) every fluid particle
@@ -148,6 +161,9 @@ pub fn force_sums<F: Float>(external: V3<F>) -> ForceSums<F> {
         moment: F::new(0.0),
         first: zero::<F>(),
         heat: F::new(0.0),
+        curvature: F::new(0.0),
+        curvature_norm: F::new(0.0),
+        surface: zero::<F>(),
     }
 }
 
@@ -294,6 +310,21 @@ pub fn force_pair<F: Real>(
         if k.thermal {
             heat_pair::<F>(s, a, b, rel, m_b, rho_b, r, fab, k.h, dim);
         }
+        if k.surface == 1u32 {
+            curvature_pair::<F>(
+                s,
+                a.colour,
+                b.colour,
+                rel == SAME_FLUID,
+                rel == OTHER_FLUID && b.fluid == k.partner,
+                m_b / rho_b,
+                r,
+                r2,
+                fab,
+                k.h,
+                dim,
+            );
+        }
         if k.measure == 1u32 {
             let vf = m_b / rho_b * fab;
             s.moment -= vf * r2;
@@ -341,12 +372,29 @@ pub fn packing<F: Float>(s: &ForceSums<F>, h: F, #[comptime] dim: u32) -> (F, F)
     out
 }
 
-/// The acceleration: pressure, viscous, artificial and external terms, summed in that order.
+/// The acceleration: pressure, viscous, artificial, external and surface-tension terms,
+/// summed in that order.
 #[cube]
 #[inline(always)]
 pub fn acceleration<F: Float>(s: &ForceSums<F>, #[comptime] dim: u32) -> V3<F> {
     let pv = add::<F>(s.pressure, s.viscous, dim);
-    add::<F>(add::<F>(pv, s.artificial, dim), s.external, dim)
+    let pva = add::<F>(pv, s.artificial, dim);
+    add::<F>(add::<F>(pva, s.external, dim), s.surface, dim)
+}
+
+/// Finishes fluid particle `a`'s sums after its neighbours: its surface-tension acceleration
+/// where the case has surface tension (`interaction::surface`).
+#[cube]
+#[inline(always)]
+pub fn finish<F: Real>(
+    s: &mut ForceSums<F>,
+    a: &ForcePoint<F>,
+    k: &ForceConsts<F>,
+    #[comptime] dim: u32,
+) {
+    if k.surface == 1u32 {
+        surface_acceleration::<F>(s, a.colour, k.sigma, a.rho, k.h, dim);
+    }
 }
 
 /// The density rate: continuity plus diffusion.
@@ -357,8 +405,9 @@ pub fn density_rate<F: Float>(s: &ForceSums<F>) -> F {
 }
 
 impl ForceSums<f64> {
-    /// Name and magnitude of each term, for diagnostics (conduction where `thermal`).
-    pub fn named(&self, thermal: bool) -> Vec<(&'static str, f64)> {
+    /// Name and magnitude of each term, for diagnostics (conduction where `thermal`, surface
+    /// tension where the case has it).
+    pub fn named(&self, thermal: bool, surface: bool) -> Vec<(&'static str, f64)> {
         let n = |v: &V3<f64>| (v.x * v.x + v.y * v.y + v.z * v.z).sqrt();
         let mut out = vec![
             ("continuity", self.continuity.abs()),
@@ -368,6 +417,9 @@ impl ForceSums<f64> {
             ("artificial viscosity", n(&self.artificial)),
             ("gravity and body force", n(&self.external)),
         ];
+        if surface {
+            out.push(("surface tension", n(&self.surface)));
+        }
         if thermal {
             out.push(("heat conduction", self.heat.abs()));
         }

@@ -15,6 +15,7 @@ pub mod gradient;
 pub mod heat;
 pub mod sample;
 pub mod shifting;
+pub mod surface;
 pub mod wall;
 
 use crate::codes::WALL;

@@ -20,8 +20,8 @@ use crate::geometry::{Region, face};
 use crate::heat::WallSchedule;
 use crate::materials::{Fluid, WallHeat};
 use crate::model::{
-    ArtificialViscosity, DensityDiffusion, DtCoefficients, ExpansionForm, LeavingPolicy, Model,
-    NumberDensity, Physics, Shifting, search_radius,
+    ArtificialViscosity, DensityDiffusion, DtCoefficients, ExpansionForm, Interface, LeavingPolicy,
+    Model, NumberDensity, Physics, Shifting, search_radius,
 };
 use crate::particles::{Kind, Particles};
 use crate::probes::{Gauge, Probe};
@@ -29,6 +29,7 @@ use crate::space::Space;
 use crate::vector::{Vector, dot, norm};
 use lahar_physics::eos::{Eos, cole_density};
 use lahar_physics::kernel::KernelConsts;
+use lahar_physics::timestep::capillary_limit;
 use std::collections::HashMap;
 
 /// A fluid's initial temperature (K) where the case gives none.
@@ -180,6 +181,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         measured_gradient,
     )?;
     physics.expansion = expansion.map(|e| e.form);
+    (physics.interfaces, physics.dt.capillary) = interfaces(&mut cx, f, &fluids, h)?;
     let eos: Vec<_> = fluids
         .iter()
         .map(|fl| fl.eos(physics.rest_expansion(fl)))
@@ -195,6 +197,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     physics.shifting = shifting(&mut cx, f, &fluids)?;
     if physics.shifting.is_some() {
         particles.enable_shift();
+    }
+    if !physics.interfaces.is_empty() {
+        particles.enable_surface();
     }
     let max_fraction = cx.default_f64("leaving.max_fraction", f.leaving.max_fraction, 0.05);
     cx.non_negative("leaving.max_fraction", max_fraction)?;
@@ -840,6 +845,7 @@ fn physics<const D: usize>(
             (true, None) => cx.default_f64("time.thermal_coefficient", None, 0.1),
             (false, None) => 0.1,
         },
+        capillary: f64::INFINITY,
     };
     for (k, v) in [
         ("time.force_coefficient", dt.force),
@@ -875,9 +881,83 @@ fn physics<const D: usize>(
         shifting: None,
         expansion: None,
         number_density: number_density(cx, f)?,
+        interfaces: Vec::new(),
         dt,
         max_density_deviation: max_dev,
     })
+}
+
+/// The case's interfaces with surface tension, and the capillary limit: the least over them of
+/// `C5 sqrt(rho_avg h^3 / (2 pi sigma))`, rho_avg their fluids' mean rest density.
+fn interfaces(
+    cx: &mut Ctx,
+    f: &CaseFile,
+    fluids: &[Fluid],
+    h: f64,
+) -> Result<(Vec<Interface>, f64), CaseError> {
+    let mut out: Vec<Interface> = Vec::new();
+    for (i, spec) in f.interfaces.iter().enumerate() {
+        let key = |k: &str| format!("interface[{i}].{k}");
+        let ids: Vec<u32> = spec
+            .fluids
+            .iter()
+            .map(|name| {
+                fluids
+                    .iter()
+                    .position(|fl| &fl.name == name)
+                    .map(|p| p as u32)
+                    .ok_or_else(|| cx.err(&key("fluids"), format!("no fluid named `{name}`")))
+            })
+            .collect::<Result<_, _>>()?;
+        let [a, b] = ids[..] else {
+            return Err(cx.err(
+                &key("fluids"),
+                "an interface is between two fluids: give two names",
+            ));
+        };
+        if a == b {
+            return Err(cx.err(
+                &key("fluids"),
+                "an interface is between two different fluids",
+            ));
+        }
+        if let Some(other) = out
+            .iter()
+            .find(|o| o.fluids.contains(&a) || o.fluids.contains(&b))
+        {
+            return Err(cx.err(
+                &key("fluids"),
+                format!(
+                    "a fluid has at most one interface with surface tension; `{}` and `{}` already have one",
+                    fluids[other.fluids[0] as usize].name, fluids[other.fluids[1] as usize].name
+                ),
+            ));
+        }
+        let sigma = cx.positive(&key("surface_tension"), spec.surface_tension)?;
+        out.push(Interface {
+            fluids: [a, b],
+            sigma,
+        });
+    }
+    let c5 = if out.is_empty() {
+        0.25
+    } else {
+        cx.default_f64(
+            "time.capillary_coefficient",
+            f.time.capillary_coefficient,
+            0.25,
+        )
+    };
+    cx.positive("time.capillary_coefficient", c5)?;
+    let capillary = out
+        .iter()
+        .map(|i| {
+            let rho_avg =
+                0.5 * (fluids[i.fluids[0] as usize].rho0 + fluids[i.fluids[1] as usize].rho0);
+            capillary_limit(c5, rho_avg, h, i.sigma)
+        })
+        .fold(f64::INFINITY, f64::min);
+    Ok((out, capillary))
 }
 
 /// The number-density form, the default of a case of several fluids.

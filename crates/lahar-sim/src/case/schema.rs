@@ -44,6 +44,18 @@ pub struct CaseFile {
     pub probes: Vec<ProbeSpec>,
     #[serde(default, rename = "gauge")]
     pub gauges: Vec<GaugeSpec>,
+    #[serde(default, rename = "interface")]
+    pub interfaces: Vec<InterfaceSpec>,
+}
+
+/// Surface tension between two fluids (`lahar_physics::interaction::surface`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InterfaceSpec {
+    /// The two fluids, by name.
+    pub fluids: Vec<String>,
+    /// sigma (N/m).
+    pub surface_tension: f64,
 }
 
 /// The region fluid particles may occupy (they are removed once outside it). Without `min`
@@ -371,6 +383,8 @@ pub struct TimeSpec {
     pub viscous_coefficient: Option<f64>,
     /// Coefficient C4 of the thermal limit `C4 h^2 rho cp / k` (0.1).
     pub thermal_coefficient: Option<f64>,
+    /// Coefficient C5 of the capillary limit `C5 sqrt(rho_avg h^3 / (2 pi sigma))` (0.25).
+    pub capillary_coefficient: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -87,6 +87,16 @@ pub const CORRECTION: Pass = Pass {
     limits: &[],
 };
 
+/// Each fluid particle's colour gradient toward its fluid's interface partner, where the case
+/// has surface tension (`lahar_physics::interaction::surface`).
+pub const SURFACE: Pass = Pass {
+    name: "surface",
+    shape: Shape::Gather,
+    reads: &["position", "density", "mass", "kind", "fluid"],
+    writes: &["colour_gradient"],
+    limits: &[],
+};
+
 /// Where the case conducts heat, also each fluid particle's temperature rate
 /// (`lahar_physics::interaction::heat`).
 pub const FORCE: Pass = Pass {
@@ -111,6 +121,7 @@ pub const FORCE: Pass = Pass {
         "specific_heat",
         "wall_thermal",
         "wall_heat_flux",
+        "colour_gradient",
     ],
     writes: &["acceleration", "density_rate", "temperature_rate"],
     limits: &[],
@@ -221,4 +232,4 @@ pub const SHIFTING: Pass = Pass {
 };
 
 /// One force evaluation, in order. The first three are what output shows.
-pub const EVALUATION: [Pass; 5] = [EOS, WALL, VISCOSITY, CORRECTION, FORCE];
+pub const EVALUATION: [Pass; 6] = [EOS, WALL, VISCOSITY, CORRECTION, SURFACE, FORCE];

@@ -7,8 +7,8 @@ use crate::neighbours::NeighbourList;
 use crate::particles::Kind;
 use crate::passes::gather::{HostParticles, Walker, force_consts};
 use lahar_physics::interaction::force::{
-    ForceConsts, ForceSums, acceleration, at_rest_density, density_rate, force_pair, force_sums,
-    packing,
+    ForceConsts, ForceSums, acceleration, at_rest_density, density_rate, finish, force_pair,
+    force_sums, packing,
 };
 use lahar_physics::interaction::heat::{buoyancy, temperature_rate};
 use lahar_physics::interaction::in_support;
@@ -46,6 +46,7 @@ fn sums_of<const D: usize, const SEVERAL: bool, const THERMAL: bool>(
             force_pair(&mut s, &home, &pb, &l_a, r, r2, consts, D as u32)
         }
     }
+    finish(&mut s, &home, consts, D as u32);
     s
 }
 

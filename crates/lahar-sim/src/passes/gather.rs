@@ -11,6 +11,7 @@ use crate::space::Space;
 use crate::vector::{Vector, dot};
 use lahar_physics::interaction::force::{ForceConsts, ForcePoint};
 use lahar_physics::interaction::lends_mirror_velocity;
+use lahar_physics::interaction::surface::NO_PARTNER;
 use lahar_physics::matrix::{M3, identity, upper_len};
 use lahar_physics::vector::V3;
 
@@ -91,6 +92,8 @@ pub struct HostParticles<'a, const D: usize> {
     pub c: &'a [f64],
     /// Correction matrices, `upper_len(D)` values per particle.
     pub l: &'a [f64],
+    /// Colour gradients where the case has surface tension (empty otherwise).
+    pub colour: &'a [Vector<D>],
     pub kind: &'a [u32],
     pub fluid: &'a [u32],
     pub fluids: &'a [Fluid],
@@ -122,6 +125,7 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             mu: f.scalar(c.mu),
             c: f.scalar(c.c),
             l: f.scalar(c.correction),
+            colour: model.particles.colour.map_or(&[], |id| f.vector::<D>(id)),
             kind: f.ints(c.kind),
             fluid: f.ints(c.fluid),
             fluids: &model.fluids,
@@ -186,6 +190,11 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             k,
             thermal,
             q,
+            colour: if self.colour.is_empty() {
+                V3::of(&[0.0; D])
+            } else {
+                V3::of(&self.colour[i])
+            },
         }
     }
 
@@ -241,5 +250,8 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         reference_temperature: phys.expansion.map_or(0.0, |e| e.reference_temperature),
         number_density: u32::from(phys.number_density.is_some()),
         repulsion: phys.number_density.map_or(0.0, |n| n.interface_repulsion),
+        surface: u32::from(!phys.interfaces.is_empty()),
+        partner: phys.partner(fluid as u32).map_or(NO_PARTNER, |p| p.0),
+        sigma: phys.partner(fluid as u32).map_or(0.0, |p| p.1),
     }
 }

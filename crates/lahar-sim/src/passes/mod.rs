@@ -13,6 +13,7 @@ pub mod force;
 pub mod gather;
 pub mod integrate;
 pub mod shifting;
+pub mod surface;
 pub mod timestep;
 pub mod viscosity;
 pub mod wall;

@@ -82,3 +82,15 @@ pub fn assert_bit_identical(
         }
     }
 }
+
+/// Each fluid particle's (id, position, density) of a 2-D model, by id.
+pub fn fluid_state(model: &lahar_sim::model::Model<2>) -> Vec<(u32, [f64; 2], f64)> {
+    use lahar_sim::particles::Kind;
+    let (c, f) = (model.particles.core, &model.particles.fields);
+    let mut v: Vec<(u32, [f64; 2], f64)> = (0..model.particles.len())
+        .filter(|&i| f.ints(c.kind)[i] == Kind::FLUID)
+        .map(|i| (f.ints(c.id)[i], f.vector::<2>(c.x)[i], f.scalar(c.rho)[i]))
+        .collect();
+    v.sort_by_key(|p| p.0);
+    v
+}

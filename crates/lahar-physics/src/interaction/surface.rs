@@ -1,0 +1,132 @@
+//! Surface tension between two fluids (PHYSICS.md §7), in the continuum-surface-force form of
+//! Adami, Hu & Adams (2010), which holds at density ratios of 1:1000.
+//!
+//! Each fluid particle `a` whose fluid has an interface with a partner fluid carries the
+//! gradient of its own fluid's colour (1 in its fluid, 0 in the partner), with the
+//! inter-particle colour weighted by density (Hu & Adams 2006):
+//! `grad C_a = -(1/V_a) sum_{b in partner} (V_a^2 + V_b^2) rho_a / (rho_a + rho_b) grad_a W_ab`.
+//! It points into `a`'s fluid. The weight gives the heavy side of an interface of 1:1000 all
+//! of the jump and the light side a thousandth: the force sits on the particles that can carry
+//! it. Where `|grad C_a| h` exceeds [`NORMAL_THRESHOLD`], `a` has the unit normal
+//! `n_a = grad C_a / |grad C_a|`; the curvature is the reproducing divergence of the normals
+//! over the neighbours that have one (a partner's normal points into the partner, and counts
+//! reversed): `kappa_a = dim sum_b V_b (n_a - n_b) . grad_a W_ab / sum_b V_b |r_ab| |grad_a W_ab|`,
+//! positive where `a`'s fluid bulges out (a drop, from inside). The force per volume is
+//! `sigma kappa_a grad C_a`, so the acceleration is `sigma kappa_a grad C_a / rho_a`: it
+//! pushes into the convex fluid, and a drop of radius `R` holds `sigma / R` (2-D) or
+//! `2 sigma / R` (3-D) more pressure than around it.
+
+use super::force::ForceSums;
+use super::in_support;
+use crate::codes::FLUID;
+use crate::kernel::wendland_f;
+use crate::math::Real;
+use crate::vector::{V3, add_scaled, dot, scaled, sub};
+use cubecl::prelude::*;
+
+/// `|grad C| h` from which a particle has an interface normal. A particle 2h from the
+/// interface sees the partner at the kernel's tail, with a colour gradient of a few hundredths
+/// of `1/h`, whose direction is noise.
+pub const NORMAL_THRESHOLD: f32 = 0.1;
+
+/// No partner fluid: the particle's fluid has no interface with surface tension.
+pub const NO_PARTNER: u32 = 0xFFFF_FFFF;
+
+/// Neighbour `b`'s contribution to fluid particle `a`'s colour gradient; `vol` is `m / rho`.
+#[cube]
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn colour_pair<F: Real>(
+    grad: &mut V3<F>,
+    vol_a: F,
+    rho_a: F,
+    partner: u32,
+    vol_b: F,
+    rho_b: F,
+    kind_b: u32,
+    fluid_b: u32,
+    r: V3<F>,
+    r2: F,
+    support2: F,
+    h: F,
+    f_norm: F,
+    #[comptime] dim: u32,
+) {
+    if in_support::<F>(r2, support2) && kind_b == FLUID && fluid_b == partner {
+        let fab = wendland_f::<F>(F::sqrt_of(r2) / h, f_norm);
+        let w = (vol_a * vol_a + vol_b * vol_b) / vol_a * rho_a / (rho_a + rho_b);
+        add_scaled::<F>(grad, F::new(0.0) - w * fab, r, dim);
+    }
+}
+
+/// Whether a colour gradient is strong enough to give a normal.
+#[cube]
+#[inline(always)]
+pub fn has_normal<F: Real>(grad: V3<F>, h: F, #[comptime] dim: u32) -> bool {
+    let limit = F::new(NORMAL_THRESHOLD) / h;
+    dot::<F>(grad, grad, dim) > limit * limit
+}
+
+/// The unit normal of a colour gradient that has one ([`has_normal`]).
+#[cube]
+#[inline(always)]
+pub fn unit<F: Real>(grad: V3<F>, #[comptime] dim: u32) -> V3<F> {
+    scaled::<F>(
+        F::new(1.0) / F::sqrt_of(dot::<F>(grad, grad, dim)),
+        grad,
+        dim,
+    )
+}
+
+/// The curvature sums of fluid particle `a` (`ForceSums::curvature` and `curvature_norm`),
+/// to which neighbour `b` adds where both have normals: `b` of `a`'s fluid (`same`) with its normal, of the partner
+/// with it reversed; nothing from other neighbours. `fab` is the kernel's `F_ab`, `vol_b` the
+/// neighbour's volume.
+#[cube]
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn curvature_pair<F: Real>(
+    s: &mut ForceSums<F>,
+    grad_a: V3<F>,
+    grad_b: V3<F>,
+    same: bool,
+    partner: bool,
+    vol_b: F,
+    r: V3<F>,
+    r2: F,
+    fab: F,
+    h: F,
+    #[comptime] dim: u32,
+) {
+    if (same || partner) && has_normal::<F>(grad_a, h, dim) && has_normal::<F>(grad_b, h, dim) {
+        let mut n_b = unit::<F>(grad_b, dim);
+        if partner {
+            n_b = scaled::<F>(F::new(-1.0), n_b, dim);
+        }
+        let dn = sub::<F>(unit::<F>(grad_a, dim), n_b, dim);
+        s.curvature += vol_b * fab * dot::<F>(dn, r, dim);
+        s.curvature_norm -= vol_b * fab * r2;
+    }
+}
+
+/// Sets the surface-tension acceleration `sigma kappa grad C / rho` of a particle with
+/// colour gradient `grad` from its curvature sums; zero without a normal or curvature.
+#[cube]
+#[inline(always)]
+pub fn surface_acceleration<F: Real>(
+    s: &mut ForceSums<F>,
+    grad: V3<F>,
+    sigma: F,
+    rho: F,
+    h: F,
+    #[comptime] dim: u32,
+) {
+    if s.curvature_norm > F::new(0.0) && has_normal::<F>(grad, h, dim) {
+        let mut d = F::new(2.0);
+        if dim == 3 {
+            d = F::new(3.0);
+        }
+        let kappa = d * s.curvature / s.curvature_norm;
+        s.surface = scaled::<F>(sigma * kappa / rho, grad, dim);
+    }
+}
