@@ -216,6 +216,7 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
     let mat = &model.fluids[fluid];
     let diffusion = phys.density_diffusion;
     let rest = phys.rest_expansion(mat);
+    let partner = phys.partner(fluid as u32);
     ForceConsts {
         h,
         f_norm: model.kernel.f_norm,
@@ -251,7 +252,7 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         number_density: u32::from(phys.number_density.is_some()),
         repulsion: phys.number_density.map_or(0.0, |n| n.interface_repulsion),
         surface: u32::from(!phys.interfaces.is_empty()),
-        partner: phys.partner(fluid as u32).map_or(NO_PARTNER, |p| p.0),
-        sigma: phys.partner(fluid as u32).map_or(0.0, |p| p.1),
+        partner: partner.map_or(NO_PARTNER, |p| p.0),
+        sigma: partner.map_or(0.0, |p| p.1),
     }
 }
