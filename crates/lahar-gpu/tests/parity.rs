@@ -356,7 +356,9 @@ fn shifting_parity<const D: usize>(name: &str) -> (usize, usize) {
     for (t, x) in model.particles.fields.scalar_mut(c.t).iter_mut().zip(&x) {
         *t = 300.0 + 40.0 * x[0] + 5.0 * (7.0 * x[D - 1]).sin();
     }
-    let dt = 1.0e-3;
+    // A step the case's own limits allow: a longer one flings the light fluid of a 1:1000
+    // case across several cells, beyond the neighbour lists both backends walk.
+    let dt = lahar_sim::passes::timestep::run(&model).dt().min(1.0e-3);
     let mut on_cpu = model.clone();
     let mut cpu = Cpu::default();
     cpu.restore_neighbours(&mut on_cpu);
@@ -433,6 +435,7 @@ fn shifting_kernels_match_the_cpu_pass_and_corrector_in_2d_and_3d() {
     for (shifted, still) in [
         shifting_parity::<2>("dam_break_2d"),
         shifting_parity::<3>("hydrostatic_3d"),
+        shifting_parity::<2>("two_layers"),
     ] {
         assert!(
             shifted > 0 && still > 0,
