@@ -176,6 +176,7 @@ fn force_source(
         (),
         (),
         (),
+        (),
         out,
         packed,
         several_rest_densities,

@@ -194,8 +194,20 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     force_parity::<2>("oil in water walls", &oil);
     // Water under air, 1:1000: the number-density form and the interface repulsion.
     force_parity::<2>("two_layers", &shipped("two_layers"));
-    // A drop with surface tension: the curvature and the surface-tension acceleration.
-    force_parity::<2>("laplace_drop", &shipped("laplace_drop"));
+    // A drop with surface tension: the curvature and the surface-tension acceleration, and
+    // in air (1:1000) the share of the tension each side takes and the pressure both share.
+    let drop = shipped("laplace_drop");
+    force_parity::<2>("laplace_drop", &drop);
+    let in_air = drop.source.replacen(
+        "name = \"ambient\"\nrho0 = 1000.0\n",
+        "name = \"ambient\"\nrho0 = 1.0\ngamma = 1.4\n",
+        1,
+    );
+    assert_ne!(in_air, drop.source);
+    force_parity::<2>(
+        "laplace_drop in air",
+        &Case::parse(&drop.path, in_air).unwrap(),
+    );
 }
 
 /// The colour gradients of a moving, compressed drop (`interaction::surface`).

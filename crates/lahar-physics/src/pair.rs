@@ -34,6 +34,18 @@ pub fn number_density_pressure<F: Float>(
     F::new(0.0) - (p_a / (sigma_a * sigma_a) + p_b / (sigma_b * sigma_b)) * f / m_a
 }
 
+/// The pressure that two particles of different fluids share across their interface (Hu &
+/// Adams 2006): `(rho_b P_a + rho_a P_b) / (rho_a + rho_b)`, the pressure that gives both sides
+/// the same acceleration `(P_a - P) / rho_a = (P - P_b) / rho_b`. Beside water, a particle of
+/// air then feels nearly its own pressure, not the water's: with each side's own pressure in
+/// the pair (Grenier's form), the air particles beside a drop of water at 1:1000 feel the
+/// Laplace pressure that the drop's outer rows hold and no tension of their own (they carry a
+/// thousandth of it), and they open a gap of a particle spacing between the fluids.
+#[cube]
+pub fn interface_pressure<F: Float>(p_a: F, rho_a: F, p_b: F, rho_b: F) -> F {
+    (rho_b * p_a + rho_a * p_b) / (rho_a + rho_b)
+}
+
 /// Grenier et al.'s (2009) repulsion between particles of different fluids, coefficient of
 /// `r_ab`: `-epsilon (|P_a|/sigma_a^2 + |P_b|/sigma_b^2) F_ab / m_a`, a push apart (`F_ab` is
 /// negative) of a small fraction `epsilon` of the pressure term, which keeps particles of one

@@ -249,6 +249,7 @@ fn water_consts(k: &KernelConsts) -> lahar_physics::interaction::force::ForceCon
         reference_temperature: 0.0,
         number_density: 0,
         repulsion: 0.0,
+        shared_pressure: 0,
         surface: 0,
         partner: lahar_physics::interaction::surface::NO_PARTNER,
         sigma: 0.0,

@@ -92,10 +92,12 @@ pub struct Expansion {
 }
 
 /// Several fluids in the number-density form (`lahar_physics::interaction::force`), with
-/// Grenier's repulsion `interface_repulsion` between particles of different fluids.
+/// Grenier's repulsion `interface_repulsion` between particles of different fluids, and
+/// whether such a pair shares one pressure (`lahar_physics::pair::interface_pressure`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NumberDensity {
     pub interface_repulsion: f64,
+    pub shared_pressure: bool,
 }
 
 /// Surface tension `sigma` (N/m) between two fluids (`lahar_physics::interaction::surface`).

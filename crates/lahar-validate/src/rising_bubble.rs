@@ -50,9 +50,11 @@ struct Rise {
     diameter: f64,
     /// The magnitude of gravity.
     gravity: f64,
+    /// Over the whole run, from `diagnostics.csv`.
     mean_dt: f64,
-    /// Simulated over wall-clock time.
-    time_ratio: f64,
+    /// Simulated over wall-clock time of the steps this command ran; none where the run was
+    /// already complete.
+    time_ratio: Option<f64>,
 }
 
 /// The time `series` first reaches `level`, by linear interpolation.
@@ -126,14 +128,11 @@ fn rise_run<const D: usize>(
     let up = D - 1;
     let lid = box_span(case, up).ok_or("the case has no tank")?.1;
     let end = initial.run.end_time;
-    let mut dts = (0.0, 0u64);
     let (mut wall, mut simulated) = (0.0, 0.0);
     let mut clock = std::time::Instant::now();
     let mut run = run_to_end::<D>(case, dir, Some(CHECKPOINT_EVERY), ctl, |r| {
         on_step(r.sim.time, end);
-        let dt = r.sim.last.as_ref().map_or(0.0, |i| i.dt);
-        dts = (dts.0 + dt, dts.1 + 1);
-        simulated += dt;
+        simulated += r.sim.last.as_ref().map_or(0.0, |i| i.dt);
         wall += clock.elapsed().as_secs_f64();
         clock = std::time::Instant::now();
     })?;
@@ -146,6 +145,11 @@ fn rise_run<const D: usize>(
         .windows(3)
         .map(|w| (w[1].0, (w[2].1 - w[0].1) / (w[2].0 - w[0].0)))
         .collect();
+    // Over the whole run, resumed parts included: the last row's time over its step count.
+    let mean_dt = diagnostics
+        .points("t", "step")
+        .and_then(|rows| rows.last().copied())
+        .map_or(f64::NAN, |(t, steps)| t / steps.max(1.0));
     let y0 = height.first().map_or(0.0, |p| p.1);
     let (start, stop) = (y0 + 1.5 * diameter, lid - diameter);
     let window = first_reaching(&height, start)
@@ -174,8 +178,8 @@ fn rise_run<const D: usize>(
         last: gas_at.iter().map(|p| (p[0], p[up])).collect(),
         diameter,
         gravity: m.physics.gravity.iter().map(|g| g * g).sum::<f64>().sqrt(),
-        mean_dt: dts.0 / dts.1.max(1) as f64,
-        time_ratio: simulated / wall.max(f64::MIN_POSITIVE),
+        mean_dt,
+        time_ratio: (simulated > 0.0).then(|| simulated / wall.max(f64::MIN_POSITIVE)),
     })
 }
 
@@ -213,7 +217,8 @@ pub fn validate<const D: usize>(
         r.value(&format!("{tag}_mean_dt"), format!("{:.3e}", rise.mean_dt));
         r.value(
             &format!("{tag}_time_ratio"),
-            format!("1:{:.0}", 1.0 / rise.time_ratio),
+            rise.time_ratio
+                .map_or("none".into(), |ratio| format!("1:{:.0}", 1.0 / ratio)),
         );
     }
     if D == 2 {

@@ -161,8 +161,8 @@ fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
 #[test]
 fn a_coarse_drop_holds_its_laplace_pressure() {
     // The shipped 2-D drop at 10 dp across its radius, to t = 1 s, at density ratios 1 and
-    // 1000. Measured: +8.0 % and +7.8 %, spurious RMS 1.1e-2 and 0.105 of the capillary
-    // speed (the validation at 20 dp: -5.5 % and -24 %, README).
+    // 1000: the validation's bar of 2 % on the jump. Measured: -0.28 % and +0.86 %, spurious
+    // RMS 5.2e-3 and 0.23 of the capillary speed (the validation at 20 dp: README).
     let coarse = shipped_with("laplace_drop", &[("dp", "0.01"), ("end", "1.0")]);
     let dir = temp_dir("laplace-drop");
     let report = laplace_drop::validate::<2>(
@@ -174,9 +174,13 @@ fn a_coarse_drop_holds_its_laplace_pressure() {
     .unwrap();
     eprintln!("{}", report.result_line());
     let value = |key: &str| value_of(&report, key);
-    for (tag, spurious) in [("ratio1", (5e-3, 3e-2)), ("ratio1000", (5e-2, 0.2))] {
+    for (tag, spurious) in [("ratio1", (2e-3, 1e-2)), ("ratio1000", (0.1, 0.4))] {
         let err = value(&format!("{tag}_jump_err"));
-        assert!(err > 0.03 && err < 0.13, "{tag}: {:?}", report.values);
+        assert!(
+            err.abs() < laplace_drop::TOLERANCE,
+            "{tag}: {:?}",
+            report.values
+        );
         let rms = value(&format!("{tag}_spurious_rms"));
         assert!(
             rms > spurious.0 && rms < spurious.1,
@@ -189,11 +193,9 @@ fn a_coarse_drop_holds_its_laplace_pressure() {
 
 #[test]
 fn the_shipped_drop_oscillates_near_its_capillary_period() {
-    // The shipped mode-2 drop (10 dp across its radius) over its 9 s. Measured: 5 zero
-    // crossings, the period from them 3.6016 s against 3.6089 (-0.2 %), the first crossing at
-    // 1.010 s against a quarter period of 0.902 (+12 %). The fitted damped cosine misses the
-    // curve by 29 % of its amplitude (the swings grow from 0.43 to 0.87 of the initial), so
-    // the validation does not pass: README, Known limitations.
+    // The shipped mode-2 drop (10 dp across its radius) over its 9 s: the validation's bars.
+    // Measured: the fitted period 3.5999 s against 3.6089 (-0.25 %), the fit's residual 8.5 %
+    // of its amplitude, 5 zero crossings, the period from them 3.4937 s (-3.2 %).
     let dir = temp_dir("oscillating-drop");
     let report = oscillating_drop::validate(
         &shipped("oscillating_drop"),
@@ -211,19 +213,14 @@ fn the_shipped_drop_oscillates_near_its_capillary_period() {
         "{:?}",
         report.values
     );
-    assert!(
-        (value("first_crossing_s") / value("quarter_period_s") - 1.0).abs() < 0.2,
-        "{:?}",
-        report.values
-    );
+    assert!(report.passed, "{:?}", report.values);
     assert!(report.figures.iter().all(|f| f.is_file()));
 }
 
 #[test]
 fn a_coarse_bubble_rises_and_keeps_its_gas() {
     // The shipped 2-D bubble at 8 particles across its diameter, to t = 3 s. Measured: its
-    // centroid rises at 0.286 m/s between t = 1 and 3 s (at 16 across: 0.243 m/s), the gas's
-    // volume changes by +0.16 %, nothing is removed.
+    // centroid rises at 0.2295 m/s between t = 1 and 3 s, nothing is removed.
     let coarse = shipped_with("rising_bubble_2d", &[("dp", "0.0625"), ("end", "3.0")]);
     let dir = temp_dir("rising-bubble");
     let stop = AtomicBool::new(false);
@@ -237,8 +234,9 @@ fn a_coarse_bubble_rises_and_keeps_its_gas() {
         diagnostics.column(column).unwrap()[row]
     };
     let rise = (at("y_gas", 3.0) - at("y_gas", 1.0)) / 2.0;
-    assert!(rise > 0.24 && rise < 0.33, "rise velocity {rise}");
     let volume = at("volume_gas", 3.0) / at("volume_gas", 0.0) - 1.0;
+    eprintln!("rise velocity {rise:.4} m/s, gas volume {volume:+.4}");
+    assert!(rise > 0.2 && rise < 0.26, "rise velocity {rise}");
     assert!(volume.abs() < 0.01, "gas volume changed by {volume}");
     assert_eq!(at("removed", 3.0), 0.0);
 }

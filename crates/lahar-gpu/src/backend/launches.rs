@@ -140,6 +140,12 @@ impl<R: Runtime> Gpu<R> {
                 .physics
                 .number_density
                 .map_or(0.0, |n| n.interface_repulsion) as f32,
+            u32::from(
+                model
+                    .physics
+                    .number_density
+                    .is_some_and(|n| n.shared_pressure),
+            ),
             u32::from(!model.physics.interfaces.is_empty()),
             force::Rates::<f32>::bind(self),
             packed.arg(),

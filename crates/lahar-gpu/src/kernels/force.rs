@@ -224,8 +224,9 @@ impl<F: Real> Gather<F> for State<F> {
 }
 
 /// `diffusion`, `hydrostatic`, `artificial`, `wall_normal`, `correct`, `measure` and
-/// `number_density` and `surface` are 0 or 1 (`repulsion` the interface repulsion of the
-/// number-density form, `surface` whether the case has surface tension);
+/// `number_density`, `shared_pressure` and `surface` are 0 or 1 (`repulsion` the interface
+/// repulsion of the number-density form, `shared_pressure` whether a pair of different fluids
+/// shares one pressure there, `surface` whether the case has surface tension);
 /// `alpha` is the artificial viscosity's alpha, `wall_alpha` its alpha in pairs with walls,
 /// `wall_normal` whether those damp only the relative velocity along the wall's normal;
 /// `several_rest_densities` whether fluid particles' rest densities differ
@@ -250,6 +251,7 @@ pub fn force<F: Real>(
     measure: u32,
     number_density: u32,
     repulsion: F,
+    shared_pressure: u32,
     surface: u32,
     out: &mut Rates<F>,
     packed: &mut Array<F>,
@@ -296,6 +298,7 @@ pub fn force<F: Real>(
             reference_temperature: s.constants[row + REFERENCE_TEMPERATURE],
             number_density,
             repulsion,
+            shared_pressure,
             surface,
             partner: partner_of::<F>(s.constants[row + PARTNER]),
             sigma: s.constants[row + SIGMA],

@@ -30,11 +30,10 @@ bound! {
     }
 }
 
-/// The home particle's volume, density and partner fluid, and the kernel's constants.
+/// The home particle's volume and partner fluid, and the kernel's constants.
 #[derive(CubeType)]
 pub struct Home<F: Float> {
     pub vol: F,
-    pub rho: F,
     pub partner: u32,
     pub support2: F,
     pub h: F,
@@ -59,10 +58,8 @@ impl<F: Real> Gather<F> for State<F> {
             colour_pair::<F>(
                 sums,
                 home.vol,
-                home.rho,
                 home.partner,
                 this.m[b] / this.rho[b],
-                this.rho[b],
                 this.kind[b],
                 this.fluid[b],
                 r,
@@ -91,7 +88,6 @@ pub fn surface<F: Real>(
     if a < s.rho.len() && s.kind[a] == FLUID {
         let home = Home::<F> {
             vol: s.m[a] / s.rho[a],
-            rho: s.rho[a],
             partner: s.partners[s.fluid[a] as usize],
             support2: F::new(4.0) * h * h,
             h,

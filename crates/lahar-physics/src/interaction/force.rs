@@ -12,6 +12,8 @@
 //! term is `-(1/m_a) sum_b (P_a/sigma_a^2 + P_b/sigma_b^2) grad_a W_ab`, with Grenier's
 //! repulsion between different fluids beside it (`pair::number_density_pressure`,
 //! `pair::interface_repulsion`). Within one fluid of uniform mass both are the mass form.
+//! Where the case asks (`shared_pressure`), a pair of different fluids puts the pressure both
+//! share, `pair::interface_pressure` (Hu & Adams 2006), in place of `P_a` and `P_b`.
 //! Grenier and GPUSPH take `sigma` as the kernel sum over all neighbours and the density as
 //! the same-fluid Shepard mass over a volume from continuity, `M / omega`; with a uniform
 //! mass per fluid that density is `m_a / omega_a`, which this rate form carries as `m_a
@@ -118,6 +120,9 @@ pub struct ForceConsts<F: Float> {
     /// fluids; the module's header), 0 or 1, and the interface repulsion's `epsilon` there.
     pub number_density: u32,
     pub repulsion: F,
+    /// Whether a pair of different fluids shares one pressure (`pair::interface_pressure`),
+    /// 0 or 1; each its own otherwise.
+    pub shared_pressure: u32,
     /// Whether the case has surface tension (0 or 1), the interface partner of the particle's
     /// fluid (`surface::NO_PARTNER` for none) and the interface's sigma.
     pub surface: u32,
@@ -260,6 +265,12 @@ pub fn force_pair<F: Real>(
             let sigma_b = rho_b / m_b;
             p_coef = pair::number_density_pressure::<F>(a.m, a.p, sigma_a, b.p, sigma_b, fab);
             if rel == OTHER_FLUID {
+                if k.shared_pressure == 1u32 {
+                    let shared = pair::interface_pressure::<F>(a.p, a.rho, b.p, rho_b);
+                    p_coef = pair::number_density_pressure::<F>(
+                        a.m, shared, sigma_a, shared, sigma_b, fab,
+                    );
+                }
                 p_coef += pair::interface_repulsion::<F>(
                     k.repulsion,
                     a.m,

@@ -2,17 +2,31 @@
 //! Adami, Hu & Adams (2010), which holds at density ratios of 1:1000.
 //!
 //! Each fluid particle `a` whose fluid has an interface with a partner fluid carries the
-//! gradient of its own fluid's colour (1 in its fluid, 0 in the partner), with the
-//! inter-particle colour weighted by density (Hu & Adams 2006):
-//! `grad C_a = -(1/V_a) sum_{b in partner} (V_a^2 + V_b^2) rho_a / (rho_a + rho_b) grad_a W_ab`.
-//! It points into `a`'s fluid. The weight gives the heavy side of an interface of 1:1000 all
-//! of the jump and the light side a thousandth: the force sits on the particles that can carry
-//! it. Where `|grad C_a| h` exceeds [`NORMAL_THRESHOLD`], `a` has the unit normal
-//! `n_a = grad C_a / |grad C_a|`; the curvature is the reproducing divergence of the normals
-//! over the neighbours that have one (a partner's normal points into the partner, and counts
-//! reversed): `kappa_a = dim sum_b V_b (n_a - n_b) . grad_a W_ab / sum_b V_b |r_ab| |grad_a W_ab|`,
-//! positive where `a`'s fluid bulges out (a drop, from inside). The force per volume is
-//! `sigma kappa_a grad C_a`, so the acceleration is `sigma kappa_a grad C_a / rho_a`: it
+//! gradient of its own fluid's colour (1 in its fluid, 0 in the partner):
+//! `grad C_a = -(1/V_a) sum_{b in partner} (V_a^2 + V_b^2) / 2 grad_a W_ab`.
+//! It points into `a`'s fluid. Of the force, each side of the interface takes the share
+//! `2 rho_a / (rho_a + rho_p)` of the rest densities ([`tension_share`]): the inter-particle
+//! density weighting of Hu & Adams (2006), which gives the heavy side of an interface of
+//! 1:1000 all of the jump and the light side a thousandth, so that the force sits on the
+//! particles that can carry it. It weights the force only. The normals and the threshold that
+//! gives them read the gradient unweighted: weighted, the light side's gradient is a
+//! thousandth of the heavy side's, falls below the threshold, and leaves the heavy side's
+//! curvature one-sided (on particles in rings at R = 10 dp, at 1:1000, the force balance then
+//! reads 1.147 sigma / R, with the light side's normals 1.097, at 20 dp 1.045). Where
+//! `|grad C_a| h` exceeds [`NORMAL_THRESHOLD`], `a` has the unit normal
+//! `n_a = grad C_a / |grad C_a|`; the curvature is the divergence of the normals over the
+//! neighbours that have one (a partner's normal points into the partner, and counts reversed),
+//! normalised by the kernel moment across the normal:
+//! `kappa_a = (dim - 1) sum_b V_b (n_a - n_b) . grad_a W_ab / sum_b V_b (-F_ab) (r_ab^2 - (r_ab . n_a)^2)`,
+//! positive where `a`'s fluid bulges out (a drop, from inside). The gradient of a unit normal
+//! field lies across the normal (`(dim - 1) kappa` is its trace there), so the sum above reads
+//! only the moment across it. Adami et al. divide by the whole moment `tr M` and multiply by
+//! `dim`, which is exact only where `M` is isotropic: the neighbours that have normals lie in a
+//! band along the interface, whose moment across the normal exceeds `tr M / dim`. On particles
+//! in rings (a smooth interface, R = 10 to 40 dp) that form reads `kappa R` 1.30 to 1.33 at
+//! every resolution; this one, the two sides' mean, 1.001 to 1.005 (`tests/surface.rs`). The
+//! force per volume is
+//! `share sigma kappa_a grad C_a`, so the acceleration is `share sigma kappa_a grad C_a / rho_a`: it
 //! pushes into the convex fluid, and a drop of radius `R` holds `sigma / R` (2-D) or
 //! `2 sigma / R` (3-D) more pressure than around it.
 
@@ -24,10 +38,19 @@ use crate::math::Real;
 use crate::vector::{V3, add_scaled, dot, scaled, sub};
 use cubecl::prelude::*;
 
-/// `|grad C| h` from which a particle has an interface normal. A particle 2h from the
-/// interface sees the partner at the kernel's tail, with a colour gradient of a few hundredths
-/// of `1/h`, whose direction is noise.
-pub const NORMAL_THRESHOLD: f32 = 0.1;
+/// `|grad C| h` from which a particle has an interface normal: beyond the second row from a
+/// smooth interface the gradient falls below 0.05 / h, and its direction turns to noise where
+/// the particles are disordered. A higher threshold drops force: at 0.1 (the rows within about
+/// 1.5 dp of the interface), on particles in rings, the gradient's integral across the
+/// interface is 0.93 of its whole and so is the jump.
+pub const NORMAL_THRESHOLD: f32 = 0.02;
+
+/// The share `2 rho_a / (rho_a + rho_p)` of an interface's tension that particles of rest
+/// density `rho_a` take against a partner of rest density `rho_p`: 1 each at a density ratio of
+/// 1, 2 and 0 in the limit of a heavy and a light fluid.
+pub fn tension_share(rho_a: f64, rho_p: f64) -> f64 {
+    2.0 * rho_a / (rho_a + rho_p)
+}
 
 /// No partner fluid: the particle's fluid has no interface with surface tension.
 pub const NO_PARTNER: u32 = 0xFFFF_FFFF;
@@ -39,10 +62,8 @@ pub const NO_PARTNER: u32 = 0xFFFF_FFFF;
 pub fn colour_pair<F: Real>(
     grad: &mut V3<F>,
     vol_a: F,
-    rho_a: F,
     partner: u32,
     vol_b: F,
-    rho_b: F,
     kind_b: u32,
     fluid_b: u32,
     r: V3<F>,
@@ -54,7 +75,7 @@ pub fn colour_pair<F: Real>(
 ) {
     if in_support::<F>(r2, support2) && kind_b == FLUID && fluid_b == partner {
         let fab = wendland_f::<F>(F::sqrt_of(r2) / h, f_norm);
-        let w = (vol_a * vol_a + vol_b * vol_b) / vol_a * rho_a / (rho_a + rho_b);
+        let w = (vol_a * vol_a + vol_b * vol_b) / (F::new(2.0) * vol_a);
         add_scaled::<F>(grad, F::new(0.0) - w * fab, r, dim);
     }
 }
@@ -103,14 +124,17 @@ pub fn curvature_pair<F: Real>(
         if partner {
             n_b = scaled::<F>(F::new(-1.0), n_b, dim);
         }
-        let dn = sub::<F>(unit::<F>(grad_a, dim), n_b, dim);
+        let n_a = unit::<F>(grad_a, dim);
+        let dn = sub::<F>(n_a, n_b, dim);
+        let along = dot::<F>(r, n_a, dim);
         s.curvature += vol_b * fab * dot::<F>(dn, r, dim);
-        s.curvature_norm -= vol_b * fab * r2;
+        s.curvature_norm -= vol_b * fab * (r2 - along * along);
     }
 }
 
 /// Sets the surface-tension acceleration `sigma kappa grad C / rho` of a particle with
-/// colour gradient `grad` from its curvature sums; zero without a normal or curvature.
+/// colour gradient `grad` from its curvature sums; zero without a normal or curvature. `sigma`
+/// is the particle's share of the interface's tension ([`tension_share`]).
 #[cube]
 #[inline(always)]
 pub fn surface_acceleration<F: Real>(
@@ -122,11 +146,11 @@ pub fn surface_acceleration<F: Real>(
     #[comptime] dim: u32,
 ) {
     if s.curvature_norm > F::new(0.0) && has_normal::<F>(grad, h, dim) {
-        let mut d = F::new(2.0);
+        let mut across = F::new(1.0);
         if dim == 3 {
-            d = F::new(3.0);
+            across = F::new(2.0);
         }
-        let kappa = d * s.curvature / s.curvature_norm;
+        let kappa = across * s.curvature / s.curvature_norm;
         s.surface = scaled::<F>(sigma * kappa / rho, grad, dim);
     }
 }

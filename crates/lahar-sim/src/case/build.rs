@@ -12,7 +12,7 @@ use super::pieces::{
     FluidNames, Frame, Piece, bounding_domain, check_wall_overlap, extent_along, pieces,
     resolve_overlaps, walls_outside,
 };
-use super::schema::{CaseFile, Formulation, KernelGradient, WallDissipation};
+use super::schema::{CaseFile, Formulation, InterfacePressure, KernelGradient, WallDissipation};
 use super::sensors::{build_probes, gauges};
 use super::sizing::{GIB, available_memory, bytes_per_particle, estimate_count};
 use super::thermal;
@@ -1005,19 +1005,30 @@ fn number_density(cx: &mut Ctx, f: &CaseFile) -> Result<Option<NumberDensity>, C
         }
     });
     if formulation == Formulation::Mass {
-        if spec.interface_repulsion.is_some() {
-            return Err(cx.err(
-                "multifluid.interface_repulsion",
-                "the interface repulsion belongs to the number-density formulation: leave it out or set `formulation = \"number_density\"`",
-            ));
+        for (key, given) in [
+            ("interface_repulsion", spec.interface_repulsion.is_some()),
+            ("interface_pressure", spec.interface_pressure.is_some()),
+        ] {
+            if given {
+                return Err(cx.err(
+                    &format!("multifluid.{key}"),
+                    format!("the {} belongs to the number-density formulation: leave it out or set `formulation = \"number_density\"`", key.replace('_', " ")),
+                ));
+            }
         }
         return Ok(None);
     }
     let key = "multifluid.interface_repulsion";
     let epsilon = cx.default_f64(key, spec.interface_repulsion, INTERFACE_REPULSION);
     cx.non_negative(key, epsilon)?;
+    let pressure = spec.interface_pressure.unwrap_or_else(|| {
+        cx.defaults
+            .push(("multifluid.interface_pressure".into(), "\"own\"".into()));
+        InterfacePressure::Own
+    });
     Ok(Some(NumberDensity {
         interface_repulsion: epsilon,
+        shared_pressure: pressure == InterfacePressure::Shared,
     }))
 }
 

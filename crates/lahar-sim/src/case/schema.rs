@@ -350,6 +350,20 @@ pub struct MultiFluidSpec {
     /// Grenier's repulsion between particles of different fluids, a fraction of their
     /// pressure term (default 0.01).
     pub interface_repulsion: Option<f64>,
+    /// The pressure a pair of different fluids takes (default `own`).
+    pub interface_pressure: Option<InterfacePressure>,
+}
+
+/// The pressure in the number-density pressure term between particles of different fluids
+/// (`lahar_physics::pair::interface_pressure`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InterfacePressure {
+    /// Each its own (Grenier et al. 2009).
+    Own,
+    /// The density-weighted pressure both share (Hu & Adams 2006): a drop of water in air
+    /// holds its Laplace pressure without a gap opening around it.
+    Shared,
 }
 
 /// The SPH form of continuity and the pressure term.

@@ -11,7 +11,7 @@ use crate::space::Space;
 use crate::vector::{Vector, dot};
 use lahar_physics::interaction::force::{ForceConsts, ForcePoint};
 use lahar_physics::interaction::lends_mirror_velocity;
-use lahar_physics::interaction::surface::NO_PARTNER;
+use lahar_physics::interaction::surface::{NO_PARTNER, tension_share};
 use lahar_physics::matrix::{M3, identity, upper_len};
 use lahar_physics::vector::V3;
 
@@ -251,8 +251,11 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         reference_temperature: phys.expansion.map_or(0.0, |e| e.reference_temperature),
         number_density: u32::from(phys.number_density.is_some()),
         repulsion: phys.number_density.map_or(0.0, |n| n.interface_repulsion),
+        shared_pressure: u32::from(phys.number_density.is_some_and(|n| n.shared_pressure)),
         surface: u32::from(!phys.interfaces.is_empty()),
         partner: partner.map_or(NO_PARTNER, |p| p.0),
-        sigma: partner.map_or(0.0, |p| p.1),
+        sigma: partner.map_or(0.0, |(p, sigma)| {
+            sigma * tension_share(mat.rho0, model.fluids[p as usize].rho0)
+        }),
     }
 }

@@ -1,6 +1,6 @@
 //! Surface pass (PHYSICS.md §7): each fluid particle's colour gradient toward the interface
-//! partner of its fluid (`lahar_physics::interaction::surface`), from its neighbours' volumes
-//! and densities; zero for a fluid without one.
+//! partner of its fluid (`lahar_physics::interaction::surface`), from its neighbours' volumes;
+//! zero for a fluid without one.
 
 use crate::model::Model;
 use crate::neighbours::NeighbourList;
@@ -47,10 +47,8 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
                             colour_pair(
                                 &mut g,
                                 vol_a,
-                                rho[a],
                                 partner,
                                 mass[b] / rho[b],
-                                rho[b],
                                 kind[b],
                                 fluid[b],
                                 r,
