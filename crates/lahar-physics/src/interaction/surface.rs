@@ -25,10 +25,9 @@
 //! band along the interface, whose moment across the normal exceeds `tr M / dim`. On particles
 //! in rings (a smooth interface, R = 10 to 40 dp) that form reads `kappa R` 1.30 to 1.33 at
 //! every resolution; this one, the two sides' mean, 1.001 to 1.005 (`tests/surface.rs`). The
-//! force per volume is
-//! `share sigma kappa_a grad C_a`, so the acceleration is `share sigma kappa_a grad C_a / rho_a`: it
-//! pushes into the convex fluid, and a drop of radius `R` holds `sigma / R` (2-D) or
-//! `2 sigma / R` (3-D) more pressure than around it.
+//! force per volume is `share sigma kappa_a grad C_a`, so the acceleration is
+//! `share sigma kappa_a grad C_a / rho_a`: it pushes into the convex fluid, and a drop of
+//! radius `R` holds `sigma / R` (2-D) or `2 sigma / R` (3-D) more pressure than around it.
 
 use super::force::ForceSums;
 use super::in_support;
@@ -38,11 +37,11 @@ use crate::math::Real;
 use crate::vector::{V3, add_scaled, dot, scaled, sub};
 use cubecl::prelude::*;
 
-/// `|grad C| h` from which a particle has an interface normal: beyond the second row from a
-/// smooth interface the gradient falls below 0.05 / h, and its direction turns to noise where
-/// the particles are disordered. A higher threshold drops force: at 0.1 (the rows within about
-/// 1.5 dp of the interface), on particles in rings, the gradient's integral across the
-/// interface is 0.93 of its whole and so is the jump.
+/// `|grad C| h` from which a particle has an interface normal; further from the interface the
+/// gradient's direction is noise. At 0.1 only the rows within about 1.5 dp of the interface
+/// had normals, and on particles in rings they held 0.93 of the gradient's integral across it,
+/// and so 0.93 of the jump; at this threshold the third row counts too and the integral is
+/// whole (1.00 to 1.01).
 pub const NORMAL_THRESHOLD: f32 = 0.02;
 
 /// The share `2 rho_a / (rho_a + rho_p)` of an interface's tension that particles of rest
