@@ -259,19 +259,17 @@ pub fn force_pair<F: Real>(
             s.diffusion +=
                 pair::density_diffusion::<F>(k.delta_h_c0, a.rho, b.rho, hydro, b.m / b.rho, fab);
         }
-        let mut p_coef = pair::pressure::<F>(m_b, a.p, a.rho, b.p, rho_b, fab);
-        if k.number_density == 1u32 {
+        let p_coef = if k.number_density == 1u32 {
             let sigma_a = a.rho / a.m;
             let sigma_b = rho_b / m_b;
-            p_coef = pair::number_density_pressure::<F>(a.m, a.p, sigma_a, b.p, sigma_b, fab);
+            let (mut p_a, mut p_b) = (a.p, b.p);
+            if rel == OTHER_FLUID && k.shared_pressure == 1u32 {
+                p_a = pair::interface_pressure::<F>(a.p, a.rho, b.p, rho_b);
+                p_b = p_a;
+            }
+            let mut coef = pair::number_density_pressure::<F>(a.m, p_a, sigma_a, p_b, sigma_b, fab);
             if rel == OTHER_FLUID {
-                if k.shared_pressure == 1u32 {
-                    let shared = pair::interface_pressure::<F>(a.p, a.rho, b.p, rho_b);
-                    p_coef = pair::number_density_pressure::<F>(
-                        a.m, shared, sigma_a, shared, sigma_b, fab,
-                    );
-                }
-                p_coef += pair::interface_repulsion::<F>(
+                coef += pair::interface_repulsion::<F>(
                     k.repulsion,
                     a.m,
                     a.p,
@@ -281,7 +279,10 @@ pub fn force_pair<F: Real>(
                     fab,
                 );
             }
-        }
+            coef
+        } else {
+            pair::pressure::<F>(m_b, a.p, a.rho, b.p, rho_b, fab)
+        };
         add_scaled::<F>(&mut s.pressure, p_coef, dir, dim);
         // A wall lends the fluid particle its own viscosity and sound speed.
         let mut mu_b = b.mu;
