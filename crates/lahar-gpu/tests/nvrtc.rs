@@ -140,6 +140,7 @@ fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
         (),
         (),
         (),
+        (),
         scheduled,
         dim,
     ))
@@ -163,6 +164,7 @@ fn force_source(
         state,
         grid,
         terms,
+        (),
         (),
         (),
         (),

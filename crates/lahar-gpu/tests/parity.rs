@@ -297,12 +297,17 @@ fn wall_parity<const D: usize>(name: &str) {
     // rounding, as on a lattice with h = 1.5 dp) has a Shepard weight near 1e-60 in f64 and
     // zero in f32: its pressure is then undefined, and acts on no fluid. Such walls are left out.
     let x = &f.real[c.x.0].data;
+    let fluid = f.ints(c.fluid);
     let full = 1.0 / model.dp.powi(D as i32);
-    let weight = |w: usize| -> f64 {
+    // The Shepard weight of wall `w`'s neighbours of fluid `of` (all with `None`).
+    let weight_of = |w: usize, of: Option<u32>| -> f64 {
         cpu_backend
             .neighbours
             .of(w)
             .iter()
+            .filter(|&&b| {
+                kinds[b as usize] == Kind::FLUID && of.is_none_or(|k| fluid[b as usize] == k)
+            })
             .map(|&b| {
                 let r = model.space.delta(
                     &std::array::from_fn(|k| x[w * D + k]),
@@ -314,7 +319,7 @@ fn wall_parity<const D: usize>(name: &str) {
             .sum()
     };
     let walls: Vec<usize> = (0..n)
-        .filter(|&i| kinds[i] == Kind::WALL && weight(i) > 1e-6 * full)
+        .filter(|&i| kinds[i] == Kind::WALL && weight_of(i, None) > 1e-6 * full)
         .collect();
     let max_abs = |v: &[f64], of: &[usize], comps: usize| {
         of.iter()
@@ -348,12 +353,38 @@ fn wall_parity<const D: usize>(name: &str) {
         worst_v < 1e-5 * scale_v,
         "{name}: mirror velocity differs by {worst_v:e}"
     );
+    // With several fluids, the pressure each wall shows each fluid, over the pairs of a wall
+    // and a fluid it has neighbours of.
+    if let Some(id) = model.particles.fluid_walls {
+        let fluids = model.fluids.len();
+        let (seen_cpu, seen_gpu) = (f.scalar(id), g.scalar(id));
+        let pairs: Vec<usize> = walls
+            .iter()
+            .flat_map(|&w| (0..fluids).map(move |k| (w, k)))
+            .filter(|&(w, k)| weight_of(w, Some(k as u32)) > 1e-6 * full)
+            .map(|(w, k)| w * fluids + k)
+            .collect();
+        let scale = max_abs(seen_cpu, &pairs, 1);
+        let worst = pairs
+            .iter()
+            .map(|&i| (seen_gpu[i] - seen_cpu[i]).abs())
+            .fold(0.0f64, f64::max);
+        eprintln!(
+            "{name}: {} wall-fluid pairs: max |dp| = {worst:.3e} of {scale:.3e}",
+            pairs.len()
+        );
+        assert!(
+            !pairs.is_empty() && worst < 1e-5 * scale,
+            "{name}: the pressure walls show each fluid differs by {worst:e}"
+        );
+    }
 }
 
 #[test]
 fn wall_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     wall_parity::<2>("dam_break_2d");
     wall_parity::<2>("poiseuille_bingham_2d");
+    wall_parity::<2>("two_layers");
     wall_parity::<3>("hydrostatic_3d");
 }
 
@@ -583,6 +614,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     registry.enable_shift();
     registry.enable_heat();
     registry.enable_surface();
+    registry.enable_fluid_walls(2);
     let is_field = |n: &str| {
         registry.fields.real.iter().any(|f| f.name == n)
             || registry.fields.int.iter().any(|f| f.name == n)

@@ -96,7 +96,9 @@ fn a_neighbour_is_of_the_same_fluid_of_another_or_a_wall() {
 #[test]
 fn a_wall_clamps_each_contribution_and_keeps_above_the_suction_floor() {
     use lahar_physics::eos::{Eos, cole_pressure};
-    use lahar_physics::interaction::wall::{suction_floor, wall_pair, wall_pressure, wall_sums};
+    use lahar_physics::interaction::wall::{
+        ANY_FLUID, suction_floor, wall_pair, wall_pressure, wall_sums,
+    };
     let eos = Eos::<f64> {
         rho0: 1000.0,
         stiffness: 2.0e5,
@@ -112,6 +114,8 @@ fn a_wall_clamps_each_contribution_and_keeps_above_the_suction_floor() {
             wall_pair(
                 &mut s,
                 FLUID,
+                0,
+                ANY_FLUID,
                 p,
                 1000.0,
                 none,
@@ -140,6 +144,50 @@ fn a_wall_clamps_each_contribution_and_keeps_above_the_suction_floor() {
     let floor = cole_pressure(900.0, 1000.0, 2.0e5, 7.0);
     assert_eq!(wall(0, -1.0e7), floor);
     assert!(floor > -2.0e5);
+}
+
+/// A wall between water (fluid 0) and air (fluid 1) under gravity: the sums of each fluid
+/// alone give that fluid's own pressure extrapolated with its own density, the sums over both
+/// the Shepard mean that a wall shows a single fluid.
+#[test]
+fn a_wall_shows_each_fluid_its_own_extrapolated_pressure() {
+    use lahar_physics::interaction::wall::{ANY_FLUID, wall_pair, wall_pressure, wall_sums};
+    let (h, g) = (0.013, V3::of(&[0.0, -9.81]));
+    // Water below the wall particle, air beside it, at the same distance.
+    let neighbours = [(0, 100.0, 1000.0, [0.0, 0.01]), (1, 5.0, 1.0, [-0.01, 0.0])];
+    let wall = |of_fluid: u32| {
+        let mut s = wall_sums();
+        for (fluid, p, rho, r) in neighbours {
+            let r = V3::of(&r);
+            wall_pair(
+                &mut s,
+                FLUID,
+                fluid,
+                of_fluid,
+                p,
+                rho,
+                V3::of(&[0.0, 0.0]),
+                r,
+                dot(r, r, 2),
+                g,
+                h,
+                1.0,
+                0,
+                2,
+            );
+        }
+        wall_pressure(&s, f64::MIN)
+    };
+    // r = x_w - x_f: the wall lies 0.01 above the water, which it extrapolates to
+    // 100 - 1000 * 9.81 * 0.01 Pa; the air beside it gives its own 5 Pa.
+    let water = 100.0 - 1000.0 * 9.81 * 0.01;
+    assert!((wall(0) - water).abs() < 1e-9, "{}", wall(0));
+    assert!((wall(1) - 5.0).abs() < 1e-12, "{}", wall(1));
+    assert!(
+        (wall(ANY_FLUID) - 0.5 * (water + 5.0)).abs() < 1e-9,
+        "{}",
+        wall(ANY_FLUID)
+    );
 }
 
 /// The kernel-gradient sum `sum_b V_b (f_b - f_a) grad_a W_ab` of the linear field
@@ -250,6 +298,7 @@ fn water_consts(k: &KernelConsts) -> lahar_physics::interaction::force::ForceCon
         number_density: 0,
         repulsion: 0.0,
         shared_pressure: 0,
+        fluid_walls: 0,
         surface: 0,
         partner: lahar_physics::interaction::surface::NO_PARTNER,
         sigma: 0.0,

@@ -80,6 +80,9 @@ pub struct Particles {
     pub heat: Option<Heat>,
     /// The colour gradient, registered only when the case has surface tension.
     pub colour: Option<RealId>,
+    /// Each wall particle's pressure as each fluid sees it, one component per fluid
+    /// (`lahar_physics::interaction::wall`), registered only when the case has several fluids.
+    pub fluid_walls: Option<RealId>,
 }
 
 /// The fields of heat conduction (`lahar_physics::interaction::heat`): the temperature's
@@ -160,6 +163,7 @@ impl Particles {
             shift: None,
             heat: None,
             colour: None,
+            fluid_walls: None,
         }
     }
 
@@ -189,6 +193,14 @@ impl Particles {
         *self
             .colour
             .get_or_insert_with(|| self.fields.add_real("colour_gradient", dim, Role::Scratch))
+    }
+
+    /// Registers the walls' per-fluid pressures of a case of `fluids` fluids, once.
+    pub fn enable_fluid_walls(&mut self, fluids: usize) -> RealId {
+        *self.fluid_walls.get_or_insert_with(|| {
+            self.fields
+                .add_real("wall_fluid_pressure", fluids, Role::Scratch)
+        })
     }
 
     /// Registers heat conduction's fields and integrates the temperature, once.

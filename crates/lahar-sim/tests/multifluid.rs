@@ -197,6 +197,63 @@ fn layers_start_in_hydrostatic_equilibrium_and_report_their_shares() {
     assert!((y_air - shares[1].centroid[1]).abs() < 1e-6, "{y_air}");
 }
 
+/// Water under air at rest: each side-wall particle shows each fluid within its reach that
+/// fluid's own hydrostatic pressure at the wall's height, extrapolated from that fluid alone;
+/// the one pressure from both fluids, which a wall shows a single fluid, is off by a large
+/// share of the water's head at the walls beside the interface.
+#[test]
+fn a_wall_shows_each_fluid_its_own_hydrostatic_pressure() {
+    use lahar_sim::passes::declare::{EOS, WALL};
+    let mut model = setup::<2>(&shipped("two_layers")).model;
+    let mut cpu = lahar_sim::backend::Cpu::<2>::default();
+    cpu.restore_neighbours(&mut model);
+    cpu.run_pass(&mut model, &EOS);
+    cpu.run_pass(&mut model, &WALL);
+    let (c, f) = (model.particles.core, &model.particles.fields);
+    let seen = f.scalar(model.particles.fluid_walls.expect("two fluids register it"));
+    let (x, p, kind, fluid) = (
+        f.vector::<2>(c.x),
+        f.scalar(c.p),
+        f.ints(c.kind),
+        f.ints(c.fluid),
+    );
+    let g = 9.81;
+    let exact = |of: usize, y: f64| {
+        if of == 0 {
+            1.0 * g * 0.5 + 1000.0 * g * (0.5 - y)
+        } else {
+            1.0 * g * (1.0 - y)
+        }
+    };
+    let h = model.h();
+    let (mut pairs, mut worst, mut mixed_off) = (0, [0.0f64; 2], 0.0f64);
+    for w in (0..f.len()).filter(|&w| kind[w] == Kind::WALL && x[w][0] < 0.0) {
+        let reach = |of: u32| {
+            (0..f.len()).any(|b| {
+                kind[b] == Kind::FLUID
+                    && fluid[b] == of
+                    && (0..2).map(|k| (x[b][k] - x[w][k]).powi(2)).sum::<f64>() < 4.0 * h * h
+            })
+        };
+        let (water, air) = (reach(0), reach(1));
+        for (of, near) in [(0, water), (1, air)] {
+            if near {
+                pairs += 1;
+                worst[of] = worst[of].max((seen[2 * w + of] - exact(of, x[w][1])).abs());
+            }
+        }
+        if water && air {
+            mixed_off = mixed_off.max((p[w] - exact(1, x[w][1])).abs());
+        }
+    }
+    assert!(pairs > 50, "{pairs} wall-fluid pairs");
+    // Adami's extrapolation takes each fluid particle's density, not rho0, for the head
+    // between it and the wall: off by (rho - rho0) g dy, a few Pa of the water's 5 kPa at the
+    // bottom corners, a millionth of a pascal in the air.
+    assert!(worst[0] < 3.0 && worst[1] < 1e-4, "{worst:?} Pa");
+    assert!(mixed_off > 10.0, "{mixed_off} Pa");
+}
+
 /// A 2-D drop of radius 0.1 m (10 dp) at rest in a liquid of its density, sigma 1 N/m, no
 /// gravity, in a closed box: surface tension must hold `sigma / R` more pressure inside than
 /// outside (Laplace), read from the particles beyond 2h of the interface and averaged over

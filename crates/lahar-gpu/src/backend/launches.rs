@@ -51,6 +51,7 @@ impl<R: Runtime> Gpu<R> {
             model.kernel.w_norm as f32,
             u32::from(model.physics.clamp_wall_pressure),
             model.physics.min_density_ratio() as f32,
+            u32::from(model.particles.fluid_walls.is_some()),
             scheduled.as_ref().unwrap_or(&self.scratch).arg(),
             D as u32,
         );
@@ -146,6 +147,7 @@ impl<R: Runtime> Gpu<R> {
                     .number_density
                     .is_some_and(|n| n.shared_pressure),
             ),
+            u32::from(model.particles.fluid_walls.is_some()),
             u32::from(!model.physics.interfaces.is_empty()),
             force::Rates::<f32>::bind(self),
             packed.arg(),

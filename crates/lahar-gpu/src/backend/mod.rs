@@ -40,10 +40,11 @@ use lahar_sim::vector::Vector;
 use std::time::Instant;
 
 /// The fields a case registers only where it needs them (`Particles::enable_shear_rate`,
-/// `enable_heat`), which kernels bind in every case.
-const OPTIONAL: [&str; 8] = [
+/// `enable_heat`, `enable_fluid_walls`), which kernels bind in every case.
+const OPTIONAL: [&str; 9] = [
     "shear_rate",
     "colour_gradient",
+    "wall_fluid_pressure",
     "conductivity",
     "specific_heat",
     "temperature_rate",
@@ -88,11 +89,10 @@ struct DeviceField {
 
 /// Case constants on the device, uploaded once.
 struct Consts {
-    origin: Buf,
-    cell: Buf,
-    dims: Buf,
+    /// The cell grid as `cells::Grid` reads it.
+    grid_axes: Buf,
+    grid_shape: Buf,
     periodic: Buf,
-    period: Buf,
     lo: Buf,
     hi: Buf,
     lo64: Buf,
@@ -223,14 +223,7 @@ impl<R: Runtime> Gpu<R> {
 
     fn grid(&self, cell_start: &Buf) -> cells::GridLaunch<f32, R> {
         let c = self.consts();
-        cells::GridLaunch::new(
-            c.origin.arg(),
-            c.cell.arg(),
-            c.dims.arg(),
-            c.periodic.arg(),
-            c.period.arg(),
-            cell_start.arg(),
-        )
+        cells::GridLaunch::new(c.grid_axes.arg(), c.grid_shape.arg(), cell_start.arg())
     }
 
     fn wide(model_id: RealId, core: &lahar_sim::particles::Core) -> bool {
@@ -303,12 +296,17 @@ impl<R: Runtime> Gpu<R> {
                 self.f32_buf(&f32s(&model.physics.external_acceleration())),
             ),
         ];
+        let (grid_axes, grid_shape) = cells::grid_arrays(
+            &grid.origin,
+            &grid.cell,
+            &axes(&|k| sp.max[k] - sp.min[k]),
+            &grid.dims,
+            &sp.periodic,
+        );
         self.consts = Some(Consts {
-            origin: self.f32_buf(&f32s(&axes(&|k| grid.origin[k]))),
-            cell: self.f32_buf(&f32s(&axes(&|k| grid.cell[k]))),
-            dims: self.u32_buf(&grid.dims.map(|d| d as u32)),
+            grid_axes: self.f32_buf(&grid_axes),
+            grid_shape: self.u32_buf(&grid_shape),
             periodic: self.u32_buf(&sp.periodic.map(u32::from)),
-            period: self.f32_buf(&f32s(&axes(&|k| sp.max[k] - sp.min[k]))),
             lo: self.f32_buf(&f32s(&sp.min)),
             hi: self.f32_buf(&f32s(&sp.max)),
             lo64: self.f64_buf(&sp.min),

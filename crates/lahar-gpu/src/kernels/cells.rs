@@ -125,9 +125,9 @@ pub fn store<F: Float>(a: &mut Array<F>, i: usize, v: V3<F>, #[comptime] dim: u3
 /// The number of cells, which also marks an adjacent cell off a non-periodic edge of the grid.
 #[cube]
 pub fn cell_count<F: Float>(grid: &Grid<F>, #[comptime] dim: u32) -> u32 {
-    let mut n = grid.dims[0] * grid.dims[1];
+    let mut n = cells_along::<F>(grid, 0usize) * cells_along::<F>(grid, 1usize);
     if dim == 3 {
-        n *= grid.dims[2];
+        n *= cells_along::<F>(grid, 2usize);
     }
     n
 }
@@ -156,27 +156,73 @@ pub fn nearest<F: Float>(d: F, periodic: u32, period: F) -> F {
     r
 }
 
-/// The cell grid and periodic axes, one entry per axis.
+/// The cell grid and periodic axes in three arrays, so that a gather binds few of the storage
+/// buffers a kernel may have (lavapipe allows 32): `axes` holds each axis's origin, cell size
+/// and period ([`origin`], [`cell_size`], [`period`]), `shape` its number of cells and whether
+/// it is periodic ([`cells_along`], [`periodic`]), [`AXES`] entries each.
 #[derive(CubeLaunch, CubeType)]
 pub struct Grid<F: Float> {
-    pub origin: Array<F>,
-    pub cell: Array<F>,
-    pub dims: Array<u32>,
-    pub periodic: Array<u32>,
-    pub period: Array<F>,
+    pub axes: Array<F>,
+    pub shape: Array<u32>,
     pub cell_start: Array<u32>,
+}
+
+/// Entries per quantity in [`Grid`]'s arrays, whatever the dimension.
+pub const AXES: usize = 3;
+
+/// [`Grid`]'s arrays as the host uploads them, from each axis's origin, cell size, period,
+/// number of cells and periodicity (zeros beyond the dimension).
+pub fn grid_arrays(
+    origin: &[f64],
+    cell: &[f64],
+    period: &[f64],
+    cells: &[usize],
+    periodic: &[bool],
+) -> (Vec<f32>, Vec<u32>) {
+    let axes = [origin, cell, period]
+        .iter()
+        .flat_map(|q| (0..AXES).map(|k| q.get(k).map_or(0.0, |&x| x as f32)))
+        .collect();
+    let counts = (0..AXES).map(|k| cells.get(k).map_or(0, |&c| c as u32));
+    let flags = (0..AXES).map(|k| periodic.get(k).map_or(0, |&p| u32::from(p)));
+    (axes, counts.chain(flags).collect())
+}
+
+#[cube]
+pub fn origin<F: Float>(grid: &Grid<F>, k: usize) -> F {
+    grid.axes[k]
+}
+
+#[cube]
+pub fn cell_size<F: Float>(grid: &Grid<F>, k: usize) -> F {
+    grid.axes[AXES + k]
+}
+
+#[cube]
+pub fn period<F: Float>(grid: &Grid<F>, k: usize) -> F {
+    grid.axes[2 * AXES + k]
+}
+
+#[cube]
+pub fn cells_along<F: Float>(grid: &Grid<F>, k: usize) -> u32 {
+    grid.shape[k]
+}
+
+#[cube]
+pub fn periodic<F: Float>(grid: &Grid<F>, k: usize) -> u32 {
+    grid.shape[AXES + k]
 }
 
 /// Cell coordinate of `x` along axis `k`, clamped into the grid (as `Space::cell_coords`).
 #[cube]
 pub fn cell_of<F: Float>(x: F, grid: &Grid<F>, k: usize) -> u32 {
-    let c = F::floor((x - grid.origin[k]) / grid.cell[k]);
+    let c = F::floor((x - origin::<F>(grid, k)) / cell_size::<F>(grid, k));
     let mut ci = 0u32;
     if c > F::new(0.0) {
         ci = u32::cast_from(c);
     }
-    if ci > grid.dims[k] - 1u32 {
-        ci = grid.dims[k] - 1u32;
+    if ci > cells_along::<F>(grid, k) - 1u32 {
+        ci = cells_along::<F>(grid, k) - 1u32;
     }
     ci
 }
@@ -215,10 +261,10 @@ pub fn adjacent_count(#[comptime] dim: u32) -> u32 {
 fn shifted<F: Float>(c: u32, offset: u32, grid: &Grid<F>, k: usize, off_grid: u32) -> u32 {
     let n = c + offset;
     let mut out = off_grid;
-    if n >= 1u32 && n <= grid.dims[k] {
+    if n >= 1u32 && n <= cells_along::<F>(grid, k) {
         out = n - 1u32;
-    } else if grid.periodic[k] == 1u32 {
-        out = (n + grid.dims[k] - 1u32) % grid.dims[k];
+    } else if periodic::<F>(grid, k) == 1u32 {
+        out = (n + cells_along::<F>(grid, k) - 1u32) % cells_along::<F>(grid, k);
     }
     out
 }
@@ -241,10 +287,10 @@ pub fn adjacent_cell<F: Float>(
     if dim == 3 {
         let n2 = shifted::<F>(c2, code / 9u32, grid, 2usize, none);
         if n0 != none && n1 != none && n2 != none {
-            cell = n0 + grid.dims[0] * (n1 + grid.dims[1] * n2);
+            cell = n0 + cells_along::<F>(grid, 0usize) * (n1 + cells_along::<F>(grid, 1usize) * n2);
         }
     } else if n0 != none && n1 != none {
-        cell = n0 + grid.dims[0] * n1;
+        cell = n0 + cells_along::<F>(grid, 0usize) * n1;
     }
     cell
 }
@@ -263,8 +309,8 @@ pub fn delta<F: Float>(
     if k < dim {
         r = nearest::<F>(
             xa - component::<F>(x, b, k, dim),
-            grid.periodic[k as usize],
-            grid.period[k as usize],
+            periodic::<F>(grid, k as usize),
+            period::<F>(grid, k as usize),
         );
     }
     r

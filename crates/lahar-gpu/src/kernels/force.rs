@@ -40,6 +40,7 @@ bound! {
         thermal: u32 = "wall_thermal",
         q: F = "wall_heat_flux",
         colour: F = "colour_gradient",
+        seen: F = "wall_fluid_pressure",
     }
 }
 
@@ -218,15 +219,22 @@ impl<F: Real> Gather<F> for State<F> {
                 home.consts.thermal,
                 dim,
             );
+            let mut pb = pb;
+            // A wall shows the pressure it extrapolated from the home particle's fluid.
+            if home.consts.fluid_walls == 1u32 && this.kind[b] != FLUID {
+                let fluids = this.constants.len() / CONSTANTS;
+                pb.p = this.seen[b * fluids + home.point.fluid as usize];
+            }
             force_pair::<F>(sums, &home.point, &pb, &home.l, r, r2, &home.consts, dim);
         }
     }
 }
 
 /// `diffusion`, `hydrostatic`, `artificial`, `wall_normal`, `correct`, `measure` and
-/// `number_density`, `shared_pressure` and `surface` are 0 or 1 (`repulsion` the interface
-/// repulsion of the number-density form, `shared_pressure` whether a pair of different fluids
-/// shares one pressure there, `surface` whether the case has surface tension);
+/// `number_density`, `shared_pressure`, `fluid_walls` and `surface` are 0 or 1 (`repulsion`
+/// the interface repulsion of the number-density form, `shared_pressure` whether a pair of
+/// different fluids shares one pressure there, `fluid_walls` whether walls show each fluid
+/// their pressure in `wall_fluid_pressure`, `surface` whether the case has surface tension);
 /// `alpha` is the artificial viscosity's alpha, `wall_alpha` its alpha in pairs with walls,
 /// `wall_normal` whether those damp only the relative velocity along the wall's normal;
 /// `several_rest_densities` whether fluid particles' rest densities differ
@@ -252,6 +260,7 @@ pub fn force<F: Real>(
     number_density: u32,
     repulsion: F,
     shared_pressure: u32,
+    fluid_walls: u32,
     surface: u32,
     out: &mut Rates<F>,
     packed: &mut Array<F>,
@@ -299,6 +308,7 @@ pub fn force<F: Real>(
             number_density,
             repulsion,
             shared_pressure,
+            fluid_walls,
             surface,
             partner: partner_of::<F>(s.constants[row + PARTNER]),
             sigma: s.constants[row + SIGMA],

@@ -10,7 +10,8 @@
 //! flagged, and the host sorts instead.
 
 use super::cells::{
-    Gather, Grid, adjacent_cell, adjacent_count, cell_count, cell_of, component, walk,
+    Gather, Grid, adjacent_cell, adjacent_count, cell_count, cell_of, cell_size, cells_along,
+    component, origin, periodic, walk,
 };
 use cubecl::prelude::*;
 use lahar_physics::codes::FLUID;
@@ -19,11 +20,11 @@ use lahar_physics::vector::V3;
 /// The coordinates of cell `index` (axis 0 fastest).
 #[cube]
 fn coords<F: Float>(index: u32, grid: &Grid<F>, #[comptime] dim: u32) -> (u32, u32, u32) {
-    let c0 = index % grid.dims[0];
-    let c1 = (index / grid.dims[0]) % grid.dims[1];
+    let c0 = index % cells_along::<F>(grid, 0usize);
+    let c1 = (index / cells_along::<F>(grid, 0usize)) % cells_along::<F>(grid, 1usize);
     let mut c2 = 0u32;
     if dim == 3 {
-        c2 = index / (grid.dims[0] * grid.dims[1]);
+        c2 = index / (cells_along::<F>(grid, 0usize) * cells_along::<F>(grid, 1usize));
     }
     (c0, c1, c2)
 }
@@ -62,7 +63,9 @@ pub fn assign_cells<F: Float>(
         let mut inside = true;
         for k in 0..dim {
             let xk = component::<F>(x, i, k, dim);
-            if grid.periodic[k as usize] == 0u32 && (xk < lo[k as usize] || xk > hi[k as usize]) {
+            if periodic::<F>(grid, k as usize) == 0u32
+                && (xk < lo[k as usize] || xk > hi[k as usize])
+            {
                 inside = false;
             }
         }
@@ -73,10 +76,10 @@ pub fn assign_cells<F: Float>(
         } else {
             let c0 = cell_of::<F>(component::<F>(x, i, 0u32, dim), grid, 0usize);
             let c1 = cell_of::<F>(component::<F>(x, i, 1u32, dim), grid, 1usize);
-            let mut cell = c0 + grid.dims[0] * c1;
+            let mut cell = c0 + cells_along::<F>(grid, 0usize) * c1;
             if dim == 3 {
                 let c2 = cell_of::<F>(component::<F>(x, i, 2u32, dim), grid, 2usize);
-                cell += grid.dims[0] * grid.dims[1] * c2;
+                cell += cells_along::<F>(grid, 0usize) * cells_along::<F>(grid, 1usize) * c2;
             }
             new_cell[i] = cell;
             if !is_adjacent::<F>(cell, old_cell[i], grid, dim) {
@@ -132,11 +135,11 @@ fn centre<F: Float>(c: u32, grid: &Grid<F>, #[comptime] dim: u32) -> V3<F> {
     let half = F::new(0.5);
     let mut z = F::new(0.0);
     if dim == 3 {
-        z = grid.origin[2] + (F::cast_from(c2) + half) * grid.cell[2];
+        z = origin::<F>(grid, 2usize) + (F::cast_from(c2) + half) * cell_size::<F>(grid, 2usize);
     }
     V3::<F> {
-        x: grid.origin[0] + (F::cast_from(c0) + half) * grid.cell[0],
-        y: grid.origin[1] + (F::cast_from(c1) + half) * grid.cell[1],
+        x: origin::<F>(grid, 0usize) + (F::cast_from(c0) + half) * cell_size::<F>(grid, 0usize),
+        y: origin::<F>(grid, 1usize) + (F::cast_from(c1) + half) * cell_size::<F>(grid, 1usize),
         z,
     }
 }

@@ -123,6 +123,10 @@ pub struct ForceConsts<F: Float> {
     /// Whether a pair of different fluids shares one pressure (`pair::interface_pressure`),
     /// 0 or 1; each its own otherwise.
     pub shared_pressure: u32,
+    /// Whether a wall neighbour's `p` is the pressure it shows the home particle's fluid
+    /// (`interaction::wall`, several fluids), 0 or 1: its stored density is then not the
+    /// one of that pressure ([`wall_seen_by`]).
+    pub fluid_walls: u32,
     /// Whether the case has surface tension (0 or 1), the interface partner of the particle's
     /// fluid (`surface::NO_PARTNER` for none) and the interface's sigma.
     pub surface: u32,
@@ -191,13 +195,14 @@ pub fn at_rest_density<F: Real>(k: &mut ForceConsts<F>, rest: F) {
 /// density than the fluid the wall was built with (another fluid, or the same at another
 /// temperature under the rest-density form): its pressure at `a`'s density (`a`'s EOS at its
 /// rest density, inverted) and the mass of its volume at that density, so that the wall's
-/// volume and pressure are the same to every fluid particle. Its own values otherwise.
+/// volume and pressure are the same to every fluid particle. Its own values otherwise, but
+/// for the density where the wall shows each fluid its own pressure (`fluid_walls`).
 #[cube]
 #[inline(always)]
 pub fn wall_seen_by<F: Real>(a: &ForcePoint<F>, b: &ForcePoint<F>, k: &ForceConsts<F>) -> (F, F) {
     let mut rho = b.rho;
     let mut m = b.m;
-    if b.fluid != a.fluid || b.rho0 != a.rho0 {
+    if k.fluid_walls == 1u32 || b.fluid != a.fluid || b.rho0 != a.rho0 {
         rho = cole_density::<F>(b.p, a.rho0, k.stiffness, k.gamma);
         m = b.m * (a.rho0 / b.rho0);
     }

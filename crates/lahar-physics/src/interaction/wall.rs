@@ -12,6 +12,14 @@
 //! and stopped at 0.87 s). In closed boxes negative pressures are legitimate and nothing is
 //! clamped, but a wall's pressure never falls below the suction floor, the pressure of the
 //! least density the run allows (`suction_floor`), so that its density stays positive.
+//!
+//! With several fluids, a wall shows each fluid the pressure extrapolated from that fluid's
+//! particles alone (the sums `of_fluid`), beside the one from all of them that it stores and
+//! writes. The wall then mirrors each fluid to itself and carries no pressure from one fluid
+//! to another: where a water particle in tension sits beside a corner, a wall extrapolated
+//! from both fluids read -16 Pa beside air at 4.8 Pa, and pulled the air into the wall. Each
+//! fluid's hydrostatic head already enters through its own `rho_f (g - a_w) . r_wf`, so at
+//! rest the two forms agree.
 
 use crate::codes::FLUID;
 use crate::eos::{Eos, cole_pressure};
@@ -39,14 +47,20 @@ pub fn wall_sums<F: Float>() -> WallSums<F> {
     }
 }
 
-/// Neighbour `b`'s contribution to a wall particle's sums (fluid neighbours only);
-/// `accel` is `g - a_w`; `clamp` (1) keeps the contribution's pressure non-negative.
+/// The fluid filter of sums over the particles of every fluid.
+pub const ANY_FLUID: u32 = u32::MAX;
+
+/// Neighbour `b`'s contribution to a wall particle's sums (fluid neighbours of fluid
+/// `of_fluid` only, or of any with [`ANY_FLUID`]); `accel` is `g - a_w`; `clamp` (1) keeps
+/// the contribution's pressure non-negative.
 #[cube]
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn wall_pair<F: Real>(
     s: &mut WallSums<F>,
     kind_b: u32,
+    fluid_b: u32,
+    of_fluid: u32,
     p_b: F,
     rho_b: F,
     v_b: V3<F>,
@@ -58,7 +72,7 @@ pub fn wall_pair<F: Real>(
     clamp: u32,
     #[comptime] dim: u32,
 ) {
-    if kind_b == FLUID {
+    if kind_b == FLUID && (of_fluid == ANY_FLUID || fluid_b == of_fluid) {
         let w = wendland_w::<F>(F::sqrt_of(r2) / h, w_norm);
         let mut part = adami_numerator::<F>(p_b, rho_b, dot::<F>(accel, r, dim), w);
         if clamp == 1u32 && part < F::new(0.0) {

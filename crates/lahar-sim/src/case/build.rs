@@ -202,6 +202,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     if !physics.interfaces.is_empty() {
         particles.enable_surface();
     }
+    if fluids.len() > 1 {
+        particles.enable_fluid_walls(fluids.len());
+    }
     let max_fraction = cx.default_f64("leaving.max_fraction", f.leaving.max_fraction, 0.05);
     cx.non_negative("leaving.max_fraction", max_fraction)?;
     let run = run_settings(&mut cx, f)?;

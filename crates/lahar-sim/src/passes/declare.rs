@@ -41,8 +41,9 @@ pub const EOS: Pass = Pass {
     limits: &[],
 };
 
-/// Walls read their fluid neighbours' pressure and density and write their own; an
-/// isothermal wall that follows a table takes its temperature now.
+/// Walls read their fluid neighbours' pressure and density and write their own (and, with
+/// several fluids, the pressure they show each fluid); an isothermal wall that follows a
+/// table takes its temperature now.
 pub const WALL: Pass = Pass {
     name: "wall",
     shape: Shape::Gather,
@@ -56,7 +57,13 @@ pub const WALL: Pass = Pass {
         "density",
         "wall_schedule",
     ],
-    writes: &["pressure", "density", "wall_velocity", "temperature"],
+    writes: &[
+        "pressure",
+        "density",
+        "wall_velocity",
+        "wall_fluid_pressure",
+        "temperature",
+    ],
     limits: &[],
 };
 
@@ -122,6 +129,7 @@ pub const FORCE: Pass = Pass {
         "wall_thermal",
         "wall_heat_flux",
         "colour_gradient",
+        "wall_fluid_pressure",
     ],
     writes: &["acceleration", "density_rate", "temperature_rate"],
     limits: &[],

@@ -42,7 +42,7 @@ fn sums_of<const D: usize, const SEVERAL: bool, const THERMAL: bool>(
     for (b, r, r2) in walker.listed(nl, a) {
         // Cut before loading: a listed particle beyond the support costs no loads.
         if in_support(r2, consts.support2) {
-            let pb = particles.force_point::<SEVERAL, THERMAL>(b);
+            let pb = particles.force_neighbour::<SEVERAL, THERMAL>(b, home.fluid);
             force_pair(&mut s, &home, &pb, &l_a, r, r2, consts, D as u32)
         }
     }

@@ -94,6 +94,9 @@ pub struct HostParticles<'a, const D: usize> {
     pub l: &'a [f64],
     /// Colour gradients where the case has surface tension (empty otherwise).
     pub colour: &'a [Vector<D>],
+    /// Each wall's pressure as each fluid sees it, a row of one per fluid, where the case has
+    /// several fluids (empty otherwise).
+    pub wall_fluid_pressure: &'a [f64],
     pub kind: &'a [u32],
     pub fluid: &'a [u32],
     pub fluids: &'a [Fluid],
@@ -126,6 +129,7 @@ impl<'a, const D: usize> HostParticles<'a, D> {
             c: f.scalar(c.c),
             l: f.scalar(c.correction),
             colour: model.particles.colour.map_or(&[], |id| f.vector::<D>(id)),
+            wall_fluid_pressure: model.particles.fluid_walls.map_or(&[], |id| f.scalar(id)),
             kind: f.ints(c.kind),
             fluid: f.ints(c.fluid),
             fluids: &model.fluids,
@@ -198,6 +202,21 @@ impl<'a, const D: usize> HostParticles<'a, D> {
         }
     }
 
+    /// Neighbour `b` of a particle of fluid `fluid_a` as the force interaction reads it: a
+    /// wall shows the pressure it extrapolated from that fluid, where it has one per fluid.
+    #[inline(always)]
+    pub fn force_neighbour<const SEVERAL: bool, const THERMAL: bool>(
+        &self,
+        b: usize,
+        fluid_a: u32,
+    ) -> ForcePoint<f64> {
+        let mut point = self.force_point::<SEVERAL, THERMAL>(b);
+        if !self.wall_fluid_pressure.is_empty() && self.kind[b] == Kind::WALL {
+            point.p = self.wall_fluid_pressure[b * self.fluids.len() + fluid_a as usize];
+        }
+        point
+    }
+
     /// Particle `i`'s kernel-gradient correction matrix where `correct`, else the identity.
     pub fn correction(&self, i: usize, correct: bool) -> M3<f64> {
         let n = upper_len(D);
@@ -252,6 +271,7 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         number_density: u32::from(phys.number_density.is_some()),
         repulsion: phys.number_density.map_or(0.0, |n| n.interface_repulsion),
         shared_pressure: u32::from(phys.number_density.is_some_and(|n| n.shared_pressure)),
+        fluid_walls: u32::from(model.particles.fluid_walls.is_some()),
         surface: u32::from(!phys.interfaces.is_empty()),
         partner: partner.map_or(NO_PARTNER, |p| p.0),
         sigma: partner.map_or(0.0, |(p, sigma)| {

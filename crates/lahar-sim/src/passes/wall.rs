@@ -8,7 +8,7 @@ use crate::particles::Kind;
 use crate::passes::gather::Walker;
 use lahar_physics::eos::cole_density;
 use lahar_physics::interaction::wall::{
-    suction_floor, wall_mirror_velocity, wall_pair, wall_pressure, wall_sums,
+    ANY_FLUID, suction_floor, wall_mirror_velocity, wall_pair, wall_pressure, wall_sums,
 };
 use lahar_physics::vector::{V3, sub};
 use rayon::prelude::*;
@@ -18,6 +18,8 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     let mut p = model.particles.fields.take(c.p);
     let mut rho = model.particles.fields.take(c.rho);
     let mut vm = model.particles.fields.take(c.v_mirror);
+    let fluid_walls = model.particles.fluid_walls;
+    let mut seen = fluid_walls.map(|id| model.particles.fields.take(id));
     // The fluid's values, read while the walls' are written.
     let (p_fluid, rho_fluid) = (p.clone(), rho.clone());
     let m: &Model<D> = model;
@@ -29,6 +31,31 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     let g = V3::of(&m.physics.external_acceleration());
     let clamp = u32::from(m.physics.clamp_wall_pressure);
     let min_ratio = m.physics.min_density_ratio();
+    let floor = |fl: usize| suction_floor(&m.eos(fl), clamp, min_ratio);
+    // Wall particle `w`'s sums over the fluid particles of `of_fluid`.
+    let sums = |w: usize, of_fluid: u32| {
+        let accel = sub(g, V3::of(&a[w]), D as u32);
+        let mut s = wall_sums();
+        for (b, r, r2) in walker.listed(nl, w) {
+            wall_pair(
+                &mut s,
+                kind[b],
+                fluid[b],
+                of_fluid,
+                p_fluid[b],
+                rho_fluid[b],
+                V3::of(&v[b]),
+                r,
+                r2,
+                accel,
+                k.h,
+                k.w_norm,
+                clamp,
+                D as u32,
+            );
+        }
+        s
+    };
     p.par_iter_mut()
         .zip(rho.par_iter_mut())
         .zip(vm.par_chunks_exact_mut(D))
@@ -37,33 +64,31 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
             if kind[w] != Kind::WALL {
                 return;
             }
-            let accel = sub(g, V3::of(&a[w]), D as u32);
-            let mut s = wall_sums();
-            for (b, r, r2) in walker.listed(nl, w) {
-                wall_pair(
-                    &mut s,
-                    kind[b],
-                    p_fluid[b],
-                    rho_fluid[b],
-                    V3::of(&v[b]),
-                    r,
-                    r2,
-                    accel,
-                    k.h,
-                    k.w_norm,
-                    clamp,
-                    D as u32,
-                );
-            }
+            let s = sums(w, ANY_FLUID);
             let eos = m.eos(fluid[w] as usize);
-            *p_w = wall_pressure(&s, suction_floor(&eos, clamp, min_ratio));
+            *p_w = wall_pressure(&s, floor(fluid[w] as usize));
             *rho_w = cole_density(*p_w, eos.rho0, eos.stiffness, eos.gamma);
             vm_w.copy_from_slice(&wall_mirror_velocity(&s, V3::of(&v[w]), D as u32).to::<D>());
         });
+    if let Some(seen) = &mut seen {
+        let n_fluids = m.fluids.len();
+        seen.par_chunks_exact_mut(n_fluids)
+            .enumerate()
+            .for_each(|(w, row)| {
+                if kind[w] == Kind::WALL {
+                    for (of, p_of) in row.iter_mut().enumerate() {
+                        *p_of = wall_pressure(&sums(w, of as u32), floor(of));
+                    }
+                }
+            });
+    }
     let f = &mut model.particles.fields;
     f.restore(c.p, p);
     f.restore(c.rho, rho);
     f.restore(c.v_mirror, vm);
+    if let (Some(id), Some(seen)) = (fluid_walls, seen) {
+        f.restore(id, seen);
+    }
     scheduled_temperatures(model);
 }
 
