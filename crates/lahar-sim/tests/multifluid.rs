@@ -125,6 +125,17 @@ fluid = "air"
     );
 }
 
+/// The hydrostatic pressure of `two_layers` (water, fluid 0, under air, fluid 1, each 0.5 m
+/// deep) in fluid `fluid` at height `y`, continued linearly beyond its layer.
+fn layer_pressure(fluid: usize, y: f64) -> f64 {
+    let g = 9.81;
+    if fluid == 0 {
+        1.0 * g * 0.5 + 1000.0 * g * (0.5 - y)
+    } else {
+        1.0 * g * (1.0 - y)
+    }
+}
+
 /// Water under air: the initial pressure is the weight of both layers above each particle,
 /// continuous across the interface; the case's diagnostics give each fluid's volume and
 /// centroid.
@@ -140,21 +151,15 @@ fn layers_start_in_hydrostatic_equilibrium_and_report_their_shares() {
         f.ints(c.kind),
         f.ints(c.fluid),
     );
-    let g = 9.81;
     let mut worst = 0.0f64;
     for i in (0..f.len()).filter(|&i| kind[i] == Kind::FLUID) {
-        let z = x[i][1];
-        let exact = if z < 0.5 {
-            1.0 * g * 0.5 + 1000.0 * g * (0.5 - z)
-        } else {
-            1.0 * g * (1.0 - z)
-        };
+        let exact = layer_pressure(fluid[i] as usize, x[i][1]);
         let e = m.eos(fluid[i] as usize);
         let p = cole_pressure(rho[i], e.rho0, e.stiffness, e.gamma);
         worst = worst.max((p - exact).abs());
     }
-    // Relative to the air's weight at the interface: the pressure is continuous there.
-    assert!(worst < 1e-9 * 1000.0 * g * 0.5, "{worst} Pa");
+    // To rounding of the pressure at the bottom: continuous across the interface too.
+    assert!(worst < 1e-9 * layer_pressure(0, 0.0), "{worst} Pa");
     let shares = lahar_sim::diagnostics::summary(m).fluids;
     assert_eq!(shares.len(), 2);
     for (share, y) in shares.iter().zip([0.25, 0.75]) {
@@ -217,14 +222,6 @@ fn a_wall_shows_each_fluid_its_own_hydrostatic_pressure() {
         f.ints(c.kind),
         f.ints(c.fluid),
     );
-    let g = 9.81;
-    let exact = |of: usize, y: f64| {
-        if of == 0 {
-            1.0 * g * 0.5 + 1000.0 * g * (0.5 - y)
-        } else {
-            1.0 * g * (1.0 - y)
-        }
-    };
     let h = model.h();
     let (mut pairs, mut worst, mut mixed_off) = (0, [0.0f64; 2], 0.0f64);
     for w in (0..f.len()).filter(|&w| kind[w] == Kind::WALL && x[w][0] < 0.0) {
@@ -239,11 +236,11 @@ fn a_wall_shows_each_fluid_its_own_hydrostatic_pressure() {
         for (of, near) in [(0, water), (1, air)] {
             if near {
                 pairs += 1;
-                worst[of] = worst[of].max((seen[2 * w + of] - exact(of, x[w][1])).abs());
+                worst[of] = worst[of].max((seen[2 * w + of] - layer_pressure(of, x[w][1])).abs());
             }
         }
         if water && air {
-            mixed_off = mixed_off.max((p[w] - exact(1, x[w][1])).abs());
+            mixed_off = mixed_off.max((p[w] - layer_pressure(1, x[w][1])).abs());
         }
     }
     assert!(pairs > 50, "{pairs} wall-fluid pairs");
