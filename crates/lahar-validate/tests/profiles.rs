@@ -133,9 +133,9 @@ fn a_shorter_period_moves_the_domain_and_the_shapes_on_it() {
 fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
     // The shipped case at dp 0.02 (5 000 particles) to t = 1.2 s, the perturbation doubled to
     // 0.02 so that the lattice carries it (at 0.01 no particle row lies inside it). The mode
-    // grows, though slower than the linear theory (the validation's bar is not met: README),
-    // and the flow keeps the start's mirror symmetry. Measured: 0.84 /s against 1.25 (-33 %),
-    // the sine mode 3e-12 of the cosine.
+    // grows at the linear theory's rate within the validation's bar, and the flow keeps the
+    // start's mirror symmetry. Measured: 1.2493 /s against 1.2491, the sine mode 7e-15 of the
+    // cosine; at the default h = 1.3 dp instead of the case's 1.6, 0.81 /s (-35 %).
     let base = shipped("rayleigh_taylor");
     let wider = Case::parse(&base.path, base.source.replace("0.01*cos", "0.02*cos")).unwrap();
     let coarse = with_value(&with_value(&wider, "dp", "0.02").unwrap(), "end", "1.2").unwrap();
@@ -151,7 +151,7 @@ fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
     let (rate, theory) = (value("growth_rate"), value("growth_rate_theory"));
     eprintln!("{}", report.result_line());
     assert!(
-        rate > 0.5 * theory && rate < (1.0 + rayleigh_taylor::TOLERANCE) * theory,
+        (rate / theory - 1.0).abs() < rayleigh_taylor::TOLERANCE,
         "growth rate {rate} against {theory}"
     );
     assert!(value("asymmetry") < 1e-6, "{:?}", report.values);

@@ -18,7 +18,8 @@
 //! at least [`INTERFACE_SHARE`] of the whole moment and the trace over every neighbour (its
 //! own fluid, the others, walls) is whole: there the shift keeps its part across its
 //! own fluid's normal (`n` above), along the interface, so no particle is carried into the
-//! other fluid. Measured on `rayleigh_taylor` (its mode grows too slowly in every variant):
+//! other fluid. Measured on `rayleigh_taylor` at h = 1.3 dp, where its mode grows too slowly in
+//! every variant (at the case's 1.6 dp it grows at the linear rate without shifting):
 //! at dp 0.02, inviscid, from an amplitude of 0.0215, after 1.5 s 0.0509 without shifting,
 //! 0.0600 shifting inside each fluid alone, 0.0749 with the interface rule (theory 0.081); at
 //! the shipped dp 0.01 the fitted rate 0.72 /s without shifting, 0.78 /s at `U = 0.2` m/s
