@@ -62,9 +62,9 @@ pub const VOLUME_BAR: f64 = 5e-7;
 /// A light fluid's acceleration beside a heavy one is the heavy fluid's pressure difference
 /// over the light density: at 1:1000 the f32 rounding of water's pressure (6e-8 of 5 kPa)
 /// over air's density is 0.01 m/s^2 over a particle spacing, 1e-4 m/s over the run. Measured
-/// for `two_layers` after 200 steps: velocity 3.2e-4 of the peak speed, kinetic energy
-/// 1.8e-4, where positions (5.9e-6 dp), densities (1.1e-6) and each fluid's volume (1.9e-8)
-/// and centroid (2.0e-7 dp) keep their bars.
+/// for `two_layers` after 200 steps: velocity 4.1e-4 of the peak speed, kinetic energy
+/// 4.6e-5, where positions (8.4e-6 dp), densities (4.7e-7) and each fluid's volume (5.7e-8)
+/// and centroid (3.9e-7 dp) keep their bars.
 pub const SEVERAL_FLUIDS_FACTOR: f64 = 10.0;
 
 /// Largest differences after `steps` steps: position (in dp), velocity (of the largest CPU

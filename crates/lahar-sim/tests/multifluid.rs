@@ -251,10 +251,6 @@ fn a_wall_shows_each_fluid_its_own_hydrostatic_pressure() {
     assert!(mixed_off > 10.0, "{mixed_off} Pa");
 }
 
-/// A 2-D drop of radius 0.1 m (10 dp) at rest in a liquid of its density, sigma 1 N/m, no
-/// gravity, in a closed box: surface tension must hold `sigma / R` more pressure inside than
-/// outside (Laplace), read from the particles beyond 2h of the interface and averaged over
-/// the second half of 1.6 s, and leave only weak spurious currents.
 /// A fluid box with `inside` (the shipped Rayleigh–Taylor case: heavy fluid where
 /// `y - 1 - 0.01 cos(2 pi x)` is positive, over a box of light fluid) takes exactly the
 /// lattice points where the expression is positive, and replaces the earlier fluid only
@@ -291,6 +287,10 @@ fn a_wavy_interface_splits_the_lattice_between_the_fluids() {
     assert!(counts[0] > 100 * 99 && counts[0] < 100 * 101, "{counts:?}");
 }
 
+/// A 2-D drop of radius 0.1 m (10 dp) at rest in a liquid of its density, sigma 1 N/m, no
+/// gravity, in a closed box: surface tension must hold `sigma / R` more pressure inside than
+/// outside (Laplace), read from the particles beyond 2h of the interface and averaged over
+/// the second half of 1.6 s, and leave only weak spurious currents.
 #[test]
 fn a_drop_holds_the_laplace_pressure() {
     let case = inline(&laplace_drop(0.01)).unwrap();
