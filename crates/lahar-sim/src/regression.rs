@@ -6,6 +6,11 @@
 //! there are several). The series are stored beside the tests; a stored series that the code no
 //! longer reproduces to [`TOLERANCE`] is a drift.
 //!
+//! A case of more than [`PARTICLES`] particles is stepped at twice its dp, again until it
+//! fits: the same pieces, passes and output at an eighth of the cost of a 3-D case, so that
+//! the default test suite keeps within its time (the 3-D rising bubble, 147 000 particles as
+//! shipped, took a fifth of it).
+//!
 //! CPU runs are deterministic at any thread count, so the tolerance is tight: it lets a
 //! column through only what a change of summation order in the last bits would move.
 
@@ -23,6 +28,8 @@ pub const STEPS: u64 = 200;
 pub const EVERY: u64 = 50;
 /// Relative to the largest magnitude of the column over the series.
 pub const TOLERANCE: f64 = 1e-9;
+/// The most particles a case is stepped with.
+pub const PARTICLES: usize = 20_000;
 
 /// Named columns, one row per recorded step.
 #[derive(Clone, Debug, PartialEq)]
@@ -117,8 +124,14 @@ pub fn series(case: &Case, dir: &Path) -> Result<Series, String> {
 }
 
 fn series_dim<const D: usize>(case: &Case, dir: &Path) -> Result<Series, String> {
-    let setup = case::build::<D>(case).map_err(|e| e.to_string())?;
-    let mut run = Run::create(case, setup, Cpu::default(), dir, None).map_err(|e| e.to_string())?;
+    let mut case = case.clone();
+    let mut setup = case::build::<D>(&case).map_err(|e| e.to_string())?;
+    while setup.model.particles.len() > PARTICLES {
+        case.file.particles.dp *= 2.0;
+        setup = case::build::<D>(&case).map_err(|e| e.to_string())?;
+    }
+    let mut run =
+        Run::create(&case, setup, Cpu::default(), dir, None).map_err(|e| e.to_string())?;
     let mut columns: Vec<String> = [
         "step",
         "t",
