@@ -20,7 +20,7 @@ pub const CASES: [(&str, f64, usize); 7] = [
     ("laplace_drop", 0.01, 200),
     ("dam_break_3d", 0.05, 60),
     ("poiseuille_bingham_2d", 1.0 / 16.0, 200),
-    ("poiseuille_bingham_narrow", 1.0 / 16.0, 100),
+    ("poiseuille_bingham_narrow", 1.0 / 16.0, 50),
 ];
 
 /// Sets the fluid's velocity to the analytic steady profile of a plane Poiseuille case
@@ -46,7 +46,8 @@ fn steady_profile<const D: usize>(model: &mut Model<D>) {
 /// the device) |dx| 1.0e-5 dp, |dv| 5.3e-6 of the peak speed, |drho| 2.4e-7 rho0, elapsed
 /// time 1.3e-7; 3-D after 60 steps 1.6e-6 dp, 7.8e-6, 1.8e-7, 6.7e-8; Bingham Poiseuille
 /// from the steady profile, 2-D after 200 steps 1.1e-9 dp, 4.1e-7, 7.4e-9, 4.0e-8, narrow
-/// 3-D after 100 steps 3.6e-10 dp, 3.1e-7, 1.4e-9, 4.0e-8. The bars sit about ten times above
+/// 3-D after 50 steps 1.4e-10 dp, 2.1e-7, 3.7e-10, 4.0e-8 (after 100, 3.6e-10 dp, 3.1e-7,
+/// 1.4e-9, 4.0e-8: the 50 steps keep a minute of the test suite). The bars sit about ten times above
 /// the largest of these, and far below what a wrong term, a lost neighbour or a mis-sorted
 /// cell gives (1e-2 and more).
 pub const POSITION_BAR: f64 = 1e-4;

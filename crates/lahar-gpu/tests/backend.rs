@@ -63,7 +63,7 @@ fn bingham_poiseuille_matches_the_cpu_after_200_steps() {
 }
 
 #[test]
-fn narrow_3d_bingham_poiseuille_matches_the_cpu_after_100_steps() {
+fn narrow_3d_bingham_poiseuille_matches_the_cpu_after_50_steps() {
     parity_of("poiseuille_bingham_narrow");
 }
 

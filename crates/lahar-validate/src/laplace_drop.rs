@@ -8,6 +8,8 @@
 //! mean pressures of the drop's particles more than 2h inside its interface and the ambient
 //! particles more than 2h outside it and more than 2h from every wall; the centre is the
 //! drop's centroid and R the radius of the disc or sphere of the drop's volume, at each step.
+//! The mean is taken over the whole periods of the drop's breathing within that half
+//! ([`whole_period_mean`]); each run writes the jump at every step of it to `jump.csv`.
 
 use super::{
     Control, Report, ValidationResult, ValidationRun, box_span, equivalent_radius, fluid_positions,
@@ -66,7 +68,8 @@ impl<const D: usize> Drop<D> {
 /// Sums over the window, each value weighted by the step's dt.
 #[derive(Default)]
 struct Window {
-    jump: f64,
+    /// The jump at each step of the window, with the step's dt.
+    jumps: Vec<(f64, f64, f64)>,
     span: f64,
     /// By radial bin dp wide: the sums of `p dt` and `dt` per particle.
     profile: BTreeMap<i64, (f64, f64)>,
@@ -74,14 +77,45 @@ struct Window {
     /// times dt.
     fastest: f64,
     rms: f64,
-    /// The jump at each sampled instant, for the figure.
-    history: Vec<(f64, f64)>,
+}
+
+/// The dt-weighted mean of `(t, value, dt)` samples over the whole periods of their
+/// oscillation about their mean, and the number of periods. A drop in air breathes (its
+/// acoustic mode, the light air around it a free surface: in 3-D at 10 dp the jump swings
+/// between -0.3 and 2.2 of the law with a period of 0.095 s, decaying over seconds), and a
+/// window that ends part-way through a swing moves its mean by up to the swing over the
+/// number of periods in it. Between upward crossings of the mean, a decaying swing's first,
+/// larger half is above it and moves the mean up by about the amplitude times decay rate over
+/// angular frequency; between downward crossings by as much down: the two means' average
+/// leaves that out. Over all the samples where either direction crosses fewer than twice.
+fn whole_period_mean(samples: &[(f64, f64, f64)]) -> (f64, usize) {
+    let mean = |s: &[(f64, f64, f64)]| {
+        let (vt, t) = s
+            .iter()
+            .fold((0.0, 0.0), |(vt, t), (_, v, dt)| (vt + v * dt, t + dt));
+        vt / t
+    };
+    let all = mean(samples);
+    let over_periods = |up: bool| {
+        let crossings: Vec<usize> = (1..samples.len())
+            .filter(|&k| (samples[k - 1].1 < all) == up && (samples[k].1 < all) != up)
+            .collect();
+        match crossings[..] {
+            [first, .., last] => Some((mean(&samples[first..last]), crossings.len() - 1)),
+            _ => None,
+        }
+    };
+    match (over_periods(true), over_periods(false)) {
+        (Some((up, n)), Some((down, m))) => (0.5 * (up + down), n.min(m)),
+        _ => (all, 0),
+    }
 }
 
 /// What one run gave.
 struct Outcome {
     label: String,
     jump: f64,
+    periods: usize,
     expected: f64,
     radius: f64,
     fastest: f64,
@@ -168,11 +202,10 @@ fn drop_run<const D: usize>(
             return;
         }
         let jump = inside.0 / inside.1 - outside.0 / outside.1;
-        window.jump += jump * dt;
+        window.jumps.push((t, jump, dt));
         window.span += dt;
         window.fastest = window.fastest.max(fastest);
         window.rms += (squares / n).sqrt() * dt;
-        window.history.push((t, jump));
     })?;
     if window.span < 0.25 * end {
         return Err(format!(
@@ -187,15 +220,21 @@ fn drop_run<const D: usize>(
     let expected = (D - 1) as f64 * sigma / shape.radius;
     let capillary_speed = (sigma / (m.fluids[drop as usize].rho0 * shape.radius)).sqrt();
     let dp = m.dp;
-    let jump = window.jump / window.span;
+    let (jump, periods) = whole_period_mean(&window.jumps);
+    let mut csv = String::from("t,jump_pa\n");
+    for (t, j, _) in &window.jumps {
+        csv.push_str(&format!("{t:.6e},{j:.6e}\n"));
+    }
+    std::fs::write(dir.join("jump.csv"), csv)?;
     eprintln!(
-        "{label}: jump {jump:.4} Pa against {expected:.4} ({:+.2} %), spurious RMS {:.3e} of the capillary speed",
+        "{label}: jump {jump:.4} Pa over {periods} periods against {expected:.4} ({:+.2} %), spurious RMS {:.3e} of the capillary speed",
         100.0 * (jump / expected - 1.0),
         window.rms / window.span / capillary_speed
     );
     Ok(Outcome {
         label: label.to_string(),
         jump,
+        periods,
         expected,
         radius: shape.radius,
         fastest: window.fastest / capillary_speed,
@@ -206,9 +245,9 @@ fn drop_run<const D: usize>(
             .map(|(bin, (pt, t))| ((*bin as f64 + 0.5) * dp / shape.radius, pt / t / expected))
             .collect(),
         history: window
-            .history
+            .jumps
             .iter()
-            .map(|(t, j)| (*t, j / expected))
+            .map(|(t, j, _)| (*t, j / expected))
             .collect(),
         dt: dts.0 / dts.1.max(1) as f64,
     })
@@ -241,6 +280,7 @@ pub fn validate<const D: usize>(
             format!("{:.4}", run.expected),
         );
         r.value(&format!("{tag}_jump_err"), format!("{err:+.4}"));
+        r.value(&format!("{tag}_periods"), run.periods);
         r.value(
             &format!("{tag}_radius_dp"),
             format!("{:.2}", run.radius / case.file.particles.dp),
@@ -255,7 +295,7 @@ pub fn validate<const D: usize>(
     }
     let law = if D == 2 { "sigma / R" } else { "2 sigma / R" };
     r.notes.push(format!(
-        "jump: the time mean over the second half of the run of the mean pressure of the drop's particles more than 2h inside its interface less that of the ambient fluid's more than 2h outside it and 2h from the walls; jump_err: against {law} with R the radius of the drop's volume, bar {TOLERANCE}"
+        "jump: the time mean over the whole periods of the drop's breathing within the second half of the run (the mean between its first and last upward crossings of its mean there and that between the downward ones, averaged; periods: how many whole ones) of the mean pressure of the drop's particles more than 2h inside its interface less that of the ambient fluid's more than 2h outside it and 2h from the walls; jump_err: against {law} with R the radius of the drop's volume, bar {TOLERANCE}"
     ));
     r.notes.push(format!(
         "spurious_max: the fastest fluid particle at any instant of that window, spurious_rms: the time mean of the RMS speed of the fluid, both over the capillary speed sqrt(sigma / (rho_drop R)); aim {SPURIOUS_AIM:e}, no bar"
@@ -289,4 +329,32 @@ pub fn validate<const D: usize>(
     plot::panels(&figure, &panels, 2)?;
     r.figures.push(figure);
     Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::whole_period_mean;
+    use std::f64::consts::PI;
+
+    /// A jump of 20 Pa breathing as the 3-D drop in air does (amplitude 25 Pa, period 0.095 s,
+    /// decaying at 1 /s), over a window of 5.26 periods.
+    #[test]
+    fn a_breathing_jump_is_averaged_over_whole_periods() {
+        let dt = 1e-5;
+        let samples: Vec<(f64, f64, f64)> = (0..50_000)
+            .map(|k| {
+                let t = 0.5 + k as f64 * dt;
+                let swing = 25.0 * (-(t - 0.5)).exp() * (2.0 * PI * (t - 0.5) / 0.095).sin();
+                (t, 20.0 + swing, dt)
+            })
+            .collect();
+        let plain = samples.iter().map(|s| s.1 * s.2).sum::<f64>() / 0.5;
+        let (mean, periods) = whole_period_mean(&samples);
+        assert_eq!(periods, 4);
+        assert!((plain - 20.0).abs() > 0.02 * 20.0, "plain mean {plain}");
+        assert!(
+            (mean - 20.0).abs() < 0.002 * 20.0,
+            "over whole periods {mean}"
+        );
+    }
 }
