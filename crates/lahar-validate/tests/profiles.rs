@@ -161,8 +161,10 @@ fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
 #[test]
 fn a_coarse_drop_holds_its_laplace_pressure() {
     // The shipped 2-D drop at 10 dp across its radius, to t = 1 s, at density ratios 1 and
-    // 1000: the validation's bar of 2 % on the jump. Measured: -0.28 % and +0.86 %, spurious
-    // RMS 5.2e-3 and 0.23 of the capillary speed (the validation at 20 dp: README).
+    // 1000: the validation's bar of 2 % on the jump. Measured over the whole periods of the
+    // drop's breathing (1 and 3): -0.39 % and +0.74 % (over the whole half: -0.28 % and
+    // +0.86 %), spurious RMS 5.2e-3 and 0.23 of the capillary speed (the validation at 20 dp:
+    // README).
     let coarse = shipped_with("laplace_drop", &[("dp", "0.01"), ("end", "1.0")]);
     let dir = temp_dir("laplace-drop");
     let report = laplace_drop::validate::<2>(
