@@ -70,7 +70,6 @@ impl<const D: usize> Drop<D> {
 struct Window {
     /// The jump at each step of the window, with the step's dt.
     jumps: Vec<(f64, f64, f64)>,
-    span: f64,
     /// By radial bin dp wide: the sums of `p dt` and `dt` per particle.
     profile: BTreeMap<i64, (f64, f64)>,
     /// The largest fluid speed at any instant of the window, and the sum of the RMS speed
@@ -203,11 +202,11 @@ fn drop_run<const D: usize>(
         }
         let jump = inside.0 / inside.1 - outside.0 / outside.1;
         window.jumps.push((t, jump, dt));
-        window.span += dt;
         window.fastest = window.fastest.max(fastest);
         window.rms += (squares / n).sqrt() * dt;
     })?;
-    if window.span < 0.25 * end {
+    let span: f64 = window.jumps.iter().map(|j| j.2).sum();
+    if span < 0.25 * end {
         return Err(format!(
             "{}: a resumed run has no record of the window [{late}, {end}] s: remove {} and run again",
             case.path.display(),
@@ -229,7 +228,7 @@ fn drop_run<const D: usize>(
     eprintln!(
         "{label}: jump {jump:.4} Pa over {periods} periods against {expected:.4} ({:+.2} %), spurious RMS {:.3e} of the capillary speed",
         100.0 * (jump / expected - 1.0),
-        window.rms / window.span / capillary_speed
+        window.rms / span / capillary_speed
     );
     Ok(Outcome {
         label: label.to_string(),
@@ -238,7 +237,7 @@ fn drop_run<const D: usize>(
         expected,
         radius: shape.radius,
         fastest: window.fastest / capillary_speed,
-        rms: window.rms / window.span / capillary_speed,
+        rms: window.rms / span / capillary_speed,
         profile: window
             .profile
             .iter()
