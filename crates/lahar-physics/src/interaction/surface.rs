@@ -24,7 +24,7 @@
 //! `dim`, which is exact only where `M` is isotropic: the neighbours that have normals lie in a
 //! band along the interface, whose moment across the normal exceeds `tr M / dim`. On particles
 //! in rings (a smooth interface, R = 10 to 40 dp) that form reads `kappa R` 1.30 to 1.33 at
-//! every resolution; this one, the two sides' mean, 1.001 to 1.005 (`tests/surface.rs`). The
+//! every resolution; this one, the two sides' mean, 1.001 to 1.005 (`tests/physics/surface.rs`). The
 //! force per volume is `share sigma kappa_a grad C_a`, so the acceleration is
 //! `share sigma kappa_a grad C_a / rho_a`: it pushes into the convex fluid, and a drop of
 //! radius `R` holds `sigma / R` (2-D) or `2 sigma / R` (3-D) more pressure than around it.

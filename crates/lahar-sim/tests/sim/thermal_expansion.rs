@@ -3,9 +3,7 @@
 //! all; where the temperature varies, its first buoyancy must be Boussinesq's to first order
 //! in `alpha dT`.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::Case;
 use lahar_sim::model::Model;

@@ -10,9 +10,7 @@ use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
 use lahar_sim::simulation::Simulation;
 
-mod common;
-
-use common::{lavapipe, shipped};
+use crate::common::{lavapipe, shipped};
 
 /// The shipped slab at 25 particles across, its period the least the search allows, with
 /// `plate` as its `x+` face's condition.

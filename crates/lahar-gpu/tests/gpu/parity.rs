@@ -12,9 +12,7 @@ use lahar_sim::passes::declare::{
     CORRECTION, EOS, FORCE, Pass, SHIFTING, SURFACE, VISCOSITY, WALL,
 };
 
-mod common;
-
-use common::{lavapipe, shipped};
+use crate::common::{lavapipe, shipped};
 
 /// Densities 3 % either side of rho0, varying from particle to particle.
 fn perturbed<const D: usize>(case: &Case) -> Model<D> {
@@ -393,7 +391,7 @@ fn wall_kernel_matches_the_cpu_pass_in_2d_and_3d() {
 /// densities and temperatures (given a gradient) they leave. Returns how many fluid particles
 /// shifted and how many did not.
 fn shifting_parity<const D: usize>(name: &str) -> (usize, usize) {
-    let (mut model, _) = cpu_state::<D>(&common::shifted(&shipped(name)));
+    let (mut model, _) = cpu_state::<D>(&crate::common::shifted(&shipped(name)));
     let c = model.particles.core;
     let x = model.particles.fields.vector::<D>(c.x).to_vec();
     for (t, x) in model.particles.fields.scalar_mut(c.t).iter_mut().zip(&x) {

@@ -2,9 +2,7 @@
 //! Newtonian Poiseuille flow meet the bars the CPU meets, with the same figures to f32.
 #![cfg(feature = "wgpu")]
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_validate::{Control, hydrostatic, poiseuille, with_replaced};
 use std::sync::atomic::AtomicBool;
 

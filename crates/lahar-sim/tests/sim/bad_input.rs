@@ -1,8 +1,6 @@
 //! The bad-input corpus: every file in `bad_cases/` must fail with one clear message naming
 //! the file, the key (with line and column) and the reason, and never panic.
 
-mod common;
-
 use lahar_sim::case::{self, Case};
 use std::path::Path;
 
@@ -73,7 +71,7 @@ fn every_bad_case_fails_with_file_key_location_and_reason() {
 
 #[test]
 fn a_sound_speed_below_the_automatic_one_warns() {
-    let case = common::shipped_with(
+    let case = crate::common::shipped_with(
         "hydrostatic_2d",
         &[("rho0 = 1000.0", "rho0 = 1000.0\nc0 = 5.0")],
     );

@@ -3,9 +3,7 @@
 //! with each plate carrying `k dT / L`, give the fluid a heat-flux wall's flux, and follow
 //! the series solution of the slab's transient.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;

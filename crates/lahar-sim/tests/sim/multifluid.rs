@@ -4,9 +4,7 @@
 //! pressure continuous across the interface; and `diagnostics.csv` gives each fluid's volume
 //! and centroid.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_physics::eos::cole_pressure;
 use lahar_sim::backend::Backend;
 use lahar_sim::case::Case;

@@ -1,9 +1,7 @@
 //! Conservation and determinism: momentum balance in an isolated periodic box,
 //! bit-identical results at any thread count, mirror symmetry of a symmetric case.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_sim::diagnostics::summary;
 use lahar_sim::particles::Kind;
 

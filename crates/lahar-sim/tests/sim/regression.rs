@@ -3,9 +3,7 @@
 //! only a crash. `lahar regress` prints the differences and `lahar regress --update` rewrites
 //! the series (say why in the commit).
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_sim::regression::{self, Series, TOLERANCE};
 
 fn series_path(name: &str) -> std::path::PathBuf {

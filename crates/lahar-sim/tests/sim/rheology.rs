@@ -1,9 +1,7 @@
 //! Non-Newtonian rheology in the solver: the velocity gradient and shear rate of the
 //! viscosity pass and the temperature laws of the materials table.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_physics::interaction::gradient::shear_rate_of;
 use lahar_physics::matrix::M3;
 use lahar_sim::backend::{Backend, Cpu};

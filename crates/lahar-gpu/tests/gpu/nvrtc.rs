@@ -21,8 +21,6 @@ use lahar_sim::backend::Backend;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-mod common;
-
 const ARCHITECTURES: [&str; 3] = ["sm_80", "sm_89", "sm_90a"];
 
 /// Where the wheels are installed: the NVRTC library and the CUDA runtime headers.
@@ -96,10 +94,11 @@ fn compiles(name: &str, source: &str) {
 /// buffers give the launch arguments (a scalar argument's compilation argument is `()`: its
 /// value does not shape the kernel).
 fn backend<const D: usize>(case: &str) -> Gpu<WgpuRuntime> {
-    let mut model = lahar_sim::case::build::<D>(&common::shifted(&common::shipped(case)))
-        .unwrap()
-        .model;
-    let mut gpu = common::lavapipe();
+    let mut model =
+        lahar_sim::case::build::<D>(&crate::common::shifted(&crate::common::shipped(case)))
+            .unwrap()
+            .model;
+    let mut gpu = crate::common::lavapipe();
     Backend::<D>::restore_neighbours(&mut gpu, &mut model);
     gpu
 }

@@ -2,9 +2,7 @@
 //! cases of `parity::CASES` stepped by both, and the device sort against the host's.
 #![cfg(feature = "wgpu")]
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use cubecl::wgpu::WgpuRuntime;
 use lahar_gpu::backend::Gpu;
 use lahar_gpu::parity;

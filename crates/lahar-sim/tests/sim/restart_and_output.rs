@@ -1,9 +1,7 @@
 //! Output and restart: a resumed run is bit-identical to the uninterrupted one; VTU files are
 //! read back by VTK's own XML reader and by meshio; every file is complete.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_sim::backend::Cpu;
 use lahar_sim::case;
 use lahar_sim::run::{Ended, Run};

@@ -3,9 +3,7 @@
 //! it, and what is sized from the temperature (the Boussinesq reference, the fluid's nominal
 //! temperature) reads the span the expression gives.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_sim::particles::Kind;
 use std::f64::consts::PI;
 

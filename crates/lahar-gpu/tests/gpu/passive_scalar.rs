@@ -32,8 +32,6 @@ use lahar_sim::simulation::Simulation;
 use std::f64::consts::TAU;
 use std::path::Path;
 
-mod common;
-
 // The physics, once.
 
 /// A particle as the scalar's interaction reads it.
@@ -451,7 +449,7 @@ fn the_scalar_decays_as_the_diffusion_equation_says_and_is_conserved() {
 fn cpu_and_lavapipe_carry_the_same_scalar() {
     let (_, model) = scalar_box();
     let mut cpu = Simulation::new(model.clone(), Cpu::default().with(OnCpu));
-    let mut gpu = Simulation::new(model, common::lavapipe().with(OnGpu));
+    let mut gpu = Simulation::new(model, crate::common::lavapipe().with(OnGpu));
     assert_eq!(
         Backend::<2>::limit_names(&gpu.backend),
         cpu.backend.limit_names()
@@ -491,7 +489,7 @@ fn cpu_and_lavapipe_carry_the_same_scalar() {
 #[test]
 fn the_scalar_and_its_limit_reach_the_output() {
     let (case, model) = scalar_box();
-    let dir = common::fresh_dir("passive-scalar");
+    let dir = crate::common::fresh_dir("passive-scalar");
     let setup = case::Setup {
         model,
         ..case::build::<2>(&case).unwrap()

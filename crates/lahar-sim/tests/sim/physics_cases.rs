@@ -1,9 +1,7 @@
 //! Physics against analytic solutions on short, coarse runs, every shipped case for a few
 //! steps, the instability diagnostic, and the position-precision requirement.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use lahar_sim::backend::Backend;
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
