@@ -390,8 +390,9 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
     }
     if let Some(n) = m.physics.number_density {
         println!(
-            "several fluids: number-density form (Grenier et al. 2009), interface repulsion {}",
-            n.interface_repulsion
+            "several fluids: number-density form (Grenier et al. 2009), interface repulsion {}, {} pressure between fluids",
+            n.interface_repulsion,
+            if n.shared_pressure { "shared" } else { "own" }
         );
     }
     for i in &m.physics.interfaces {

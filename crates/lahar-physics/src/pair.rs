@@ -34,16 +34,32 @@ pub fn number_density_pressure<F: Float>(
     F::new(0.0) - (p_a / (sigma_a * sigma_a) + p_b / (sigma_b * sigma_b)) * f / m_a
 }
 
-/// The pressure that two particles of different fluids share across their interface (Hu &
-/// Adams 2006): `(rho_b P_a + rho_a P_b) / (rho_a + rho_b)`, the pressure that gives both sides
-/// the same acceleration `(P_a - P) / rho_a = (P - P_b) / rho_b`. Beside water, a particle of
-/// air then feels nearly its own pressure, not the water's: with each side's own pressure in
-/// the pair (Grenier's form), the air particles beside a drop of water at 1:1000 feel the
-/// Laplace pressure that the drop's outer rows hold and no tension of their own (they carry a
-/// thousandth of it), and they open a gap of a particle spacing between the fluids.
+/// The weight `w_a = 2 rho_b / (rho_a + rho_b)` of particle `a`'s side of a pair of different
+/// fluids that shares its pressure across their interface; `b`'s is `w_b = 2 - w_a`.
+///
+/// The shared pressure is `(w_a P_a + w_b P_b) / 2 = (rho_b P_a + rho_a P_b) / (rho_a + rho_b)`
+/// (Hu & Adams 2006), the pressure that gives both sides the same acceleration `(P_a - P) /
+/// rho_a = (P - P_b) / rho_b`: beside water a particle of air feels nearly its own pressure,
+/// and water beside air the air's. With each side's own pressure in the pair (Grenier's form)
+/// the air beside water feels, over its own small mass, the water's pressure within its kernel:
+/// a drop of water at 1:1000 opens a gap of a particle spacing around it, and air over water at
+/// rest is pushed up until it is compressed to the water's pressure a kernel below the
+/// interface (a 160 Pa offset in `two_layers`).
+///
+/// The pair's pressure term takes `w_a P_a / sigma_a^2 + w_b P_b / sigma_b^2` (the shared
+/// pressure times `1/sigma_a^2 + 1/sigma_b^2` at equal volumes), and continuity moves `a`'s
+/// volume by `w_a v_ab . grad W`: `a`'s velocity relative to the pair's contact velocity
+/// `(rho_a v_a + rho_b v_b) / (rho_a + rho_b)`, doubled, as in the Riemann-solver SPH of Zhang,
+/// Hu & Adams (2017) with density weights in place of impedances. Water's volume then follows
+/// the water, and air beside water sees it as a wall. With these weights the pair's pressure
+/// work, `-(w_a P_a / sigma_a^2 + w_b P_b / sigma_b^2) v_ab . grad W`, is exactly the change of
+/// the two particles' internal energies, as it is within one fluid. The shared pressure with
+/// plain continuity breaks that balance by `(P_a - P) dV_a`: water under air at rest, periodic
+/// in x, went unstable at 0.150 s (a water particle of the interface stretched to 0.70 rho0),
+/// and with these weights holds for 2 s within 1.1 % of its hydrostatic pressure.
 #[cube]
-pub fn interface_pressure<F: Float>(p_a: F, rho_a: F, p_b: F, rho_b: F) -> F {
-    (rho_b * p_a + rho_a * p_b) / (rho_a + rho_b)
+pub fn interface_weight<F: Float>(rho_a: F, rho_b: F) -> F {
+    F::new(2.0) * rho_b / (rho_a + rho_b)
 }
 
 /// Grenier et al.'s (2009) repulsion between particles of different fluids, coefficient of

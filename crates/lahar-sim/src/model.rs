@@ -93,7 +93,7 @@ pub struct Expansion {
 
 /// Several fluids in the number-density form (`lahar_physics::interaction::force`), with
 /// Grenier's repulsion `interface_repulsion` between particles of different fluids, and
-/// whether such a pair shares one pressure (`lahar_physics::pair::interface_pressure`).
+/// whether such a pair shares one pressure (`lahar_physics::pair::interface_weight`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NumberDensity {
     pub interface_repulsion: f64,

@@ -12,8 +12,11 @@
 //! term is `-(1/m_a) sum_b (P_a/sigma_a^2 + P_b/sigma_b^2) grad_a W_ab`, with Grenier's
 //! repulsion between different fluids beside it (`pair::number_density_pressure`,
 //! `pair::interface_repulsion`). Within one fluid of uniform mass both are the mass form.
-//! Where the case asks (`shared_pressure`), a pair of different fluids puts the pressure both
-//! share, `pair::interface_pressure` (Hu & Adams 2006), in place of `P_a` and `P_b`.
+//! Where the case asks (`shared_pressure`), a pair of different fluids shares its pressure
+//! (Hu & Adams 2006): each side's pressure is weighted by `w = 2 rho_other / (rho_a + rho_b)`
+//! in the pressure term and `a`'s continuity takes `w_a v_ab`, its velocity relative to the
+//! pair's contact velocity, so that the pair's pressure work stays its internal energy's change
+//! (`pair::interface_weight`).
 //! Grenier and GPUSPH take `sigma` as the kernel sum over all neighbours and the density as
 //! the same-fluid Shepard mass over a volume from continuity, `M / omega`; with a uniform
 //! mass per fluid that density is `m_a / omega_a`, which this rate form carries as `m_a
@@ -120,7 +123,7 @@ pub struct ForceConsts<F: Float> {
     /// fluids; the module's header), 0 or 1, and the interface repulsion's `epsilon` there.
     pub number_density: u32,
     pub repulsion: F,
-    /// Whether a pair of different fluids shares one pressure (`pair::interface_pressure`),
+    /// Whether a pair of different fluids shares one pressure (`pair::interface_weight`),
     /// 0 or 1; each its own otherwise.
     pub shared_pressure: u32,
     /// Whether a wall neighbour's `p` is the pressure it shows the home particle's fluid
@@ -245,7 +248,13 @@ pub fn force_pair<F: Real>(
         if k.number_density == 1u32 {
             m_continuity = a.m;
         }
-        s.continuity += pair::continuity::<F>(m_continuity, dot::<F>(v_ab, dir, dim), fab);
+        // A pair of different fluids that shares its pressure moves a's volume by a's velocity
+        // relative to the pair's contact velocity, `w_a v_ab` (`pair::interface_weight`).
+        let mut w_a = F::new(1.0);
+        if rel == OTHER_FLUID && k.shared_pressure == 1u32 {
+            w_a = pair::interface_weight::<F>(a.rho, rho_b);
+        }
+        s.continuity += pair::continuity::<F>(w_a * m_continuity, dot::<F>(v_ab, dir, dim), fab);
         if k.diffusion == 1u32 && rel == SAME_FLUID {
             let mut hydro = F::new(0.0);
             if k.hydrostatic == 1u32 {
@@ -267,11 +276,8 @@ pub fn force_pair<F: Real>(
         let p_coef = if k.number_density == 1u32 {
             let sigma_a = a.rho / a.m;
             let sigma_b = rho_b / m_b;
-            let (mut p_a, mut p_b) = (a.p, b.p);
-            if rel == OTHER_FLUID && k.shared_pressure == 1u32 {
-                p_a = pair::interface_pressure::<F>(a.p, a.rho, b.p, rho_b);
-                p_b = p_a;
-            }
+            let p_a = w_a * a.p;
+            let p_b = (F::new(2.0) - w_a) * b.p;
             let mut coef = pair::number_density_pressure::<F>(a.m, p_a, sigma_a, p_b, sigma_b, fab);
             if rel == OTHER_FLUID {
                 coef += pair::interface_repulsion::<F>(

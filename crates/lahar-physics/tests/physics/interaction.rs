@@ -738,3 +738,63 @@ fn an_inner_particle_shifts_into_a_gap_and_a_surface_particle_stays() {
         "into the other fluid: {across:?}"
     );
 }
+
+/// The pressure work of a pair of water and air particles is the change of their internal
+/// energies, `sum m (P / rho^2) d rho/dt`, with each side's own pressure (Grenier's form) and
+/// with the shared pressure, whose continuity moves each side's volume by its velocity
+/// relative to the pair's contact velocity (`pair::interface_weight`): water's volume then
+/// follows the water, not the air beside it.
+#[test]
+fn a_pair_of_water_and_air_turns_pressure_work_into_internal_energy() {
+    use lahar_physics::interaction::force::{ForceConsts, ForcePoint, force_pair, force_sums};
+    use lahar_physics::matrix::identity;
+    let k = KernelConsts::new(2, 1.6 * 0.02);
+    let water = ForcePoint::<f64> {
+        v: V3::of(&[0.01, 0.02]),
+        rho: 1000.3,
+        p: 150.0,
+        m: 0.4,
+        ..water_point(FLUID)
+    };
+    let air = ForcePoint::<f64> {
+        v: V3::of(&[-0.1, 0.3]),
+        rho: 1.0002,
+        p: 5.0,
+        m: 4.0e-4,
+        fluid: 1,
+        rho0: 1.0,
+        ..water_point(FLUID)
+    };
+    let r = V3::of(&[0.012, -0.017]);
+    let continuity = |shared: u32| {
+        let consts = ForceConsts::<f64> {
+            number_density: 1,
+            shared_pressure: shared,
+            ..water_consts(&k)
+        };
+        let of = |a: &ForcePoint<f64>, b: &ForcePoint<f64>, r: V3<f64>| {
+            let mut s = force_sums(V3::of(&[0.0, 0.0]));
+            force_pair(&mut s, a, b, &identity(), r, dot(r, r, 2), &consts, 2);
+            s
+        };
+        let (sw, sa) = (of(&water, &air, r), of(&air, &water, V3::of(&[-r.x, -r.y])));
+        let work = water.m * dot(water.v, sw.pressure, 2) + air.m * dot(air.v, sa.pressure, 2);
+        let internal = water.m * water.p / (water.rho * water.rho) * sw.continuity
+            + air.m * air.p / (air.rho * air.rho) * sa.continuity;
+        assert!(
+            (work + internal).abs() < 1e-12 * work.abs(),
+            "shared {shared}: work {work:e}, internal {internal:e}"
+        );
+        (sw.continuity, sa.continuity)
+    };
+    let (own, shared) = (continuity(0), continuity(1));
+    let w = 2.0 * air.rho / (water.rho + air.rho);
+    assert!(
+        (shared.0 / own.0 - w).abs() < 1e-12 * w,
+        "{own:?} {shared:?}"
+    );
+    assert!(
+        (shared.1 / own.1 - (2.0 - w)).abs() < 1e-12,
+        "{own:?} {shared:?}"
+    );
+}

@@ -134,7 +134,12 @@ fn the_heavy_side_of_an_interface_takes_the_tension() {
 #[test]
 fn a_shared_interface_pressure_gives_both_sides_one_acceleration() {
     let (p_a, rho_a, p_b, rho_b): (f64, f64, f64, f64) = (250.0, 1000.0, 40.0, 1.2);
-    let p = lahar_physics::pair::interface_pressure(p_a, rho_a, p_b, rho_b);
+    let w_a = lahar_physics::pair::interface_weight(rho_a, rho_b);
+    assert_eq!(
+        w_a + lahar_physics::pair::interface_weight(rho_b, rho_a),
+        2.0
+    );
+    let p = 0.5 * (w_a * p_a + (2.0 - w_a) * p_b);
     assert!(((p_a - p) / rho_a - (p - p_b) / rho_b).abs() < 1e-12);
     assert!(p > p_b && p - p_b < 1.0, "{p}");
 }
