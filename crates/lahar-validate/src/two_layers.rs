@@ -9,6 +9,7 @@
 use super::{Control, Report, ValidationResult, ValidationRun, run_to_end};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::Case;
+use lahar_sim::case::schema::FieldSpec;
 use lahar_sim::particles::Kind;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -33,6 +34,26 @@ fn hydrostatic(z: f64, rho: [f64; 2], g: f64, interface: f64, lid: f64) -> f64 {
         rho[1] * g * (lid - interface) + rho[0] * g * (interface - z)
     } else {
         rho[1] * g * (lid - z)
+    }
+}
+
+/// The uniform pressure beyond the hydrostatic that the case starts every fluid at (its
+/// fluids' `pressure`, one number for all; 0 where none gives one): a background the closed box
+/// holds, against which the layers are measured.
+fn background(case: &Case) -> Result<f64, String> {
+    let given: Vec<Option<&FieldSpec>> = case
+        .file
+        .fluids
+        .iter()
+        .map(|f| f.pressure.as_ref())
+        .collect();
+    match given.as_slice() {
+        [None, None] => Ok(0.0),
+        [Some(FieldSpec::Number(a)), Some(FieldSpec::Number(b))] if a == b => Ok(*a),
+        _ => Err(format!(
+            "{}: fluid[].pressure: the layers are measured against hydrostatic plus one background: give both fluids the same number, or neither",
+            case.path.display()
+        )),
     }
 }
 
@@ -148,6 +169,7 @@ fn layers(
     on_step: &mut impl FnMut(f64, f64),
 ) -> Result<Layers, Box<dyn std::error::Error>> {
     let initial = lahar_sim::case::build::<2>(case)?;
+    let background = background(case)?;
     let m0 = &initial.model;
     if m0.fluids.len() != 2 {
         return Err(format!("{}: two fluids expected", case.path.display()).into());
@@ -210,13 +232,13 @@ fn layers(
     let p_err = means
         .iter()
         .flatten()
-        .map(|(p, z)| (p - hydrostatic(*z, rho, g, height, lid)).abs())
+        .map(|(p, z)| (p - background - hydrostatic(*z, rho, g, height, lid)).abs())
         .fold(0.0, f64::max)
         / scale;
     let wave_speed = (g * height).sqrt();
     let exact = [0.0, height, lid]
         .iter()
-        .map(|&z| (hydrostatic(z, rho, g, height, lid), z))
+        .map(|&z| (background + hydrostatic(z, rho, g, height, lid), z))
         .collect();
     Ok(Layers {
         label: label.to_string(),
@@ -274,7 +296,7 @@ pub fn validate(
         r.passed &= run.p_err < TOLERANCE && run.crossed == 0 && run.spread < 1.0;
     }
     r.notes.push(format!(
-        "p_err_max: the largest |<p> - p_exact(<z>)| / (rho_heavy g H_heavy) of the time-mean pressure of layers dp thick of each fluid over the last {WINDOW} s, bar {TOLERANCE}; crossed: the most particles at once more than dp beyond the initial interface into the other fluid, bar 0; interface_spread_dp: the largest spread over the run of the interface height (per column dp wide, midway between the heavy fluid's highest particle and the light fluid's lowest), in dp, bar 1 (sampled every {SAMPLE_EVERY} steps and every step of the window)"
+        "p_err_max: the largest |<p> - p_exact(<z>)| / (rho_heavy g H_heavy), p_exact hydrostatic plus the fluids' uniform initial pressure, of the time-mean pressure of layers dp thick of each fluid over the last {WINDOW} s, bar {TOLERANCE}; crossed: the most particles at once more than dp beyond the initial interface into the other fluid, bar 0; interface_spread_dp: the largest spread over the run of the interface height (per column dp wide, midway between the heavy fluid's highest particle and the light fluid's lowest), in dp, bar 1 (sampled every {SAMPLE_EVERY} steps and every step of the window)"
     ));
     r.notes.push(
         "mean_flow: the largest speed of each fluid's time-mean velocity field over the window in 2 dp bins, over sqrt(g H_heavy); no bar (reported)".into(),
@@ -323,4 +345,33 @@ pub fn validate(
     plot::panels(&figure, &panels, 3)?;
     r.figures.push(figure);
     Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::background;
+    use lahar_sim::case::Case;
+    use std::path::Path;
+
+    fn with_pressures(water: &str, air: &str) -> Case {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/two_layers.toml");
+        let source = std::fs::read_to_string(&path).unwrap();
+        let edit = |src: String, fluid: &str, line: &str| {
+            let viscosity = if fluid == "water" { "1.0e-6" } else { "1.5e-5" };
+            let key = format!("kinematic_viscosity = {viscosity}\n");
+            src.replacen(&key, &format!("{key}{line}"), 1)
+        };
+        let source = edit(edit(source, "water", water), "air", air);
+        Case::parse(&path, source).unwrap()
+    }
+
+    #[test]
+    fn the_layers_are_measured_over_one_background_or_none() {
+        assert_eq!(background(&with_pressures("", "")), Ok(0.0));
+        let both = "pressure = 100.0\n";
+        assert_eq!(background(&with_pressures(both, both)), Ok(100.0));
+        assert!(background(&with_pressures(both, "")).is_err());
+        assert!(background(&with_pressures(both, "pressure = 50.0\n")).is_err());
+        assert!(background(&with_pressures(both, "pressure = \"10 * y\"\n")).is_err());
+    }
 }
