@@ -34,6 +34,7 @@ use super::in_support;
 use crate::codes::FLUID;
 use crate::kernel::wendland_f;
 use crate::math::Real;
+use crate::pair::interface_weight;
 use crate::vector::{V3, add_scaled, dot, scaled, sub};
 use cubecl::prelude::*;
 
@@ -46,9 +47,10 @@ pub const NORMAL_THRESHOLD: f32 = 0.02;
 
 /// The share `2 rho_a / (rho_a + rho_p)` of an interface's tension that particles of rest
 /// density `rho_a` take against a partner of rest density `rho_p`: 1 each at a density ratio of
-/// 1, 2 and 0 in the limit of a heavy and a light fluid.
+/// 1, 2 and 0 in the limit of a heavy and a light fluid. It is the weight of the partner's side
+/// of a pair that shares its pressure (`pair::interface_weight`).
 pub fn tension_share(rho_a: f64, rho_p: f64) -> f64 {
-    2.0 * rho_a / (rho_a + rho_p)
+    interface_weight::<f64>(rho_p, rho_a)
 }
 
 /// No partner fluid: the particle's fluid has no interface with surface tension.
