@@ -40,32 +40,36 @@ fn steady_profile<const D: usize>(model: &mut Model<D>) {
     }
 }
 
-/// The bars. The device rounds every field to f32 (relative 6e-8) and sums pair terms in
-/// f32, and the acoustic noise of a weakly compressible flow amplifies such differences step
-/// by step. Measured on lavapipe for [`CASES`]: dam break 2-D after 300 steps (13 sorts on
-/// the device) |dx| 1.0e-5 dp, |dv| 5.3e-6 of the peak speed, |drho| 2.4e-7 rho0, elapsed
-/// time 1.3e-7; 3-D after 60 steps 1.6e-6 dp, 7.8e-6, 1.8e-7, 6.7e-8; Bingham Poiseuille
-/// from the steady profile, 2-D after 200 steps 1.1e-9 dp, 4.1e-7, 7.4e-9, 4.0e-8, narrow
-/// 3-D after 50 steps 1.4e-10 dp, 2.1e-7, 3.7e-10, 4.0e-8 (after 100, 3.6e-10 dp, 3.1e-7,
-/// 1.4e-9, 4.0e-8: the 50 steps keep a minute of the test suite). The bars sit about ten times above
-/// the largest of these, and far below what a wrong term, a lost neighbour or a mis-sorted
-/// cell gives (1e-2 and more).
+/// The bars. The device rounds every field but positions and densities to f32 (relative
+/// 6e-8; those two it keeps in f64, `kernels::integrate`) and sums pair terms in f32, and the
+/// acoustic noise of a weakly compressible flow amplifies such differences step by step.
+/// Measured on lavapipe for [`CASES`]: dam break 2-D after 300 steps (13 sorts on the device)
+/// |dx| 9.7e-6 dp, |dv| 3.3e-6 of the peak speed, |drho| 1.0e-7 rho0, elapsed time 3.2e-8;
+/// 3-D after 60 steps 1.2e-6 dp, 6.1e-6, 9.8e-8, 5.7e-8; Bingham Poiseuille from the steady
+/// profile, 2-D after 200 steps 1.9e-9 dp, 4.0e-7, 1.9e-10, 4.0e-8, narrow 3-D after 50 steps
+/// 1.4e-10 dp, 2.1e-7, 8.1e-12, 4.0e-8 (the 50 steps keep a minute of the test suite); the
+/// multi-fluid cases' densities within 1.2e-7. With f32 densities the dam breaks' were 2.4e-7
+/// and 1.8e-7, and `two_layers` with the shared interface pressure 1.8e-6, its volume 9.3e-7:
+/// a step's change of a density (1e-8 of it where air's sound speed sets dt) was lost under
+/// half an f32 ulp. The bars sit about ten times above the largest of these, and far below
+/// what a wrong term, a lost neighbour or a mis-sorted cell gives (1e-2 and more).
 pub const POSITION_BAR: f64 = 1e-4;
 pub const VELOCITY_BAR: f64 = 2e-4;
-pub const DENSITY_BAR: f64 = 2e-6;
+pub const DENSITY_BAR: f64 = 1e-6;
 pub const TIME_BAR: f64 = 2e-6;
 /// The global diagnostics summed on the device (f64 sums of f32 fields): kinetic energy and
-/// volume relative to the CPU's. Measured for [`CASES`]: at most 5.6e-7 and 3.2e-8.
+/// volume relative to the CPU's. Measured for [`CASES`]: at most 7.3e-6 (`two_layers`, whose
+/// bar [`SEVERAL_FLUIDS_FACTOR`] widens) and 1.6e-8 (volume), each fluid's volume 2.8e-8.
 pub const ENERGY_BAR: f64 = 5e-6;
-pub const VOLUME_BAR: f64 = 5e-7;
+pub const VOLUME_BAR: f64 = 2e-7;
 /// What the velocity bar is multiplied by in a case of several fluids, whose kinetic-energy
 /// bar is then twice that velocity bar (the energy goes as the square of the speeds).
 /// A light fluid's acceleration beside a heavy one is the heavy fluid's pressure difference
 /// over the light density: at 1:1000 the f32 rounding of water's pressure (6e-8 of 5 kPa)
 /// over air's density is 0.01 m/s^2 over a particle spacing, 1e-4 m/s over the run. Measured
-/// for `two_layers` after 200 steps: velocity 4.1e-4 of the peak speed, kinetic energy
-/// 4.6e-5, where positions (8.4e-6 dp), densities (4.7e-7) and each fluid's volume (5.7e-8)
-/// and centroid (3.9e-7 dp) keep their bars.
+/// for `two_layers` after 200 steps: velocity 2.0e-4 of the peak speed, kinetic energy
+/// 7.3e-6, where positions (2.6e-6 dp), densities (1.2e-7) and each fluid's volume (2.3e-8)
+/// and centroid (2.5e-7 dp) keep their bars.
 pub const SEVERAL_FLUIDS_FACTOR: f64 = 10.0;
 
 /// Largest differences after `steps` steps: position (in dp), velocity (of the largest CPU

@@ -40,11 +40,12 @@ impl<R: Runtime> Gpu<R> {
         // A case without wall schedules binds the zeros it never reads.
         let scheduled = (!model.scheduled_temperatures.is_empty())
             .then(|| self.f32_buf(&f32s(&model.scheduled_temperatures)));
-        wall::wall::launch::<f32, R>(
+        wall::wall::launch::<f64, f32, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
             wall::Particles::<f32>::bind(self),
+            self.named(DENSITY_WIDE),
             self.grid(&self.cell_start),
             self.named("external"),
             model.h() as f32,
@@ -197,10 +198,26 @@ impl<R: Runtime> Gpu<R> {
         );
     }
 
-    /// `field = saved + step * rate` for each integrated pair, fluid particles only.
+    /// `field = saved + step * rate` for each integrated pair, fluid particles only; the
+    /// density in f64, with its f32 copy.
     pub(super) fn advance_pairs<const D: usize>(&self, model: &Model<D>, step: f64) {
         let c = model.particles.core;
         for pair in &model.particles.integrated {
+            if pair.field == c.rho {
+                integrate::advance_wide::launch::<f64, f32, R>(
+                    &self.client,
+                    Self::blocks(self.n),
+                    Self::dim(),
+                    self.field(pair.field).arg(),
+                    self.rho32.arg(),
+                    self.field(pair.saved).arg(),
+                    self.field(pair.rate).arg(),
+                    self.int[c.kind.0].arg(),
+                    step,
+                    1,
+                );
+                continue;
+            }
             integrate::advance::launch::<f32, R>(
                 &self.client,
                 Self::blocks(self.n),
@@ -248,6 +265,13 @@ impl<R: Runtime> Gpu<R> {
         } else {
             // x = x^n (+ 0 v), which also refreshes the f32 copy.
             self.advance_positions(model, 0.0);
+            integrate::narrow::launch::<f64, f32, R>(
+                &self.client,
+                Self::blocks(self.n),
+                Self::dim(),
+                self.field(c.rho).arg(),
+                self.rho32.arg(),
+            );
         }
     }
 }

@@ -4,8 +4,11 @@
 //! and checkpoint times (`sync_host`).
 //!
 //! Fields mirror the host registry one to one: f32 on the device, except positions (the
-//! current ones, those of state n and those the cells were built from), which are f64 as on
-//! the CPU (see `kernels::integrate`), with an f32 copy for the pair kernels.
+//! current ones, those of state n and those the cells were built from) and densities (the
+//! current ones and those of state n), which are f64 as on the CPU (see
+//! `kernels::integrate`), with an f32 copy of the current ones for the pair kernels: the
+//! positions' as `position32`, the densities' as `density` (the f64 ones as
+//! [`DENSITY_WIDE`]).
 
 use crate::bind::Named;
 mod further;
@@ -52,6 +55,9 @@ const OPTIONAL: [&str; 9] = [
     "wall_heat_flux",
     "wall_schedule",
 ];
+
+/// The name kernels bind the f64 densities by (`density` binds their f32 copy).
+pub const DENSITY_WIDE: &str = "density_wide";
 
 /// Threads per workgroup: at 256, 16 M particles stay within the 65 535 workgroups one
 /// dimension of a dispatch allows.
@@ -112,8 +118,9 @@ pub struct Gpu<R: Runtime> {
     /// The registry names of `real` and `int`.
     real_names: Vec<&'static str>,
     int_names: Vec<&'static str>,
-    /// f32 copy of the positions, for the pair kernels.
+    /// f32 copies of the positions and the densities, for the pair kernels.
     x32: Buf,
+    rho32: Buf,
     /// Each particle's cell at the last build, and the cell ranges of that build.
     cell: Buf,
     cell_start: Buf,
@@ -151,6 +158,7 @@ impl<R: Runtime> Gpu<R> {
             real_names: Vec::new(),
             int_names: Vec::new(),
             x32: empty.clone(),
+            rho32: empty.clone(),
             cell: empty.clone(),
             cell_start: empty.clone(),
             scratch: empty,
@@ -227,7 +235,7 @@ impl<R: Runtime> Gpu<R> {
     }
 
     fn wide(model_id: RealId, core: &lahar_sim::particles::Core) -> bool {
-        [core.x, core.x_n, core.x_built].contains(&model_id)
+        [core.x, core.x_n, core.x_built, core.rho, core.rho_n].contains(&model_id)
     }
 
     fn upload_consts<const D: usize>(&mut self, model: &Model<D>) {
@@ -348,6 +356,7 @@ impl<R: Runtime> Gpu<R> {
             .collect();
         self.int = f.int.iter().map(|i| self.u32_buf(&i.data)).collect();
         self.x32 = self.f32_buf(&f32s(&f.real[core.x.0].data));
+        self.rho32 = self.f32_buf(&f32s(&f.real[core.rho.0].data));
         let cells = neighbours::cells_of(&model.space, f.vector::<D>(core.x_built));
         self.cell_start = self.u32_buf(&neighbours::cell_ranges(&cells, model.space.cell_count()));
         self.cell = self.u32_buf(&cells);
@@ -389,11 +398,17 @@ impl<R: Runtime> Gpu<R> {
 }
 
 impl<R: Runtime> Named<R> for Gpu<R> {
-    /// A particle field by its registry name, `position32` (the f32 positions), the shear
-    /// rate's scratch where no fluid registers it, or a per-fluid table.
+    /// A particle field by its registry name (`density` the f32 copy, [`DENSITY_WIDE`] the
+    /// f64 densities), `position32` (the f32 positions), the shear rate's scratch where no
+    /// fluid registers it, or a per-fluid table.
     fn named(&self, name: &str) -> ArrayArg<R> {
+        let wide_density = || self.real_names.iter().position(|n| *n == "density");
         let buf = if name == "position32" {
             Some(&self.x32)
+        } else if name == "density" {
+            Some(&self.rho32)
+        } else if name == DENSITY_WIDE {
+            wide_density().map(|i| &self.real[i].buf)
         } else if let Some(i) = self.real_names.iter().position(|n| *n == name) {
             Some(&self.real[i].buf)
         } else if let Some(i) = self.int_names.iter().position(|n| *n == name) {

@@ -144,10 +144,12 @@ impl<R: Runtime> Gpu<R> {
             .collect();
         let int: Vec<Buf> = self.int.iter().map(|b| gathered(b, 1, 4)).collect();
         let x32 = gathered(&self.x32, D, 4);
+        let rho32 = gathered(&self.rho32, 1, 4);
         let cell = gathered(&new_cell, 1, 4);
         self.real = real;
         self.int = int;
         self.x32 = x32;
+        self.rho32 = rho32;
         self.cell = cell;
         self.cell_start = new_start;
         self.n = kept;

@@ -4,7 +4,10 @@
 //!
 //! Positions are kept in `P` = f64 (only additions and comparisons: exact on every backend
 //! that has f64, unlike f64 `exp`/`pow` on Vulkan), so displacements of 1e-9 m are not lost
-//! 1 m from the origin; the pair kernels read an f32 copy. A compensated f32 pair (hi, lo) does
+//! 1 m from the origin; the pair kernels read an f32 copy. Densities too
+//! ([`advance_wide`]): under a sound speed set by air at 1:1000 a step changes a density by
+//! about 1e-8 of itself, under half an f32 ulp (6e-8), so that an f32 sum `rho^n + dt
+//! drho` drops every step's change and the fluid's density stays where it started. A compensated f32 pair (hi, lo) does
 //! not survive the shader compilers: Mesa's NIR simplifies the error term `(hi - (s - bb)) +
 //! (d - bb)` to zero, and wgpu's SPIR-V does not mark it precise.
 
@@ -27,6 +30,41 @@ pub fn advance<F: Float + CubeElement>(
             let j = i * comps as usize + k as usize;
             out[j] = saved[j] + step * rate[j];
         }
+    }
+}
+
+/// `out = saved + step * rate` as [`advance`], into a field kept in `P` (f64), whose f32 copy
+/// `out32` the pair kernels read.
+#[cube(launch)]
+pub fn advance_wide<P: Float + CubeElement, F: Float + CubeElement>(
+    out: &mut Array<P>,
+    out32: &mut Array<F>,
+    saved: &Array<P>,
+    rate: &Array<F>,
+    kind: &Array<u32>,
+    step: P,
+    #[comptime] comps: u32,
+) {
+    let i = ABSOLUTE_POS;
+    if i < kind.len() && kind[i] == FLUID {
+        for k in 0..comps {
+            let j = i * comps as usize + k as usize;
+            let value = saved[j] + step * P::cast_from(rate[j]);
+            out[j] = value;
+            out32[j] = F::cast_from(value);
+        }
+    }
+}
+
+/// `out = input` rounded to `F`, element by element (the f32 copy of a field kept in `P`).
+#[cube(launch)]
+pub fn narrow<P: Float + CubeElement, F: Float + CubeElement>(
+    input: &Array<P>,
+    out: &mut Array<F>,
+) {
+    let i = ABSOLUTE_POS;
+    if i < out.len() {
+        out[i] = F::cast_from(input[i]);
     }
 }
 

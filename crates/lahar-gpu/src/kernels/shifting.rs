@@ -142,7 +142,8 @@ bound! {
         x: P = "position",
         x32: F = "position32",
         v: F = "velocity",
-        rho: F = "density",
+        rho: P = "density_wide",
+        rho32: F = "density",
         t: F = "temperature",
         dr: F = "shift",
         drho: F = "shift_density",
@@ -153,7 +154,8 @@ bound! {
 }
 
 /// Moves each fluid particle by `step = U dt` times its shift, wrapped into periodic axes
-/// (`x32` receives the f32 copy), and changes its density, temperature and velocity with it.
+/// (`x32` receives the f32 copy), and changes its density (kept in `P`, with its f32 copy),
+/// temperature and velocity with it.
 #[cube(launch)]
 pub fn apply_shift<P: Float + CubeElement, F: Float + CubeElement>(
     s: &mut Shifted<P, F>,
@@ -171,7 +173,9 @@ pub fn apply_shift<P: Float + CubeElement, F: Float + CubeElement>(
             s.x32[j] = F::cast_from(p);
             s.v[j] += step32 * s.dv[j];
         }
-        s.rho[i] += step32 * s.drho[i];
+        let rho = s.rho[i] + step * P::cast_from(s.drho[i]);
+        s.rho[i] = rho;
+        s.rho32[i] = F::cast_from(rho);
         s.t[i] += step32 * s.dt[i];
     }
 }

@@ -87,11 +87,13 @@ impl<F: Real> Gather<F> for Particles<F> {
 /// pressures non-negative, `min_density_ratio` sets the suction floor when they are not;
 /// `fluid_walls` (1) writes the pressure each wall shows each fluid;
 /// `scheduled` holds the temperature now of each wall schedule, which a wall particle with
-/// `schedule` s > 0 takes (entry s - 1).
+/// `schedule` s > 0 takes (entry s - 1). The wall's density goes to the f32 copy the pair
+/// kernels read and to `wide`, the density kept in `P` (`integrate::advance_wide`).
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
-pub fn wall<F: Real>(
+pub fn wall<P: Float + CubeElement, F: Real>(
     s: &mut Particles<F>,
+    wide: &mut Array<P>,
     grid: &Grid<F>,
     external: &Array<F>,
     h: F,
@@ -120,7 +122,9 @@ pub fn wall<F: Real>(
         let m = s.fluid[w] as usize;
         let pw = wall_pressure::<F>(&sums, floor_of::<F>(s, m, clamp, min_density_ratio));
         s.p[w] = pw;
-        s.rho[w] = cole_density::<F>(pw, s.rho0[m], s.stiffness[m], s.gamma[m]);
+        let rho = cole_density::<F>(pw, s.rho0[m], s.stiffness[m], s.gamma[m]);
+        s.rho[w] = rho;
+        wide[w] = P::cast_from(rho);
         let mirror = wall_mirror_velocity::<F>(&sums, load::<F>(&s.v, w, dim), dim);
         store::<F>(&mut s.v_mirror, w, mirror, dim);
         if fluid_walls == 1u32 {

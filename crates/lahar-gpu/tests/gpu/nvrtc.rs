@@ -10,7 +10,7 @@ use cubecl::CubeTask;
 use cubecl::cuda::CudaCompiler;
 use cubecl::prelude::*;
 use cubecl::wgpu::WgpuRuntime;
-use lahar_gpu::backend::Gpu;
+use lahar_gpu::backend::{DENSITY_WIDE, Gpu};
 use lahar_gpu::bind::Named;
 use lahar_gpu::kernels::cells::Grid;
 use lahar_gpu::kernels::{
@@ -125,14 +125,16 @@ fn eos_source(gpu: &Gpu<WgpuRuntime>) -> String {
 fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
     let (settings, mut l) = launcher();
     let particles = wall::Particles::<f32>::register(wall::Particles::<f32>::bind(gpu), &mut l);
+    let wide = Array::<f64>::register(gpu.named(DENSITY_WIDE), &mut l);
     let grid = Grid::<f32>::register(gpu.cells(), &mut l);
     let external = Array::<f32>::register(gpu.named("external"), &mut l);
     // Any f32 array stands for the schedules' temperatures: only its type is compiled.
     let scheduled = Array::<f32>::register(gpu.named("external"), &mut l);
-    cuda_source(wall::wall::Wall::<f32, WgpuRuntime>::new(
+    cuda_source(wall::wall::Wall::<f64, f32, WgpuRuntime>::new(
         settings,
         gpu.client().clone(),
         particles,
+        wide,
         grid,
         external,
         (),
@@ -402,6 +404,41 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
             )),
         ));
     }
+    let (st, mut l) = launcher();
+    let (field, field32, saved, rate, kind) = (
+        array::<f64>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<f64>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+    );
+    out.push((
+        "advance_wide".into(),
+        cuda_source(
+            integrate::advance_wide::AdvanceWide::<f64, f32, WgpuRuntime>::new(
+                st,
+                c(),
+                field,
+                field32,
+                saved,
+                rate,
+                kind,
+                (),
+                1,
+            ),
+        ),
+    ));
+    let (st, mut l) = launcher();
+    let (wide, narrow) = (array::<f64>(gpu, &mut l), array::<f32>(gpu, &mut l));
+    out.push((
+        "narrow".into(),
+        cuda_source(integrate::narrow::Narrow::<f64, f32, WgpuRuntime>::new(
+            st,
+            c(),
+            wide,
+            narrow,
+        )),
+    ));
     let (st, mut l) = launcher();
     let (x, x32, xn, vn, v, kind) = (
         array::<f64>(gpu, &mut l),

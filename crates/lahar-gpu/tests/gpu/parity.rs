@@ -537,6 +537,64 @@ fn device_positions_keep_nanometre_steps_and_wrap_into_the_period() {
     assert_eq!(single[2], x[2] as f32);
 }
 
+/// Air's density at 1:1000 changes by about 1e-8 of itself per step (dt set by its sound
+/// speed): 1000 such steps must add up on the device, where an f32 density keeps none of them
+/// (each is under half an ulp of 1.0, 6e-8).
+#[test]
+fn device_densities_keep_steps_under_an_f32_ulp() {
+    use lahar_gpu::kernels::integrate::{advance, advance_wide};
+    let client = WgpuRuntime::client(&WgpuDevice::Cpu);
+    let raw = |h: &cubecl::server::Handle| unsafe {
+        // SAFETY: every buffer here holds one element of the kernel argument's type.
+        ArrayArg::from_raw_parts(h.clone(), 1)
+    };
+    // A rate of 1e-5 kg/m^3/s over steps of 1e-3 s: 1e-8 a step.
+    let rate = client.create_from_slice(f32::as_bytes(&[1.0e-5f32]));
+    let kind = client.create_from_slice(u32::as_bytes(&[0u32]));
+    let (mut wide, mut narrow) = (
+        client.create_from_slice(f64::as_bytes(&[1.0f64])),
+        client.create_from_slice(f32::as_bytes(&[1.0f32])),
+    );
+    let copy = client.empty(4);
+    for _ in 0..1000 {
+        let (next, next32) = (client.empty(8), client.empty(4));
+        advance_wide::launch::<f64, f32, WgpuRuntime>(
+            &client,
+            CubeCount::Static(1, 1, 1),
+            CubeDim::new_1d(32),
+            raw(&next),
+            raw(&copy),
+            raw(&wide),
+            raw(&rate),
+            raw(&kind),
+            1.0e-3,
+            1,
+        );
+        advance::launch::<f32, WgpuRuntime>(
+            &client,
+            CubeCount::Static(1, 1, 1),
+            CubeDim::new_1d(32),
+            raw(&next32),
+            raw(&narrow),
+            raw(&rate),
+            raw(&kind),
+            1.0e-3,
+            1,
+        );
+        (wide, narrow) = (next, next32);
+    }
+    let rho = f64::from_bytes(&client.read_one(wide).unwrap())[0];
+    let single = f32::from_bytes(&client.read_one(copy).unwrap())[0];
+    let lost = f32::from_bytes(&client.read_one(narrow).unwrap())[0];
+    // 1e-5 in f32 is 1e-5 to 3e-8 of itself.
+    assert!((rho - 1.00001).abs() < 1e-12, "rho = {rho}");
+    assert_eq!(single, rho as f32);
+    assert_eq!(
+        lost, 1.0,
+        "the f32 sum kept its steps: the test no longer shows the loss"
+    );
+}
+
 fn viscosity_parity<const D: usize>(case: &Case) {
     let name = case.path.display().to_string();
     let (model, _) = cpu_state::<D>(case);
