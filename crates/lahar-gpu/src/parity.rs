@@ -40,8 +40,8 @@ fn steady_profile<const D: usize>(model: &mut Model<D>) {
     }
 }
 
-/// The bars. The device rounds every field but positions and densities to f32 (relative
-/// 6e-8; those two it keeps in f64, `kernels::integrate`) and sums pair terms in f32, and the
+/// The bars. The device rounds every field but positions, densities and temperatures to f32
+/// (relative 6e-8; those it keeps in f64, `kernels::integrate`) and sums pair terms in f32, and the
 /// acoustic noise of a weakly compressible flow amplifies such differences step by step.
 /// Measured on lavapipe for [`CASES`]: dam break 2-D after 300 steps (13 sorts on the device)
 /// |dx| 9.7e-6 dp, |dv| 3.3e-6 of the peak speed, |drho| 1.0e-7 rho0, elapsed time 3.2e-8;

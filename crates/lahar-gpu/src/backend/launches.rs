@@ -45,7 +45,8 @@ impl<R: Runtime> Gpu<R> {
             Self::blocks(self.n),
             Self::dim(),
             wall::Particles::<f32>::bind(self),
-            self.named(DENSITY_WIDE),
+            self.named("density_wide"),
+            self.named("temperature_wide"),
             self.grid(&self.cell_start),
             self.named("external"),
             model.h() as f32,
@@ -198,23 +199,23 @@ impl<R: Runtime> Gpu<R> {
         );
     }
 
-    /// `field = saved + step * rate` for each integrated pair, fluid particles only; the
-    /// density in f64, with its f32 copy.
+    /// `field = saved + step * rate` for each integrated pair, fluid particles only; a field
+    /// kept wide in f64, with its f32 copy.
     pub(super) fn advance_pairs<const D: usize>(&self, model: &Model<D>, step: f64) {
         let c = model.particles.core;
         for pair in &model.particles.integrated {
-            if pair.field == c.rho {
+            if let Some(copy) = self.copy_of(pair.field) {
                 integrate::advance_wide::launch::<f64, f32, R>(
                     &self.client,
                     Self::blocks(self.n),
                     Self::dim(),
                     self.field(pair.field).arg(),
-                    self.rho32.arg(),
+                    copy.arg(),
                     self.field(pair.saved).arg(),
                     self.field(pair.rate).arg(),
                     self.int[c.kind.0].arg(),
                     step,
-                    1,
+                    self.real[pair.field.0].comps as u32,
                 );
                 continue;
             }
@@ -265,13 +266,15 @@ impl<R: Runtime> Gpu<R> {
         } else {
             // x = x^n (+ 0 v), which also refreshes the f32 copy.
             self.advance_positions(model, 0.0);
-            integrate::narrow::launch::<f64, f32, R>(
-                &self.client,
-                Self::blocks(self.n),
-                Self::dim(),
-                self.field(c.rho).arg(),
-                self.rho32.arg(),
-            );
+            for (i, copy) in &self.copies {
+                integrate::narrow::launch::<f64, f32, R>(
+                    &self.client,
+                    Self::blocks(copy.len),
+                    Self::dim(),
+                    self.real[*i].buf.arg(),
+                    copy.arg(),
+                );
+            }
         }
     }
 }

@@ -4,11 +4,11 @@
 //! and checkpoint times (`sync_host`).
 //!
 //! Fields mirror the host registry one to one: f32 on the device, except positions (the
-//! current ones, those of state n and those the cells were built from) and densities (the
-//! current ones and those of state n), which are f64 as on the CPU (see
-//! `kernels::integrate`), with an f32 copy of the current ones for the pair kernels: the
-//! positions' as `position32`, the densities' as `density` (the f64 ones as
-//! [`DENSITY_WIDE`]).
+//! current ones, those of state n and those the cells were built from) and the fields of
+//! [`KEPT_WIDE`] (the current ones and, where integrated, those of state n), which are f64 as
+//! on the CPU (see `kernels::integrate`), with an f32 copy of the current ones for the pair
+//! kernels: the positions' bound as `position32`, a kept-wide field's by the field's own
+//! name (its f64 values as that name and `_wide`).
 
 use crate::bind::Named;
 mod further;
@@ -56,8 +56,11 @@ const OPTIONAL: [&str; 9] = [
     "wall_schedule",
 ];
 
-/// The name kernels bind the f64 densities by (`density` binds their f32 copy).
-pub const DENSITY_WIDE: &str = "density_wide";
+/// The fields kept in f64 on the device besides the positions: each is a large value that a
+/// step changes by a small part of itself (a density about its rest density by 1e-8 where
+/// air's sound speed sets dt, a temperature in kelvin by a millionth of a kelvin), which an
+/// f32 sum would drop under half an ulp.
+pub const KEPT_WIDE: [&str; 2] = ["density", "temperature"];
 
 /// Threads per workgroup: at 256, 16 M particles stay within the 65 535 workgroups one
 /// dimension of a dispatch allows.
@@ -118,9 +121,10 @@ pub struct Gpu<R: Runtime> {
     /// The registry names of `real` and `int`.
     real_names: Vec<&'static str>,
     int_names: Vec<&'static str>,
-    /// f32 copies of the positions and the densities, for the pair kernels.
+    /// f32 copy of the positions, for the pair kernels.
     x32: Buf,
-    rho32: Buf,
+    /// f32 copies of the fields of [`KEPT_WIDE`], by their index in `real`.
+    copies: Vec<(usize, Buf)>,
     /// Each particle's cell at the last build, and the cell ranges of that build.
     cell: Buf,
     cell_start: Buf,
@@ -158,7 +162,7 @@ impl<R: Runtime> Gpu<R> {
             real_names: Vec::new(),
             int_names: Vec::new(),
             x32: empty.clone(),
-            rho32: empty.clone(),
+            copies: Vec::new(),
             cell: empty.clone(),
             cell_start: empty.clone(),
             scratch: empty,
@@ -234,8 +238,22 @@ impl<R: Runtime> Gpu<R> {
         cells::GridLaunch::new(c.grid_axes.arg(), c.grid_shape.arg(), cell_start.arg())
     }
 
-    fn wide(model_id: RealId, core: &lahar_sim::particles::Core) -> bool {
-        [core.x, core.x_n, core.x_built, core.rho, core.rho_n].contains(&model_id)
+    /// Whether field `id` is f64 on the device: a position, a field of [`KEPT_WIDE`], or the
+    /// state n of one.
+    fn wide(id: RealId, particles: &lahar_sim::particles::Particles) -> bool {
+        let core = &particles.core;
+        let kept = |id: RealId| KEPT_WIDE.contains(&particles.fields.real[id.0].name);
+        [core.x, core.x_n, core.x_built].contains(&id)
+            || kept(id)
+            || particles
+                .integrated
+                .iter()
+                .any(|pair| pair.saved == id && kept(pair.field))
+    }
+
+    /// The f32 copy of field `id`, where it is kept wide.
+    fn copy_of(&self, id: RealId) -> Option<&Buf> {
+        self.copies.iter().find(|(i, _)| *i == id.0).map(|(_, b)| b)
     }
 
     fn upload_consts<const D: usize>(&mut self, model: &Model<D>) {
@@ -341,7 +359,7 @@ impl<R: Runtime> Gpu<R> {
             .iter()
             .enumerate()
             .map(|(i, rf)| {
-                let wide = Self::wide(RealId(i), &core);
+                let wide = Self::wide(RealId(i), &model.particles);
                 let buf = if wide {
                     self.f64_buf(&rf.data)
                 } else {
@@ -356,7 +374,13 @@ impl<R: Runtime> Gpu<R> {
             .collect();
         self.int = f.int.iter().map(|i| self.u32_buf(&i.data)).collect();
         self.x32 = self.f32_buf(&f32s(&f.real[core.x.0].data));
-        self.rho32 = self.f32_buf(&f32s(&f.real[core.rho.0].data));
+        self.copies = f
+            .real
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| KEPT_WIDE.contains(&r.name))
+            .map(|(i, r)| (i, self.f32_buf(&f32s(&r.data))))
+            .collect();
         let cells = neighbours::cells_of(&model.space, f.vector::<D>(core.x_built));
         self.cell_start = self.u32_buf(&neighbours::cell_ranges(&cells, model.space.cell_count()));
         self.cell = self.u32_buf(&cells);
@@ -398,19 +422,21 @@ impl<R: Runtime> Gpu<R> {
 }
 
 impl<R: Runtime> Named<R> for Gpu<R> {
-    /// A particle field by its registry name (`density` the f32 copy, [`DENSITY_WIDE`] the
-    /// f64 densities), `position32` (the f32 positions), the shear rate's scratch where no
-    /// fluid registers it, or a per-fluid table.
+    /// A particle field by its registry name (the f32 copy of a field of [`KEPT_WIDE`], its
+    /// f64 values by its name and `_wide`), `position32` (the f32 positions), the shear rate's
+    /// scratch where no fluid registers it, or a per-fluid table.
     fn named(&self, name: &str) -> ArrayArg<R> {
-        let wide_density = || self.real_names.iter().position(|n| *n == "density");
+        let field = |n: &str| self.real_names.iter().position(|r| *r == n);
+        let wide = name
+            .strip_suffix("_wide")
+            .filter(|n| KEPT_WIDE.contains(n))
+            .and_then(field);
         let buf = if name == "position32" {
             Some(&self.x32)
-        } else if name == "density" {
-            Some(&self.rho32)
-        } else if name == DENSITY_WIDE {
-            wide_density().map(|i| &self.real[i].buf)
-        } else if let Some(i) = self.real_names.iter().position(|n| *n == name) {
+        } else if let Some(i) = wide {
             Some(&self.real[i].buf)
+        } else if let Some(i) = field(name) {
+            Some(self.copy_of(RealId(i)).unwrap_or(&self.real[i].buf))
         } else if let Some(i) = self.int_names.iter().position(|n| *n == name) {
             Some(&self.int[i])
         } else if OPTIONAL.contains(&name) {

@@ -144,12 +144,16 @@ impl<R: Runtime> Gpu<R> {
             .collect();
         let int: Vec<Buf> = self.int.iter().map(|b| gathered(b, 1, 4)).collect();
         let x32 = gathered(&self.x32, D, 4);
-        let rho32 = gathered(&self.rho32, 1, 4);
+        let copies: Vec<(usize, Buf)> = self
+            .copies
+            .iter()
+            .map(|(i, b)| (*i, gathered(b, self.real[*i].comps, 4)))
+            .collect();
         let cell = gathered(&new_cell, 1, 4);
         self.real = real;
         self.int = int;
         self.x32 = x32;
-        self.rho32 = rho32;
+        self.copies = copies;
         self.cell = cell;
         self.cell_start = new_start;
         self.n = kept;

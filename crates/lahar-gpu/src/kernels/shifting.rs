@@ -144,7 +144,8 @@ bound! {
         v: F = "velocity",
         rho: P = "density_wide",
         rho32: F = "density",
-        t: F = "temperature",
+        t: P = "temperature_wide",
+        t32: F = "temperature",
         dr: F = "shift",
         drho: F = "shift_density",
         dt: F = "shift_temperature",
@@ -154,8 +155,8 @@ bound! {
 }
 
 /// Moves each fluid particle by `step = U dt` times its shift, wrapped into periodic axes
-/// (`x32` receives the f32 copy), and changes its density (kept in `P`, with its f32 copy),
-/// temperature and velocity with it.
+/// (`x32` receives the f32 copy), and changes its density and temperature (kept in `P`, with
+/// their f32 copies) and velocity with it.
 #[cube(launch)]
 pub fn apply_shift<P: Float + CubeElement, F: Float + CubeElement>(
     s: &mut Shifted<P, F>,
@@ -176,6 +177,8 @@ pub fn apply_shift<P: Float + CubeElement, F: Float + CubeElement>(
         let rho = s.rho[i] + step * P::cast_from(s.drho[i]);
         s.rho[i] = rho;
         s.rho32[i] = F::cast_from(rho);
-        s.t[i] += step32 * s.dt[i];
+        let t = s.t[i] + step * P::cast_from(s.dt[i]);
+        s.t[i] = t;
+        s.t32[i] = F::cast_from(t);
     }
 }

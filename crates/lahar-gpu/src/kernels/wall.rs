@@ -87,13 +87,15 @@ impl<F: Real> Gather<F> for Particles<F> {
 /// pressures non-negative, `min_density_ratio` sets the suction floor when they are not;
 /// `fluid_walls` (1) writes the pressure each wall shows each fluid;
 /// `scheduled` holds the temperature now of each wall schedule, which a wall particle with
-/// `schedule` s > 0 takes (entry s - 1). The wall's density goes to the f32 copy the pair
-/// kernels read and to `wide`, the density kept in `P` (`integrate::advance_wide`).
+/// `schedule` s > 0 takes (entry s - 1). The wall's density and temperature go to the f32
+/// copies the pair kernels read and to `rho_wide` and `t_wide`, those kept in `P`
+/// (`integrate::advance_wide`).
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn wall<P: Float + CubeElement, F: Real>(
     s: &mut Particles<F>,
-    wide: &mut Array<P>,
+    rho_wide: &mut Array<P>,
+    t_wide: &mut Array<P>,
     grid: &Grid<F>,
     external: &Array<F>,
     h: F,
@@ -124,7 +126,7 @@ pub fn wall<P: Float + CubeElement, F: Real>(
         s.p[w] = pw;
         let rho = cole_density::<F>(pw, s.rho0[m], s.stiffness[m], s.gamma[m]);
         s.rho[w] = rho;
-        wide[w] = P::cast_from(rho);
+        rho_wide[w] = P::cast_from(rho);
         let mirror = wall_mirror_velocity::<F>(&sums, load::<F>(&s.v, w, dim), dim);
         store::<F>(&mut s.v_mirror, w, mirror, dim);
         if fluid_walls == 1u32 {
@@ -144,7 +146,9 @@ pub fn wall<P: Float + CubeElement, F: Real>(
         }
         let schedule = s.schedule[w];
         if schedule > 0 {
-            s.t[w] = scheduled[schedule as usize - 1];
+            let t = scheduled[schedule as usize - 1];
+            s.t[w] = t;
+            t_wide[w] = P::cast_from(t);
         }
     }
 }

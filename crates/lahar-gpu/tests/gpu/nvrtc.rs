@@ -10,7 +10,7 @@ use cubecl::CubeTask;
 use cubecl::cuda::CudaCompiler;
 use cubecl::prelude::*;
 use cubecl::wgpu::WgpuRuntime;
-use lahar_gpu::backend::{DENSITY_WIDE, Gpu};
+use lahar_gpu::backend::Gpu;
 use lahar_gpu::bind::Named;
 use lahar_gpu::kernels::cells::Grid;
 use lahar_gpu::kernels::{
@@ -125,7 +125,8 @@ fn eos_source(gpu: &Gpu<WgpuRuntime>) -> String {
 fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
     let (settings, mut l) = launcher();
     let particles = wall::Particles::<f32>::register(wall::Particles::<f32>::bind(gpu), &mut l);
-    let wide = Array::<f64>::register(gpu.named(DENSITY_WIDE), &mut l);
+    let rho_wide = Array::<f64>::register(gpu.named("density_wide"), &mut l);
+    let t_wide = Array::<f64>::register(gpu.named("temperature_wide"), &mut l);
     let grid = Grid::<f32>::register(gpu.cells(), &mut l);
     let external = Array::<f32>::register(gpu.named("external"), &mut l);
     // Any f32 array stands for the schedules' temperatures: only its type is compiled.
@@ -134,7 +135,8 @@ fn wall_source(gpu: &Gpu<WgpuRuntime>, dim: u32) -> String {
         settings,
         gpu.client().clone(),
         particles,
-        wide,
+        rho_wide,
+        t_wide,
         grid,
         external,
         (),
