@@ -4,10 +4,10 @@
 //!
 //! Positions are kept in `P` = f64 (only additions and comparisons: exact on every backend
 //! that has f64, unlike f64 `exp`/`pow` on Vulkan), so displacements of 1e-9 m are not lost
-//! 1 m from the origin; the pair kernels read an f32 copy. Densities too
-//! ([`advance_wide`]): under a sound speed set by air at 1:1000 a step changes a density by
-//! about 1e-8 of itself, under half an f32 ulp (6e-8), so that an f32 sum `rho^n + dt
-//! drho` drops every step's change and the fluid's density stays where it started. A compensated f32 pair (hi, lo) does
+//! 1 m from the origin; the pair kernels read an f32 copy. So are densities and
+//! temperatures (`backend::KEPT_WIDE`, [`advance_wide`]): under a sound speed set by air at
+//! 1:1000 a step changes a density by about 1e-8 of itself, under half an f32 ulp (6e-8), so
+//! that an f32 sum `rho^n + dt drho` drops every step's change. A compensated f32 pair (hi, lo) does
 //! not survive the shader compilers: Mesa's NIR simplifies the error term `(hi - (s - bb)) +
 //! (d - bb)` to zero, and wgpu's SPIR-V does not mark it precise.
 
