@@ -395,6 +395,11 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
             if n.shared_pressure { "shared" } else { "own" }
         );
     }
+    if let Some(v) = m.physics.sealed_volume {
+        println!(
+            "sealed box: after each step one pressure shift holds the fluid volume sum m / rho at its start, {v:.9e} m^{D}"
+        );
+    }
     for i in &m.physics.interfaces {
         println!(
             "interface {} / {}: surface tension sigma = {} N/m (Adami, Hu & Adams 2010); capillary limit {:.4e} s over all interfaces",

@@ -10,6 +10,7 @@ pub mod math;
 pub mod matrix;
 pub mod pair;
 pub mod rheology;
+pub mod sealed;
 pub mod timestep;
 pub mod vector;
 pub mod wall;

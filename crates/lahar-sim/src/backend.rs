@@ -461,6 +461,8 @@ impl<const D: usize> Backend<D> for Cpu<D> {
                 passes::shifting::apply(model, shifting.velocity * dt)
             });
         }
+        self.timings
+            .time(INTEGRATE, || passes::integrate::seal(model));
     }
 
     fn particle_terms(&self, model: &Model<D>, index: usize) -> ForceSums<f64> {

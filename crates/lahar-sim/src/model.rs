@@ -117,6 +117,9 @@ pub struct Physics<const D: usize> {
     pub artificial_viscosity: Option<ArtificialViscosity>,
     /// Clamp extrapolated wall pressures at zero (free surfaces).
     pub clamp_wall_pressure: bool,
+    /// Where the fluids fill a sealed box, the total fluid volume `sum m / rho` held after
+    /// each step (`lahar_physics::sealed`): the start's.
+    pub sealed_volume: Option<f64>,
     /// Renormalise kernel gradients (`lahar_physics::interaction::correction`).
     pub kernel_correction: bool,
     /// Divide the kernel gradient by its moment measured on the particles at each force

@@ -355,7 +355,13 @@ mod tests {
 
     fn with_pressures(water: &str, air: &str) -> Case {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/two_layers.toml");
-        let source = std::fs::read_to_string(&path).unwrap();
+        // The shipped case's own background taken out, each fluid's given in its place.
+        let source: String = std::fs::read_to_string(&path)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with("pressure = "))
+            .map(|l| format!("{l}\n"))
+            .collect();
         let edit = |src: String, fluid: &str, line: &str| {
             let viscosity = if fluid == "water" { "1.0e-6" } else { "1.5e-5" };
             let key = format!("kinematic_viscosity = {viscosity}\n");

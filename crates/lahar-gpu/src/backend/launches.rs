@@ -201,6 +201,35 @@ impl<R: Runtime> Gpu<R> {
 
     /// `field = saved + step * rate` for each integrated pair, fluid particles only; a field
     /// kept wide in f64, with its f32 copy.
+    /// A sealed box's pressure shift (`lahar_physics::sealed`): the fluid's volume and
+    /// compliance summed on the device, and applied there, without a read.
+    pub(super) fn seal<const D: usize>(&self, model: &Model<D>, target: f64) {
+        let c = model.particles.core;
+        let threads = self.n.div_ceil(REDUCE_SPAN).max(1);
+        let partial = self.empty(2 * threads, 8);
+        reduce::sealed_stage::launch::<f32, f64, R>(
+            &self.client,
+            Self::blocks(threads),
+            Self::dim(),
+            reduce::Sealed::<f32, f64>::bind(self),
+            threads as u32,
+            partial.arg(),
+        );
+        let sums = self.sum_rows::<f64>(partial, threads, 2, 8);
+        let copy = self.copy_of(c.rho).expect("densities are kept wide");
+        integrate::seal::launch::<f64, f32, R>(
+            &self.client,
+            Self::blocks(self.n),
+            Self::dim(),
+            self.field(c.rho).arg(),
+            copy.arg(),
+            self.named("sound_speed"),
+            self.int[c.kind.0].arg(),
+            sums.arg(),
+            target,
+        );
+    }
+
     pub(super) fn advance_pairs<const D: usize>(&self, model: &Model<D>, step: f64) {
         let c = model.particles.core;
         for pair in &model.particles.integrated {

@@ -33,6 +33,7 @@ use lahar_sim::diagnostics::{FluidShare, Summary};
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
+use lahar_sim::particles::Kind;
 use lahar_sim::passes::declare::{
     CORRECTION, EOS, EVALUATION, FORCE, Pass, SHIFTING, SURFACE, VISCOSITY, WALL,
 };
@@ -125,6 +126,8 @@ pub struct Gpu<R: Runtime> {
     x32: Buf,
     /// f32 copies of the fields of [`KEPT_WIDE`], by their index in `real`.
     copies: Vec<(usize, Buf)>,
+    /// The fluid volume a sealed box holds, as the device sums it ([`Self::sealed_target`]).
+    sealed: Option<f64>,
     /// Each particle's cell at the last build, and the cell ranges of that build.
     cell: Buf,
     cell_start: Buf,
@@ -163,6 +166,7 @@ impl<R: Runtime> Gpu<R> {
             int_names: Vec::new(),
             x32: empty.clone(),
             copies: Vec::new(),
+            sealed: None,
             cell: empty.clone(),
             cell_start: empty.clone(),
             scratch: empty,
@@ -385,6 +389,22 @@ impl<R: Runtime> Gpu<R> {
         self.cell_start = self.u32_buf(&neighbours::cell_ranges(&cells, model.space.cell_count()));
         self.cell = self.u32_buf(&cells);
         self.scratch = self.u32_buf(&vec![0; self.n.max(1)]);
+        self.sealed = Self::sealed_target(model);
+    }
+
+    /// The sealed volume of the case as the device sums it: with masses rounded to f32 (each
+    /// fluid's by its own fraction of an ulp), measured on the state uploaded, which the host
+    /// holds in f64 (a checkpoint's as well as the start's).
+    fn sealed_target<const D: usize>(model: &Model<D>) -> Option<f64> {
+        let target = model.physics.sealed_volume?;
+        let c = model.particles.core;
+        let f = &model.particles.fields;
+        let (m, rho, kind) = (f.scalar(c.m), f.scalar(c.rho), f.ints(c.kind));
+        let rounding: f64 = (0..f.len())
+            .filter(|&i| kind[i] == Kind::FLUID)
+            .map(|i| (m[i] as f32 as f64 - m[i]) / rho[i])
+            .sum();
+        Some(target + rounding)
     }
 
     /// The host fields from the device (resized to the device's particle count).
@@ -542,6 +562,11 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             self.run_pass(model, &SHIFTING);
             let start = Instant::now();
             self.apply_shift::<D>(shifting.velocity * dt);
+            self.timed(backend::INTEGRATE, start);
+        }
+        if let Some(target) = self.sealed {
+            let start = Instant::now();
+            self.seal(model, target);
             self.timed(backend::INTEGRATE, start);
         }
     }

@@ -13,6 +13,7 @@
 
 use cubecl::prelude::*;
 use lahar_physics::codes::FLUID;
+use lahar_physics::sealed::{level_shift, shifted_density};
 
 /// `out = saved + step * rate`, `comps` components per particle.
 #[cube(launch)]
@@ -53,6 +54,27 @@ pub fn advance_wide<P: Float + CubeElement, F: Float + CubeElement>(
             out[j] = value;
             out32[j] = F::cast_from(value);
         }
+    }
+}
+
+/// A sealed box's pressure shift (`lahar_physics::sealed`) on the fluid particles' f64
+/// densities `rho` and their f32 copy, from the fluid's volume and compliance summed in
+/// `sums` and the volume to hold, `target`.
+#[cube(launch)]
+pub fn seal<P: Float + CubeElement, F: Float + CubeElement>(
+    rho: &mut Array<P>,
+    rho32: &mut Array<F>,
+    cs: &Array<F>,
+    kind: &Array<u32>,
+    sums: &Array<P>,
+    target: P,
+) {
+    let i = ABSOLUTE_POS;
+    if i < kind.len() && kind[i] == FLUID {
+        let dp = level_shift::<P>(sums[0], sums[1], target);
+        let value = shifted_density::<P>(rho[i], P::cast_from(cs[i]), dp);
+        rho[i] = value;
+        rho32[i] = F::cast_from(value);
     }
 }
 

@@ -6,6 +6,7 @@
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::codes::FLUID;
+use lahar_physics::sealed::volume_and_compliance;
 
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
@@ -160,6 +161,47 @@ pub fn shares_stage<F: Float, P: Float>(
             }
             i += threads;
         }
+    }
+}
+
+bound! {
+    /// What a sealed box's volume reads.
+    pub struct Sealed<F, P> => SealedLaunch {
+        m: F = "mass",
+        rho: P = "density_wide",
+        cs: F = "sound_speed",
+        kind: u32 = "kind",
+    }
+}
+
+/// First stage of a sealed box's fluid volume and compliance (`lahar_physics::sealed`):
+/// thread `t` of `threads` sums, in f64, over fluid particles `t, t + threads, ...` into
+/// `out[2 t]` and `out[2 t + 1]`.
+#[cube(launch)]
+pub fn sealed_stage<F: Float, P: Float>(s: &Sealed<F, P>, threads: u32, out: &mut Array<P>) {
+    let t = ABSOLUTE_POS as u32;
+    if t < threads {
+        let mut volume = P::new(0.0);
+        let mut compliance = P::new(0.0);
+        let mut i = t;
+        loop {
+            if i >= s.kind.len() as u32 {
+                break;
+            }
+            let iu = i as usize;
+            if s.kind[iu] == FLUID {
+                let vk = volume_and_compliance::<P>(
+                    P::cast_from(s.m[iu]),
+                    s.rho[iu],
+                    P::cast_from(s.cs[iu]),
+                );
+                volume += vk.0;
+                compliance += vk.1;
+            }
+            i += threads;
+        }
+        out[(2 * t) as usize] = volume;
+        out[(2 * t + 1) as usize] = compliance;
     }
 }
 

@@ -32,9 +32,16 @@ fn dam_break_2d_matches_the_cpu_after_300_steps() {
     parity_of("dam_break_2d");
 }
 
-/// Water under air, 1:1000, in the number-density form with the interface repulsion.
+/// Water under air, 1:1000, in the number-density form with the shared interface pressure,
+/// in a sealed box (`lahar_physics::sealed`: the device sums and shifts as the host does).
 #[test]
 fn two_layers_match_the_cpu_after_200_steps() {
+    let sealed = case::build::<2>(&shipped_at("two_layers", 0.05))
+        .unwrap()
+        .model
+        .physics
+        .sealed_volume;
+    assert!(sealed.is_some(), "two_layers is no longer sealed");
     parity_of("two_layers");
 }
 

@@ -362,6 +362,25 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
         ),
     ));
     let (st, mut l) = launcher();
+    let (s, partial) = (
+        reduce::Shared::<f32, f64>::register(reduce::Shared::<f32, f64>::bind(gpu), &mut l),
+        array::<f64>(gpu, &mut l),
+    );
+    out.push((
+        format!("shares_stage_{dim}d"),
+        cuda_source(
+            reduce::shares_stage::SharesStage::<f32, f64, WgpuRuntime>::new(
+                st,
+                c(),
+                s,
+                (),
+                partial,
+                2,
+                dim,
+            ),
+        ),
+    ));
+    let (st, mut l) = launcher();
     let (s, grid, points, sensors, sums) = (
         probes::Fluid::<f32>::register(probes::Fluid::<f32>::bind(gpu), &mut l),
         Grid::<f32>::register(gpu.cells(), &mut l),
@@ -686,8 +705,52 @@ fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
     out.extend(typed_sources::<f64>(gpu, "f64"));
     out.extend(typed_sources::<f32>(gpu, "f32"));
     out.extend(typed_sources::<u32>(gpu, "u32"));
-    // The diagnostics' sums (f64, 6 columns) and the kernel moment's (f32, 2 columns).
-    out.push(("sum_stage_f64".into(), sum_stage_source::<f64>(gpu, 6)));
+    let (st, mut l) = launcher();
+    let (s, partial) = (
+        reduce::Sealed::<f32, f64>::register(reduce::Sealed::<f32, f64>::bind(gpu), &mut l),
+        array::<f64>(gpu, &mut l),
+    );
+    out.push((
+        "sealed_stage".into(),
+        cuda_source(
+            reduce::sealed_stage::SealedStage::<f32, f64, WgpuRuntime>::new(
+                st,
+                c(),
+                s,
+                (),
+                partial,
+            ),
+        ),
+    ));
+    let (st, mut l) = launcher();
+    let (rho, rho32, cs, kind, sums) = (
+        array::<f64>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<f32>(gpu, &mut l),
+        array::<u32>(gpu, &mut l),
+        array::<f64>(gpu, &mut l),
+    );
+    out.push((
+        "seal".into(),
+        cuda_source(integrate::seal::Seal::<f64, f32, WgpuRuntime>::new(
+            st,
+            c(),
+            rho,
+            rho32,
+            cs,
+            kind,
+            sums,
+            (),
+        )),
+    ));
+    // The column sums as launched: the diagnostics' (f64), a sealed box's volume and
+    // compliance (f64, 2 columns), two fluids' shares (f64) and the kernel moment's (f32, 2).
+    for comps in [reduce::SUMMARY_ROWS, 2, 2 * reduce::SHARE_ROWS] {
+        out.push((
+            format!("sum_stage_f64_{comps}"),
+            sum_stage_source::<f64>(gpu, comps),
+        ));
+    }
     out.push(("sum_stage_f32".into(), sum_stage_source::<f32>(gpu, 2)));
     out
 }

@@ -28,7 +28,7 @@ use crate::probes::{Gauge, Probe};
 use crate::space::Space;
 use crate::vector::{Vector, dot, norm};
 use lahar_physics::eos::{Eos, cole_density};
-use lahar_physics::kernel::KernelConsts;
+use lahar_physics::kernel::{KernelConsts, wendland_w};
 use lahar_physics::timestep::capillary_limit;
 use std::collections::HashMap;
 
@@ -69,6 +69,7 @@ struct Boundary {
     layers: u32,
     thickness: f64,
     clamp: bool,
+    sealed: bool,
 }
 
 pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
@@ -212,6 +213,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     let gauges = gauges::<D>(&cx, f, dp)?;
     let total = particles.len();
     let initial_fluid = particles.count_kind(Kind::FLUID);
+    if boundary.sealed {
+        physics.sealed_volume = Some(fluid_volume(&particles));
+    }
     let mut model = Model {
         particles,
         fluids,
@@ -225,6 +229,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         wall_schedules: walls_heat.schedules,
         scheduled_temperatures: Vec::new(),
     };
+    if boundary.sealed {
+        sealed_box_is_full(&cx, &model)?;
+    }
     model.schedule_walls(0.0);
     if let Some(heat) = model.particles.heat {
         // The thermal energy and limit of the initial state read them before any pass.
@@ -242,6 +249,70 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         walls,
         memory_bytes: total * bytes_per_particle,
     })
+}
+
+/// The least Shepard sum `sum_b V_b W_ab` (walls included, the particle's own term too) of a
+/// fluid particle in a sealed box: 1.004 inside the lattice at h = 1.6 dp; 0.79 on the top
+/// row of `hydrostatic_2d`'s free surface, less at its corners.
+const FULL_NEIGHBOURHOOD: f64 = 0.9;
+
+/// That the fluid fills a sealed box: no fluid particle's neighbourhood is cut by a free
+/// surface (or by an open side), whose volume the box's fluid volume would not include.
+fn sealed_box_is_full<const D: usize>(cx: &Ctx, model: &Model<D>) -> Result<(), CaseError> {
+    let c = model.particles.core;
+    let f = &model.particles.fields;
+    let (x, m, rho, kind) = (
+        f.vector::<D>(c.x),
+        f.scalar(c.m),
+        f.scalar(c.rho),
+        f.ints(c.kind),
+    );
+    let k = model.kernel;
+    // The lists want the particles in cell order, which they take only at the run's start.
+    let cells = crate::neighbours::cells_of(&model.space, x);
+    let mut order: Vec<usize> = (0..f.len()).collect();
+    order.sort_by_key(|&i| cells[i]);
+    let sorted: Vec<Vector<D>> = order.iter().map(|&i| x[i]).collect();
+    let lists = crate::neighbours::build(&model.space, &sorted, 2.0 * k.h, |a| {
+        kind[order[a]] == Kind::FLUID
+    });
+    let shepard = |a: usize| {
+        let volume = |i: usize| m[order[i]] / rho[order[i]];
+        let own = volume(a) * wendland_w(0.0, k.w_norm);
+        own + lists
+            .of(a)
+            .iter()
+            .map(|&b| {
+                let r = model.space.delta(&sorted[a], &sorted[b as usize]);
+                volume(b as usize) * wendland_w(norm(&r) / k.h, k.w_norm)
+            })
+            .sum::<f64>()
+    };
+    let least = (0..f.len())
+        .filter(|&a| kind[order[a]] == Kind::FLUID)
+        .map(|a| (shepard(a), order[a]))
+        .min_by(|p, q| p.0.total_cmp(&q.0));
+    match least {
+        Some((s, a)) if s < FULL_NEIGHBOURHOOD => Err(cx.err(
+            "boundary.sealed",
+            format!(
+                "the fluid does not fill a closed box: the fluid particle at {:?} has {s:.3} of a full neighbourhood (at a free surface or an open side it is 0.8 or less; a sealed box needs at least {FULL_NEIGHBOURHOOD} everywhere)",
+                x[a]
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// `sum m / rho` over the fluid particles.
+fn fluid_volume(particles: &Particles) -> f64 {
+    let c = particles.core;
+    let f = &particles.fields;
+    let (m, rho, kind) = (f.scalar(c.m), f.scalar(c.rho), f.ints(c.kind));
+    (0..particles.len())
+        .filter(|&i| kind[i] == Kind::FLUID)
+        .map(|i| m[i] / rho[i])
+        .sum()
 }
 
 /// `dp` and `h`.
@@ -365,16 +436,23 @@ fn boundary(cx: &mut Ctx, f: &CaseFile, dp: f64, h: f64) -> Result<Boundary, Cas
         }
     };
     let thickness = layers as f64 * dp;
+    let sealed = f.boundary.sealed.unwrap_or(false);
     let clamp = f.boundary.clamp_pressure.unwrap_or_else(|| {
         cx.defaults
-            .push(("boundary.clamp_pressure".into(), "true".into()));
-        true
+            .push(("boundary.clamp_pressure".into(), (!sealed).to_string()));
+        !sealed
     });
-
+    if sealed && clamp {
+        return Err(cx.err(
+            "boundary.clamp_pressure",
+            "a sealed box's walls must be able to pull as well as push: its pressure level may fall below zero",
+        ));
+    }
     Ok(Boundary {
         layers,
         thickness,
         clamp,
+        sealed,
     })
 }
 
@@ -910,6 +988,7 @@ fn physics<const D: usize>(
             wall_normal_only,
         }),
         clamp_wall_pressure: clamp,
+        sealed_volume: None,
         kernel_correction,
         measured_gradient,
         shifting: None,

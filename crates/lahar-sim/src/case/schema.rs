@@ -303,8 +303,11 @@ pub struct BoundarySpec {
     pub model: Option<String>,
     /// Wall layers; default `ceil(2h/dp)`.
     pub layers: Option<u32>,
-    /// Clamp extrapolated wall pressure at zero; default true.
+    /// Clamp extrapolated wall pressure at zero; default true, false where `sealed`.
     pub clamp_pressure: Option<bool>,
+    /// The fluids fill a box closed on every side (walls or periodic axes): their total
+    /// volume is held at its start (`lahar_physics::sealed`); default false.
+    pub sealed: Option<bool>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -5,6 +5,7 @@
 
 use crate::model::Model;
 use crate::particles::Kind;
+use lahar_physics::sealed::{level_shift, shifted_density, volume_and_compliance};
 use rayon::prelude::*;
 
 /// Copies the integrated fields (positions included) to or from their state-n copies.
@@ -101,4 +102,30 @@ pub fn predictor<const D: usize>(model: &mut Model<D>, dt: f64) {
 pub fn corrector<const D: usize>(model: &mut Model<D>, dt: f64) {
     advance_pairs(model, dt);
     advance_positions(model, dt);
+}
+
+/// Where the fluids fill a sealed box, moves every fluid particle's pressure by the one shift
+/// that puts the box's fluid volume back at its start (`lahar_physics::sealed`), after the
+/// step (and its shifting) is done.
+pub fn seal<const D: usize>(model: &mut Model<D>) {
+    let Some(target) = model.physics.sealed_volume else {
+        return;
+    };
+    let c = model.particles.core;
+    let f = &mut model.particles.fields;
+    let mut rho = f.take(c.rho);
+    let (m, cs, kind) = (f.scalar(c.m), f.scalar(c.c), f.ints(c.kind));
+    let fluid = |i: &usize| kind[*i] == Kind::FLUID;
+    // In order, one thread: the same sums whatever the thread count.
+    let (volume, compliance) = (0..rho.len())
+        .filter(fluid)
+        .map(|i| volume_and_compliance(m[i], rho[i], cs[i]))
+        .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+    let dp = level_shift(volume, compliance, target);
+    rho.par_iter_mut().enumerate().for_each(|(i, r)| {
+        if fluid(&i) {
+            *r = shifted_density(*r, cs[i], dp);
+        }
+    });
+    f.restore(c.rho, rho);
 }

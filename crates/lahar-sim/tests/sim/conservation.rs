@@ -4,6 +4,7 @@
 use crate::common::*;
 use lahar_sim::diagnostics::summary;
 use lahar_sim::particles::Kind;
+use lahar_sim::run::Run;
 
 /// A fully periodic 2-D box of fluid with no walls and no external force.
 const PERIODIC_BOX: &str = r#"
@@ -144,4 +145,112 @@ fn a_symmetric_tank_stays_mirror_symmetric() {
     }
     assert!(moved > 0.0, "nothing moved");
     assert!(worst < 1e-9, "mirror symmetry broken by {worst:e}");
+}
+
+/// A closed 0.2 m box full of water, no gravity, shaken at 0.3 m/s (a tenth of its sound
+/// speed) into disorder; `sealed` or not.
+fn shaken_box(sealed: bool) -> Run<2, lahar_sim::backend::Cpu<2>> {
+    let source = format!(
+        r#"
+dimension = 2
+[particles]
+dp = 0.01
+[[fluid]]
+name = "water"
+rho0 = 1000.0
+kinematic_viscosity = 1.0e-3
+[sound_speed]
+velocity = 0.3
+[boundary]
+clamp_pressure = false
+sealed = {sealed}
+[forces]
+gravity = [0.0, 0.0]
+[time]
+end = 1.0
+[[geometry]]
+shape = "tank"
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+walls = ["x-", "x+", "y-", "y+"]
+[[geometry]]
+shape = "fluid_box"
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+fluid = "water"
+"#
+    );
+    let mut run = quiet::<2>(&inline(&source).unwrap());
+    let c = run.sim.model.particles.core;
+    let mut seed = 11;
+    let kind = run.sim.model.particles.fields.ints(c.kind).to_vec();
+    for (v, k) in run
+        .sim
+        .model
+        .particles
+        .fields
+        .vector_mut::<2>(c.v)
+        .iter_mut()
+        .zip(kind)
+    {
+        if k == Kind::FLUID {
+            *v = [0.3 * noise(&mut seed), 0.3 * noise(&mut seed)];
+        }
+    }
+    run
+}
+
+/// The fluid particles' `(id, rho, c)`, by id.
+fn densities_by_id(run: &Run<2, lahar_sim::backend::Cpu<2>>) -> Vec<(u32, f64, f64)> {
+    let m = &run.sim.model;
+    let (c, f) = (m.particles.core, &m.particles.fields);
+    let (id, kind, rho, cs) = (f.ints(c.id), f.ints(c.kind), f.scalar(c.rho), f.scalar(c.c));
+    let mut out: Vec<(u32, f64, f64)> = (0..f.len())
+        .filter(|&i| kind[i] == Kind::FLUID)
+        .map(|i| (id[i], rho[i], cs[i]))
+        .collect();
+    out.sort_by_key(|e| e.0);
+    out
+}
+
+/// As the particles rearrange, continuity moves the box's fluid volume `sum m / rho` (it
+/// follows the kernel sum, which depends on the arrangement: `lahar_physics::sealed`);
+/// sealed, the volume stays at its start, and a step's shift is one and the same pressure
+/// for every particle.
+#[test]
+fn a_sealed_box_holds_its_fluid_volume_with_one_pressure_shift() {
+    let drift = |sealed: bool| {
+        let mut run = shaken_box(sealed);
+        let v0 = summary(&run.sim.model).volume;
+        steps(&mut run, 300);
+        summary(&run.sim.model).volume / v0 - 1.0
+    };
+    let (open, sealed) = (drift(false), drift(true));
+    eprintln!("fluid volume drift over 300 steps: {open:.3e} unsealed, {sealed:.3e} sealed");
+    assert!(
+        open.abs() > 1e-4,
+        "the unsealed box did not drift: {open:e}"
+    );
+    // Each step puts the volume back to second order in its own drift.
+    assert!(sealed.abs() < 1e-8, "the sealed box drifted: {sealed:e}");
+    // One step from the same state: the densities differ by the shift's `dp / c^2` alone.
+    let one_step = |sealed: bool| {
+        let mut run = shaken_box(sealed);
+        steps(&mut run, 1);
+        densities_by_id(&run)
+    };
+    let (a, b) = (one_step(false), one_step(true));
+    let shift: Vec<f64> = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (y.1 - x.1) * x.2 * x.2)
+        .collect();
+    let mean = shift.iter().sum::<f64>() / shift.len() as f64;
+    let spread = shift.iter().map(|d| (d - mean).abs()).fold(0.0, f64::max);
+    eprintln!("the first step's shift: {mean:.4e} Pa, spread {spread:.2e} Pa");
+    assert!(mean.abs() > 1e-3, "no shift: {mean:e} Pa");
+    assert!(
+        spread < 1e-6 * mean.abs(),
+        "the shift is not uniform: {spread:e} of {mean:e} Pa"
+    );
 }

@@ -123,15 +123,20 @@ fluid = "air"
     );
 }
 
-/// The hydrostatic pressure of `two_layers` (water, fluid 0, under air, fluid 1, each 0.5 m
-/// deep) in fluid `fluid` at height `y`, continued linearly beyond its layer.
+/// The uniform pressure `two_layers` starts both fluids at beyond the hydrostatic.
+const BACKGROUND: f64 = 100.0;
+
+/// The pressure of `two_layers` at rest (water, fluid 0, under air, fluid 1, each 0.5 m
+/// deep, over the background) in fluid `fluid` at height `y`, continued linearly beyond its
+/// layer.
 fn layer_pressure(fluid: usize, y: f64) -> f64 {
     let g = 9.81;
-    if fluid == 0 {
-        1.0 * g * 0.5 + 1000.0 * g * (0.5 - y)
-    } else {
-        1.0 * g * (1.0 - y)
-    }
+    BACKGROUND
+        + if fluid == 0 {
+            1.0 * g * 0.5 + 1000.0 * g * (0.5 - y)
+        } else {
+            1.0 * g * (1.0 - y)
+        }
 }
 
 /// Water under air: the initial pressure is the weight of both layers above each particle,
@@ -140,6 +145,12 @@ fn layer_pressure(fluid: usize, y: f64) -> f64 {
 #[test]
 fn layers_start_in_hydrostatic_equilibrium_and_report_their_shares() {
     let case = shipped("two_layers");
+    for fluid in &case.file.fluids {
+        assert!(
+            matches!(fluid.pressure, Some(lahar_sim::case::schema::FieldSpec::Number(p)) if p == BACKGROUND),
+            "the case's background is not the test's"
+        );
+    }
     let s = setup::<2>(&case);
     let m = &s.model;
     let (c, f) = (m.particles.core, &m.particles.fields);
@@ -244,8 +255,9 @@ fn a_wall_shows_each_fluid_its_own_hydrostatic_pressure() {
     assert!(pairs > 50, "{pairs} wall-fluid pairs");
     // Adami's extrapolation takes each fluid particle's density, not rho0, for the head
     // between it and the wall: off by (rho - rho0) g dy, a few Pa of the water's 5 kPa at the
-    // bottom corners, a millionth of a pascal in the air.
-    assert!(worst[0] < 3.0 && worst[1] < 1e-4, "{worst:?} Pa");
+    // bottom corners; in the air, compressed by the background by 4e-4 kg/m^3, 3e-4 Pa within
+    // 2h of the wall.
+    assert!(worst[0] < 3.0 && worst[1] < 5e-4, "{worst:?} Pa");
     assert!(mixed_off > 10.0, "{mixed_off} Pa");
 }
 
