@@ -251,7 +251,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     })
 }
 
-/// The least Shepard sum `sum_b V_b W_ab` (walls included, the particle's own term too) of a
+/// The least kernel sum `dp^D sum_b W_ab` (walls included, the particle's own term too) of a
 /// fluid particle in a sealed box: 1.004 inside the lattice at h = 1.6 dp; 0.79 on the top
 /// row of `hydrostatic_2d`'s free surface, less at its corners.
 const FULL_NEIGHBOURHOOD: f64 = 0.9;
@@ -261,12 +261,7 @@ const FULL_NEIGHBOURHOOD: f64 = 0.9;
 fn sealed_box_is_full<const D: usize>(cx: &Ctx, model: &Model<D>) -> Result<(), CaseError> {
     let c = model.particles.core;
     let f = &model.particles.fields;
-    let (x, m, rho, kind) = (
-        f.vector::<D>(c.x),
-        f.scalar(c.m),
-        f.scalar(c.rho),
-        f.ints(c.kind),
-    );
+    let (x, kind) = (f.vector::<D>(c.x), f.ints(c.kind));
     let k = model.kernel;
     // The lists want the particles in cell order, which they take only at the run's start.
     let cells = crate::neighbours::cells_of(&model.space, x);
@@ -276,17 +271,21 @@ fn sealed_box_is_full<const D: usize>(cx: &Ctx, model: &Model<D>) -> Result<(), 
     let lists = crate::neighbours::build(&model.space, &sorted, 2.0 * k.h, |a| {
         kind[order[a]] == Kind::FLUID
     });
+    // Each particle counts as the lattice's cell: whether the box is full is a question of
+    // where particles are, not of their volumes (at several rest densities a wall's stored
+    // volume is not the one each fluid sees).
+    let cell = model.dp.powi(D as i32);
     let shepard = |a: usize| {
-        let volume = |i: usize| m[order[i]] / rho[order[i]];
-        let own = volume(a) * wendland_w(0.0, k.w_norm);
-        own + lists
-            .of(a)
-            .iter()
-            .map(|&b| {
-                let r = model.space.delta(&sorted[a], &sorted[b as usize]);
-                volume(b as usize) * wendland_w(norm(&r) / k.h, k.w_norm)
-            })
-            .sum::<f64>()
+        let own = wendland_w(0.0, k.w_norm);
+        cell * (own
+            + lists
+                .of(a)
+                .iter()
+                .map(|&b| {
+                    let r = model.space.delta(&sorted[a], &sorted[b as usize]);
+                    wendland_w(norm(&r) / k.h, k.w_norm)
+                })
+                .sum::<f64>())
     };
     let least = (0..f.len())
         .filter(|&a| kind[order[a]] == Kind::FLUID)
