@@ -395,7 +395,7 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
             if n.shared_pressure { "shared" } else { "own" }
         );
     }
-    if let Some(v) = m.physics.sealed_volume {
+    if let Some(v) = m.physics.sealed.map(|s| s.volume) {
         println!(
             "sealed box: after each step one pressure shift holds the fluid volume sum m / rho at its start, {v:.9e} m^{D}"
         );

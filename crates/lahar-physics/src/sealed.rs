@@ -5,7 +5,7 @@
 //! derivative of the kernel sum `m sum_b W_ab`, so an interior particle's density follows the
 //! kernel sum of its neighbourhood. That sum depends on the arrangement, not only on the
 //! number of particles per volume: at h = 1.6 dp in 2-D, Wendland's sum on a hexagonal lattice
-//! is 3.05e-4 below the square lattice's of the same spacing. Where the box has a free
+//! is 3.05e-4 below the square lattice's at the same area per particle. Where the box has a free
 //! surface the surface rises or falls to absorb it; in a box full of fluid nothing does, and
 //! the whole box's pressure level moves by `rho c^2` times it as the particles rearrange
 //! (water, 1 m, c0 44 m/s: V grew by 2.4e-4 in 2 s and the level fell 470 Pa, 5 % of

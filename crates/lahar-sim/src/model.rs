@@ -100,6 +100,16 @@ pub struct NumberDensity {
     pub shared_pressure: bool,
 }
 
+/// A sealed box's fluid volume `sum m / rho` at the start, from the case's masses and as a
+/// device that keeps masses in f32 sums it (each fluid's mass rounded by its own fraction of
+/// an ulp): a device's host copy holds the rounded masses once it has synchronised, so the
+/// device's target comes from the case, not from the state it uploads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SealedVolume {
+    pub volume: f64,
+    pub with_f32_masses: f64,
+}
+
 /// Surface tension `sigma` (N/m) between two fluids (`lahar_physics::interaction::surface`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Interface {
@@ -117,9 +127,9 @@ pub struct Physics<const D: usize> {
     pub artificial_viscosity: Option<ArtificialViscosity>,
     /// Clamp extrapolated wall pressures at zero (free surfaces).
     pub clamp_wall_pressure: bool,
-    /// Where the fluids fill a sealed box, the total fluid volume `sum m / rho` held after
-    /// each step (`lahar_physics::sealed`): the start's.
-    pub sealed_volume: Option<f64>,
+    /// Where the fluids fill a sealed box, the total fluid volume held after each step
+    /// (`lahar_physics::sealed`).
+    pub sealed: Option<SealedVolume>,
     /// Renormalise kernel gradients (`lahar_physics::interaction::correction`).
     pub kernel_correction: bool,
     /// Divide the kernel gradient by its moment measured on the particles at each force

@@ -39,6 +39,10 @@ pub enum Failure {
         initial: usize,
         max_fraction: f64,
     },
+    /// Fluid left a sealed box: the volume it holds is no longer the fluid's.
+    LeftSealedBox {
+        removed: usize,
+    },
 }
 
 /// A particle whose state became non-finite or whose density left the allowed range.
@@ -76,6 +80,10 @@ impl fmt::Display for Failure {
             } => write!(
                 f,
                 "{removed} of {initial} fluid particles left the domain, more than the allowed fraction {max_fraction}"
+            ),
+            Failure::LeftSealedBox { removed } => write!(
+                f,
+                "{removed} fluid particles left a sealed box (`boundary.sealed`): the volume it holds is no longer its fluid's, and each would lower its pressure level by its own volume's worth; removed.csv says how they left"
             ),
         }
     }
@@ -162,6 +170,11 @@ impl<const D: usize, B: Backend<D>> Simulation<D, B> {
         let left = self.backend.update_neighbours(&mut self.model);
         let mut removed = self.depart(left);
         let m = &self.model;
+        if m.physics.sealed.is_some() && self.removed > 0 {
+            return Err(Failure::LeftSealedBox {
+                removed: self.removed,
+            });
+        }
         if self.removed as f64 > m.leaving.max_fraction * m.initial_fluid as f64 {
             return Err(Failure::TooManyLeft {
                 removed: self.removed,

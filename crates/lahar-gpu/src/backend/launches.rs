@@ -121,11 +121,11 @@ impl<R: Runtime> Gpu<R> {
         );
         let measure = model.physics.measured_gradient;
         let packed = self.empty(if measure { 2 * self.n } else { 2 }, 4);
-        force::force::launch::<f32, R>(
+        force::force::launch::<f32, f64, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            force::State::<f32>::bind(self),
+            force::State::<f32, f64>::bind(self),
             self.grid(&self.cell_start),
             force::Terms::<f32>::bind(self),
             model.h() as f32,
@@ -199,8 +199,6 @@ impl<R: Runtime> Gpu<R> {
         );
     }
 
-    /// `field = saved + step * rate` for each integrated pair, fluid particles only; a field
-    /// kept wide in f64, with its f32 copy.
     /// A sealed box's pressure shift (`lahar_physics::sealed`): the fluid's volume and
     /// compliance summed on the device, and applied there, without a read.
     pub(super) fn seal<const D: usize>(&self, model: &Model<D>, target: f64) {
@@ -230,6 +228,8 @@ impl<R: Runtime> Gpu<R> {
         );
     }
 
+    /// `field = saved + step * rate` for each integrated pair, fluid particles only; a field
+    /// kept wide in f64, with its f32 copy.
     pub(super) fn advance_pairs<const D: usize>(&self, model: &Model<D>, step: f64) {
         let c = model.particles.core;
         for pair in &model.particles.integrated {

@@ -33,7 +33,6 @@ use lahar_sim::diagnostics::{FluidShare, Summary};
 use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::neighbours;
-use lahar_sim::particles::Kind;
 use lahar_sim::passes::declare::{
     CORRECTION, EOS, EVALUATION, FORCE, Pass, SHIFTING, SURFACE, VISCOSITY, WALL,
 };
@@ -126,7 +125,7 @@ pub struct Gpu<R: Runtime> {
     x32: Buf,
     /// f32 copies of the fields of [`KEPT_WIDE`], by their index in `real`.
     copies: Vec<(usize, Buf)>,
-    /// The fluid volume a sealed box holds, as the device sums it ([`Self::sealed_target`]).
+    /// The fluid volume a sealed box holds, as the device sums it (with f32 masses).
     sealed: Option<f64>,
     /// Each particle's cell at the last build, and the cell ranges of that build.
     cell: Buf,
@@ -273,6 +272,7 @@ impl<R: Runtime> Gpu<R> {
             .iter()
             .map(|f| model.physics.rest_expansion(f))
             .collect();
+        let temperature_origin = force::temperature_origin(model.fluids[0].temperature);
         let named = vec![
             ("rheology_law", self.u32_buf(&t.law)),
             ("rheology_c0", self.f32_buf(&t.c0)),
@@ -311,7 +311,9 @@ impl<R: Runtime> Gpu<R> {
                 "force_constants",
                 self.f32_buf(
                     &(0..model.fluids.len())
-                        .flat_map(|f| force::constants_row(&force_consts(model, f)))
+                        .flat_map(|f| {
+                            force::constants_row(&force_consts(model, f), temperature_origin)
+                        })
                         .collect::<Vec<_>>(),
                 ),
             ),
@@ -389,22 +391,7 @@ impl<R: Runtime> Gpu<R> {
         self.cell_start = self.u32_buf(&neighbours::cell_ranges(&cells, model.space.cell_count()));
         self.cell = self.u32_buf(&cells);
         self.scratch = self.u32_buf(&vec![0; self.n.max(1)]);
-        self.sealed = Self::sealed_target(model);
-    }
-
-    /// The sealed volume of the case as the device sums it: with masses rounded to f32 (each
-    /// fluid's by its own fraction of an ulp), measured on the state uploaded, which the host
-    /// holds in f64 (a checkpoint's as well as the start's).
-    fn sealed_target<const D: usize>(model: &Model<D>) -> Option<f64> {
-        let target = model.physics.sealed_volume?;
-        let c = model.particles.core;
-        let f = &model.particles.fields;
-        let (m, rho, kind) = (f.scalar(c.m), f.scalar(c.rho), f.ints(c.kind));
-        let rounding: f64 = (0..f.len())
-            .filter(|&i| kind[i] == Kind::FLUID)
-            .map(|i| (m[i] as f32 as f64 - m[i]) / rho[i])
-            .sum();
-        Some(target + rounding)
+        self.sealed = model.physics.sealed.map(|s| s.with_f32_masses);
     }
 
     /// The host fields from the device (resized to the device's particle count).

@@ -20,7 +20,7 @@ use lahar_physics::vector::{V3, zero};
 
 bound! {
     /// Per-particle state the force pass reads.
-    pub struct State<F> => StateLaunch {
+    pub struct State<F, P> => StateLaunch {
         x: F = "position32",
         v: F = "velocity",
         v_mirror: F = "wall_velocity",
@@ -35,7 +35,7 @@ bound! {
         kind: u32 = "kind",
         fluid: u32 = "fluid",
         constants: F = "force_constants",
-        t: F = "temperature",
+        t: P = "temperature_wide",
         k: F = "conductivity",
         thermal: u32 = "wall_thermal",
         q: F = "wall_heat_flux",
@@ -47,7 +47,7 @@ bound! {
 /// The entries of each fluid's row of `force_constants`, `CONSTANTS` a row: the physics
 /// terms' constants and the EOS constants walls read in a case with several rest densities.
 /// One array rather than one per constant: lavapipe lets a kernel bind 32 storage buffers.
-pub const CONSTANTS: usize = 10;
+pub const CONSTANTS: usize = 11;
 pub const DELTA_H_C0: usize = 0;
 pub const RHO0: usize = 1;
 pub const C0: usize = 2;
@@ -62,9 +62,21 @@ pub const REST_EXPANSION: usize = 7;
 /// are small) and that interface's sigma.
 pub const PARTNER: usize = 8;
 pub const SIGMA: usize = 9;
+/// The temperature the force pass measures temperatures from, the same in every row
+/// ([`temperature_origin`]); `REFERENCE_TEMPERATURE` is stored from it too.
+pub const TEMPERATURE_ORIGIN: usize = 10;
 
-/// Row `fluid` of `force_constants` as the host uploads it.
-pub fn constants_row(k: &ForceConsts<f64>) -> [f32; CONSTANTS] {
+/// The temperature origin of the force pass: the first fluid's initial temperature, as an f32
+/// holds it. The pass reads each temperature as `T - origin`, differenced from the f64 values:
+/// the pair terms difference temperatures (conduction), and in kelvin an f32 `T` is rounded
+/// to within 1.5e-5 K, while `T - origin` keeps 6e-8 of the few kelvin a case spans.
+pub fn temperature_origin(first_fluid_temperature: f64) -> f64 {
+    first_fluid_temperature as f32 as f64
+}
+
+/// Row `fluid` of `force_constants` as the host uploads it, temperatures from `origin`
+/// ([`temperature_origin`]).
+pub fn constants_row(k: &ForceConsts<f64>, origin: f64) -> [f32; CONSTANTS] {
     let mut row = [0.0; CONSTANTS];
     row[DELTA_H_C0] = k.delta_h_c0 as f32;
     row[RHO0] = k.rho0 as f32;
@@ -72,7 +84,7 @@ pub fn constants_row(k: &ForceConsts<f64>) -> [f32; CONSTANTS] {
     row[STIFFNESS] = k.stiffness as f32;
     row[GAMMA] = k.gamma as f32;
     row[EXPANSION] = k.expansion as f32;
-    row[REFERENCE_TEMPERATURE] = k.reference_temperature as f32;
+    row[REFERENCE_TEMPERATURE] = (k.reference_temperature - origin) as f32;
     row[REST_EXPANSION] = k.rest_expansion as f32;
     row[PARTNER] = if k.partner == NO_PARTNER {
         -1.0
@@ -80,6 +92,7 @@ pub fn constants_row(k: &ForceConsts<f64>) -> [f32; CONSTANTS] {
         k.partner as f32
     };
     row[SIGMA] = k.sigma as f32;
+    row[TEMPERATURE_ORIGIN] = origin as f32;
     row
 }
 
@@ -114,8 +127,8 @@ pub struct Home<F: Float> {
 /// only where the case has surface tension (`surface`).
 #[cube]
 #[allow(clippy::too_many_arguments)]
-fn point<F: Float>(
-    s: &State<F>,
+fn point<F: Float, P: Float>(
+    s: &State<F, P>,
     i: usize,
     wall_normal: u32,
     surface: u32,
@@ -139,7 +152,7 @@ fn point<F: Float>(
     let mut wall_thermal = 0u32;
     let mut q = F::new(0.0);
     if thermal {
-        t = s.t[i];
+        t = F::cast_from(s.t[i] - P::cast_from(s.constants[TEMPERATURE_ORIGIN]));
         if s.kind[i] == FLUID {
             k = s.k[i];
         } else {
@@ -196,7 +209,7 @@ fn partner_of<F: Float>(stored: F) -> u32 {
 }
 
 #[cube]
-impl<F: Real> Gather<F> for State<F> {
+impl<F: Real, P: Float> Gather<F> for State<F, P> {
     type Home = Home<F>;
     type Sums = ForceSums<F>;
     fn pair(
@@ -210,7 +223,7 @@ impl<F: Real> Gather<F> for State<F> {
     ) {
         // Cut before loading: most candidates of the 3^D cells lie beyond the support.
         if in_support::<F>(r2, home.consts.support2) {
-            let pb = point::<F>(
+            let pb = point::<F, P>(
                 this,
                 b,
                 home.consts.wall_normal,
@@ -243,8 +256,8 @@ impl<F: Real> Gather<F> for State<F> {
 /// ((0, 0) for a wall particle).
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
-pub fn force<F: Real>(
-    s: &State<F>,
+pub fn force<F: Real, P: Float>(
+    s: &State<F, P>,
     grid: &Grid<F>,
     terms: &Terms<F>,
     h: F,
@@ -280,7 +293,7 @@ pub fn force<F: Real>(
             l = load_upper::<F>(&s.l, a, dim);
         }
         // The home particle is fluid: it has no wall normal to load.
-        let home_point = point::<F>(s, a, 0u32, surface, several_rest_densities, thermal, dim);
+        let home_point = point::<F, P>(s, a, 0u32, surface, several_rest_densities, thermal, dim);
         let mut consts = ForceConsts::<F> {
             h,
             f_norm,
@@ -323,7 +336,7 @@ pub fn force<F: Real>(
         if thermal {
             buoyancy::<F>(&mut sums, home.point.t, &home.consts, dim);
         }
-        walk::<F, State<F>>(
+        walk::<F, State<F, P>>(
             s,
             &home,
             &mut sums,

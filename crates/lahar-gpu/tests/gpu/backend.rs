@@ -40,7 +40,7 @@ fn two_layers_match_the_cpu_after_200_steps() {
         .unwrap()
         .model
         .physics
-        .sealed_volume;
+        .sealed;
     assert!(sealed.is_some(), "two_layers is no longer sealed");
     parity_of("two_layers");
 }

@@ -39,16 +39,7 @@ fn by_id(model: &Model<2>) -> Vec<(u32, f64)> {
     out
 }
 
-/// What the temperatures and the heat through the plates are held to: `(|dT|, relative heat)`.
-/// f32 carries T ~ 1 to 6e-8; 120 evaluations of sums over ~28 neighbours stay well within
-/// 1e-5.
-const UNIT_RANGE: (f64, f64) = (1e-5, 1e-4);
-
 fn parity(case: &Case) {
-    parity_within(case, UNIT_RANGE);
-}
-
-fn parity_within(case: &Case, (t_bar, q_bar): (f64, f64)) {
     let model = case::build::<2>(case).unwrap().model;
     let mut cpu = Simulation::new(model.clone(), Cpu::default());
     let mut gpu = Simulation::new(model, lavapipe());
@@ -75,12 +66,14 @@ fn parity_within(case: &Case, (t_bar, q_bar): (f64, f64)) {
         "after 60 steps: max |dT| {worst:.2e} (dT 1), dt {:.6e} ({name_cpu}) vs {:.6e} ({name_gpu}), thermal energy {e_cpu:.9e} vs {e_gpu:.9e}, heat {q_cpu:?} vs {q_gpu:?}",
         dt_cpu.dt, dt_gpu.dt
     );
-    assert!(worst < t_bar, "max |dT| {worst:e}");
+    // f32 carries a temperature difference of ~1 to 6e-8; 120 evaluations of sums over ~28
+    // neighbours stay well within 1e-5.
+    assert!(worst < 1e-5, "max |dT| {worst:e}");
     assert_eq!((name_cpu, name_gpu), ("thermal", "thermal"));
     assert!((dt_gpu.dt / dt_cpu.dt - 1.0).abs() < 1e-6);
     assert!((e_gpu / e_cpu - 1.0).abs() < 1e-6);
     for (c, g) in q_cpu.iter().zip(&q_gpu) {
-        assert!((g - c).abs() < q_bar * c.abs().max(1e-3), "{c} vs {g}");
+        assert!((g - c).abs() < 1e-4 * c.abs().max(1e-3), "{c} vs {g}");
     }
 }
 
@@ -94,13 +87,11 @@ fn cpu_and_lavapipe_conduct_the_same_heat_from_a_heat_flux_plate() {
     parity(&slab(r#"{ condition = "heat_flux", flux = 0.02 }"#));
 }
 
-/// The isothermal slab in kelvin: the same differences of temperature over a level of 273 K.
-/// The device keeps temperatures in f64, but the pair kernels difference their f32 copies,
-/// each rounded to within 1.5e-5 K there: measured on lavapipe, |dT| 1.7e-5 K after 60 steps
-/// (1.5e-7 in the unit range) and the heat through a plate 1.2e-4 of it off (3e-6). The bars
-/// hold that precision; differencing the f64 values would bring it to the unit range's.
-const KELVIN: (f64, f64) = (1e-4, 1e-3);
-
+/// The isothermal slab in kelvin: the same differences of temperature over a level of 273 K,
+/// held to the unit range's bars. The force pass reads each temperature from its f64 value
+/// less an origin (`kernels::force::temperature_origin`): differenced from f32 copies, each
+/// rounded to within 1.5e-5 K at 273 K, they were 1.7e-5 K off the CPU's after 60 steps and
+/// the heat through a plate 1.2e-4 of it (measured on lavapipe); now 1.6e-7 and 3e-6.
 #[test]
 fn cpu_and_lavapipe_conduct_the_same_heat_in_kelvin() {
     let base = slab(r#"{ condition = "isothermal", temperature = 273.15 }"#);
@@ -108,7 +99,7 @@ fn cpu_and_lavapipe_conduct_the_same_heat_in_kelvin() {
         .source
         .replacen("temperature = 0.5\n", "temperature = 273.65\n", 1)
         .replacen("temperature = 1.0 }", "temperature = 274.15 }", 1);
-    parity_within(&Case::parse(&base.path, source).unwrap(), KELVIN);
+    parity(&Case::parse(&base.path, source).unwrap());
 }
 
 #[test]

@@ -156,12 +156,12 @@ fn force_source(
     dim: u32,
 ) -> String {
     let (settings, mut l) = launcher();
-    let state = force::State::<f32>::register(force::State::<f32>::bind(gpu), &mut l);
+    let state = force::State::<f32, f64>::register(force::State::<f32, f64>::bind(gpu), &mut l);
     let grid = Grid::<f32>::register(gpu.cells(), &mut l);
     let terms = force::Terms::<f32>::register(force::Terms::<f32>::bind(gpu), &mut l);
     let out = force::Rates::<f32>::register(force::Rates::<f32>::bind(gpu), &mut l);
     let packed = array::<f32>(gpu, &mut l);
-    cuda_source(force::force::Force::<f32, WgpuRuntime>::new(
+    cuda_source(force::force::Force::<f32, f64, WgpuRuntime>::new(
         settings,
         gpu.client().clone(),
         state,

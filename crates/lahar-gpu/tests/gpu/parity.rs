@@ -679,7 +679,9 @@ fn every_kernel_binds_what_its_pass_declares() {
         names
             .iter()
             .flat_map(|n| n.iter().copied())
+            // The f32 positions and the f64 values of fields kept wide are those fields.
             .map(|n| if n == "position32" { "position" } else { n })
+            .map(|n| n.strip_suffix("_wide").unwrap_or(n))
             .filter(|n| is_field(n))
             .collect()
     };
@@ -714,7 +716,7 @@ fn every_kernel_binds_what_its_pass_declares() {
         ),
         (
             &FORCE,
-            fields(&[force::State::<f32>::NAMES, force::Rates::<f32>::NAMES]),
+            fields(&[force::State::<f32, f64>::NAMES, force::Rates::<f32>::NAMES]),
         ),
         (
             &SHIFTING,

@@ -21,7 +21,7 @@ use crate::heat::WallSchedule;
 use crate::materials::{Fluid, WallHeat};
 use crate::model::{
     ArtificialViscosity, DensityDiffusion, DtCoefficients, ExpansionForm, Interface, LeavingPolicy,
-    Model, NumberDensity, Physics, Shifting, search_radius,
+    Model, NumberDensity, Physics, SealedVolume, Shifting, search_radius,
 };
 use crate::particles::{Kind, Particles};
 use crate::probes::{Gauge, Probe};
@@ -214,7 +214,10 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     let total = particles.len();
     let initial_fluid = particles.count_kind(Kind::FLUID);
     if boundary.sealed {
-        physics.sealed_volume = Some(fluid_volume(&particles));
+        physics.sealed = Some(SealedVolume {
+            volume: fluid_volume(&particles, |m| m),
+            with_f32_masses: fluid_volume(&particles, |m| m as f32 as f64),
+        });
     }
     let mut model = Model {
         particles,
@@ -303,14 +306,14 @@ fn sealed_box_is_full<const D: usize>(cx: &Ctx, model: &Model<D>) -> Result<(), 
     }
 }
 
-/// `sum m / rho` over the fluid particles.
-fn fluid_volume(particles: &Particles) -> f64 {
+/// `sum mass(m) / rho` over the fluid particles.
+fn fluid_volume(particles: &Particles, mass: impl Fn(f64) -> f64) -> f64 {
     let c = particles.core;
     let f = &particles.fields;
     let (m, rho, kind) = (f.scalar(c.m), f.scalar(c.rho), f.ints(c.kind));
     (0..particles.len())
         .filter(|&i| kind[i] == Kind::FLUID)
-        .map(|i| m[i] / rho[i])
+        .map(|i| mass(m[i]) / rho[i])
         .sum()
 }
 
@@ -987,7 +990,7 @@ fn physics<const D: usize>(
             wall_normal_only,
         }),
         clamp_wall_pressure: clamp,
-        sealed_volume: None,
+        sealed: None,
         kernel_correction,
         measured_gradient,
         shifting: None,

@@ -108,7 +108,7 @@ pub fn corrector<const D: usize>(model: &mut Model<D>, dt: f64) {
 /// that puts the box's fluid volume back at its start (`lahar_physics::sealed`), after the
 /// step (and its shifting) is done.
 pub fn seal<const D: usize>(model: &mut Model<D>) {
-    let Some(target) = model.physics.sealed_volume else {
+    let Some(target) = model.physics.sealed.map(|s| s.volume) else {
         return;
     };
     let c = model.particles.core;

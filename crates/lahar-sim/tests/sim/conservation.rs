@@ -233,13 +233,20 @@ fn a_sealed_box_holds_its_fluid_volume_with_one_pressure_shift() {
     );
     // Each step puts the volume back to second order in its own drift.
     assert!(sealed.abs() < 1e-8, "the sealed box drifted: {sealed:e}");
-    // One step from the same state: the densities differ by the shift's `dp / c^2` alone.
+    // One step from the same state. The unsealed step's volume and compliance give the shift
+    // `(V - V_0) / sum m / (rho c)^2` the sealed step must have applied, each particle's
+    // density by `dp / c^2` with its own c (the one the step's last evaluation gave).
+    let v0 = summary(&shaken_box(false).sim.model).volume;
     let one_step = |sealed: bool| {
         let mut run = shaken_box(sealed);
         steps(&mut run, 1);
-        densities_by_id(&run)
+        let volume = summary(&run.sim.model).volume;
+        (densities_by_id(&run), volume)
     };
-    let (a, b) = (one_step(false), one_step(true));
+    let ((a, v_open), (b, v_sealed)) = (one_step(false), one_step(true));
+    let m = 1000.0 * 0.01 * 0.01;
+    let compliance: f64 = a.iter().map(|x| m / (x.1 * x.2).powi(2)).sum();
+    let expected = (v_open - v0) / compliance;
     let shift: Vec<f64> = a
         .iter()
         .zip(&b)
@@ -247,10 +254,38 @@ fn a_sealed_box_holds_its_fluid_volume_with_one_pressure_shift() {
         .collect();
     let mean = shift.iter().sum::<f64>() / shift.len() as f64;
     let spread = shift.iter().map(|d| (d - mean).abs()).fold(0.0, f64::max);
-    eprintln!("the first step's shift: {mean:.4e} Pa, spread {spread:.2e} Pa");
-    assert!(mean.abs() > 1e-3, "no shift: {mean:e} Pa");
+    eprintln!(
+        "the first step: drift {:.3e} unsealed, {:.3e} sealed; shift {mean:.6e} Pa (expected {expected:.6e}), spread {spread:.2e} Pa",
+        v_open / v0 - 1.0,
+        v_sealed / v0 - 1.0
+    );
+    assert!(
+        (v_sealed - v0).abs() < 1e-3 * (v_open - v0).abs(),
+        "the step's drift is not taken out"
+    );
+    assert!(
+        (mean / expected - 1.0).abs() < 1e-6,
+        "shift {mean:e} Pa, expected {expected:e}"
+    );
     assert!(
         spread < 1e-6 * mean.abs(),
         "the shift is not uniform: {spread:e} of {mean:e} Pa"
     );
+}
+
+/// Fluid that leaves a sealed box stops the run: the volume it holds would no longer be its
+/// fluid's, and the shift would lower the level by the lost volume's worth each step.
+#[test]
+fn fluid_leaving_a_sealed_box_stops_the_run() {
+    let mut run = shaken_box(true);
+    let c = run.sim.model.particles.core;
+    let kind = run.sim.model.particles.fields.ints(c.kind).to_vec();
+    let first = kind.iter().position(|&k| k == Kind::FLUID).unwrap();
+    run.sim.model.particles.fields.vector_mut::<2>(c.x)[first] = [5.0, 5.0];
+    let failure = run.sim.step().and_then(|_| run.sim.step()).unwrap_err();
+    assert_eq!(
+        failure,
+        lahar_sim::simulation::Failure::LeftSealedBox { removed: 1 }
+    );
+    assert!(failure.to_string().contains("boundary.sealed"), "{failure}");
 }
