@@ -39,24 +39,22 @@ fn start(case: &lahar_sim::case::Case, dir: &std::path::Path) -> Run<2, Cpu<2>> 
     .unwrap()
 }
 
-#[test]
-fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
-    let case = coarse_dam_break();
+/// `case` run to `t2` in one go, and stopped at `t1` and resumed from its checkpoint: the
+/// same particles bit for bit, and the same series and `files`.
+fn resumed_as_whole(case: &lahar_sim::case::Case, t1: f64, t2: f64, files: &[&str]) {
     let stop = AtomicBool::new(false);
-    let (t1, t2) = (0.02, 0.04);
-
-    let whole_dir = temp_dir("whole");
-    let mut whole = start(&case, &whole_dir);
+    let whole_dir = temp_dir(&format!("whole-{}", case.name()));
+    let mut whole = start(case, &whole_dir);
     assert_eq!(whole.advance(t2, &stop, |_, _| {}).unwrap(), Ended::Reached);
 
-    let split_dir = temp_dir("split");
-    let mut first = start(&case, &split_dir);
+    let split_dir = temp_dir(&format!("split-{}", case.name()));
+    let mut first = start(case, &split_dir);
     first.advance(t1, &stop, |_, _| {}).unwrap();
     let stopped_at = first.sim.time;
     drop(first);
     let mut second = Run::resume(
-        &case,
-        case::build::<2>(&case).unwrap(),
+        case,
+        case::build::<2>(case).unwrap(),
         Cpu::default(),
         &split_dir,
     )
@@ -68,14 +66,37 @@ fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
     assert_eq!(whole.sim.time.to_bits(), second.sim.time.to_bits());
     assert_bit_identical(&whole.sim.model.particles, &second.sim.model.particles);
     // The resumed run's series carry on where the first stopped, without duplicates.
-    let a = std::fs::read_to_string(whole_dir.join("diagnostics.csv")).unwrap();
-    let b = std::fs::read_to_string(split_dir.join("diagnostics.csv")).unwrap();
-    assert_eq!(a, b);
-    for file in ["dam_break_2d.pvd", "probes.csv", "gauges.csv"] {
+    for file in ["diagnostics.csv"].iter().chain(files) {
         let a = std::fs::read_to_string(whole_dir.join(file)).unwrap();
         let b = std::fs::read_to_string(split_dir.join(file)).unwrap();
         assert_eq!(a, b, "{file}");
     }
+}
+
+#[test]
+fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
+    resumed_as_whole(
+        &coarse_dam_break(),
+        0.02,
+        0.04,
+        &["dam_break_2d.pvd", "probes.csv", "gauges.csv"],
+    );
+}
+
+/// A sealed box resumes on the volume it held from the start: its target comes from the
+/// case, not from the checkpoint's state.
+#[test]
+fn a_resumed_sealed_box_is_bit_identical_to_the_uninterrupted_one() {
+    let case = shipped_with("two_layers", &[("dp = 0.02", "dp = 0.05")]);
+    assert!(
+        case::build::<2>(&case)
+            .unwrap()
+            .model
+            .physics
+            .sealed
+            .is_some()
+    );
+    resumed_as_whole(&case, 0.005, 0.01, &["probes.csv"]);
 }
 
 /// Snapshots land on their times (the step is shortened to meet them); probe and gauge rows
