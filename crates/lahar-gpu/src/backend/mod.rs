@@ -125,8 +125,6 @@ pub struct Gpu<R: Runtime> {
     x32: Buf,
     /// f32 copies of the fields of [`KEPT_WIDE`], by their index in `real`.
     copies: Vec<(usize, Buf)>,
-    /// The fluid volume a sealed box holds, as the device sums it (with f32 masses).
-    sealed: Option<f64>,
     /// Each particle's cell at the last build, and the cell ranges of that build.
     cell: Buf,
     cell_start: Buf,
@@ -165,7 +163,6 @@ impl<R: Runtime> Gpu<R> {
             int_names: Vec::new(),
             x32: empty.clone(),
             copies: Vec::new(),
-            sealed: None,
             cell: empty.clone(),
             cell_start: empty.clone(),
             scratch: empty,
@@ -391,7 +388,6 @@ impl<R: Runtime> Gpu<R> {
         self.cell_start = self.u32_buf(&neighbours::cell_ranges(&cells, model.space.cell_count()));
         self.cell = self.u32_buf(&cells);
         self.scratch = self.u32_buf(&vec![0; self.n.max(1)]);
-        self.sealed = model.physics.sealed.map(|s| s.with_f32_masses);
     }
 
     /// The host fields from the device (resized to the device's particle count).
@@ -551,9 +547,10 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             self.apply_shift::<D>(shifting.velocity * dt);
             self.timed(backend::INTEGRATE, start);
         }
-        if let Some(target) = self.sealed {
+        // The device sums with its f32 masses: its target is the case's volume with them.
+        if let Some(sealed) = model.physics.sealed {
             let start = Instant::now();
-            self.seal(model, target);
+            self.seal(model, sealed.with_f32_masses);
             self.timed(backend::INTEGRATE, start);
         }
     }
