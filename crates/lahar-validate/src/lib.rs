@@ -135,35 +135,53 @@ pub fn with_replaced(
     with_value(case, key, &format!("{value:e}"))
 }
 
+/// A line as TOML reads it: without its comment and the blanks around it.
+fn bare(line: &str) -> &str {
+    line.split('#').next().unwrap_or("").trim()
+}
+
+/// In `lines`, the header of `[table]` and the first line that sets `name` within it, or
+/// anywhere without a table.
+fn setting_lines(
+    lines: &[&str],
+    table: Option<&str>,
+    name: &str,
+) -> (Option<usize>, Option<usize>) {
+    let header = table.map(|t| format!("[{t}]"));
+    let (mut header_at, mut inside) = (None, header.is_none());
+    for (i, line) in lines.iter().map(|l| bare(l)).enumerate() {
+        if let Some(h) = &header
+            && line.starts_with('[')
+        {
+            inside = line == h;
+            if inside && header_at.is_none() {
+                header_at = Some(i);
+            }
+        }
+        let sets = line
+            .strip_prefix(name)
+            .is_some_and(|rest| rest.trim_start().starts_with('='));
+        if inside && sets {
+            return (header_at, Some(i));
+        }
+    }
+    (header_at, None)
+}
+
 /// Sets the first `key = ...` line of a case's source to the TOML value `value` and re-parses
 /// it; `table.key` sets the first within `[table]`.
 pub fn with_value(case: &Case, key: &str, value: &str) -> Result<Case, Box<dyn std::error::Error>> {
     let (table, name) = match key.rsplit_once('.') {
-        Some((t, k)) => (Some(format!("[{t}]")), k),
+        Some((t, k)) => (Some(t), k),
         None => (None, key),
     };
-    let mut inside = table.is_none();
-    let mut out = String::new();
-    let mut done = false;
-    for line in case.source.lines() {
-        let trimmed = line.trim_start();
-        if let Some(t) = &table
-            && trimmed.starts_with('[')
-        {
-            inside = trimmed.trim_end() == t;
-        }
-        if !done && inside && trimmed.starts_with(&format!("{name} =")) {
-            out.push_str(&format!("{name} = {value}\n"));
-            done = true;
-        } else {
-            out.push_str(line);
-            out.push('\n');
-        }
-    }
-    if !done {
+    let mut lines: Vec<String> = case.source.lines().map(str::to_string).collect();
+    let borrowed: Vec<&str> = lines.iter().map(String::as_str).collect();
+    let Some(at) = setting_lines(&borrowed, table, name).1 else {
         return Err(format!("{}: no `{key}` to replace", case.path.display()).into());
-    }
-    Ok(Case::parse(&case.path, out)?)
+    };
+    lines[at] = format!("{name} = {value}");
+    Ok(Case::parse(&case.path, lines.join("\n") + "\n")?)
 }
 
 /// Sets `table.key` of a case's source to the TOML value `value` as [`with_value`] does where
@@ -176,29 +194,18 @@ pub fn with_setting(
     let (table, name) = key
         .rsplit_once('.')
         .ok_or_else(|| format!("{key}: a setting names its table"))?;
-    let header = format!("[{table}]");
-    // A line as TOML reads it: without its comment and the blanks around.
-    let bare = |l: &str| l.split('#').next().unwrap_or("").trim().to_string();
-    let lines: Vec<&str> = case.source.lines().collect();
-    let at = lines.iter().position(|l| bare(l) == header);
-    let has_key = at.is_some_and(|at| {
-        lines[at + 1..]
-            .iter()
-            .map(|l| bare(l))
-            .take_while(|l| !l.starts_with('['))
-            .any(|l| l.starts_with(&format!("{name} ")) || l.starts_with(&format!("{name}=")))
-    });
-    if has_key {
+    let mut lines: Vec<&str> = case.source.lines().collect();
+    let (header_at, key_at) = setting_lines(&lines, Some(table), name);
+    if key_at.is_some() {
         return with_value(case, key, value);
     }
     let line = format!("{name} = {value}");
-    let source = match at {
+    let source = match header_at {
         Some(at) => {
-            let mut lines = lines.clone();
             lines.insert(at + 1, &line);
             lines.join("\n") + "\n"
         }
-        None => format!("{}\n{header}\n{line}\n", case.source),
+        None => format!("{}\n[{table}]\n{line}\n", case.source),
     };
     Ok(Case::parse(&case.path, source)?)
 }
@@ -310,8 +317,8 @@ mod tests {
     }
 
     /// `two_layers` has no `[multifluid]` table; with one that holds only the repulsion (its
-    /// header commented), the key is added to it; `laplace_drop` has the key itself. Each ends with the Riemann
-    /// interface pressure, and its fluids with one sound speed.
+    /// header commented), the key is added to it; `laplace_drop` has the key itself. Each
+    /// ends with the Riemann interface pressure, and its fluids with one sound speed.
     #[test]
     fn a_setting_is_replaced_or_added_with_its_table() {
         let layers = shipped("two_layers");
