@@ -100,6 +100,8 @@ pub struct Run<const D: usize, B: Backend<D>> {
     /// A step count at which [`Run::advance`] stops even before its end time.
     pub stop_at_step: Option<u64>,
     outputs: Option<Outputs>,
+    /// The simulated time of the checkpoint last written or resumed from.
+    checkpointed: Option<f64>,
 }
 
 /// Where the fluid went: particles removed by how they left, and the most that lay behind a
@@ -148,6 +150,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             fluid: FluidAccount::default(),
             stop_at_step: None,
             outputs: None,
+            checkpointed: None,
         }
     }
 
@@ -223,6 +226,7 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             },
             stop_at_step: None,
             outputs: None,
+            checkpointed: Some(clock.time),
         };
         run.outputs = Some(run.new_outputs(case, dir, checkpoint_every, Some(&clock)));
         Ok(run)
@@ -600,7 +604,16 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
             ]),
         };
         let path = o.dir.join(CHECKPOINT);
-        checkpoint::write(&path, &self.sim.model.particles.fields, &clock).map_err(io_err(&path))
+        checkpoint::write(&path, &self.sim.model.particles.fields, &clock)
+            .map_err(io_err(&path))?;
+        self.checkpointed = Some(self.sim.time);
+        Ok(())
+    }
+
+    /// The simulated time of the checkpoint this run last wrote or resumed from: what a
+    /// caller that keeps its own measurements beside the checkpoint must have saved them at.
+    pub fn checkpoint_time(&self) -> Option<f64> {
+        self.checkpointed
     }
 
     /// Flushes series and writes a checkpoint, so the run can be resumed from here.

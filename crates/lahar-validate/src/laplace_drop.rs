@@ -10,14 +10,18 @@
 //! drop's centroid and R the radius of the disc or sphere of the drop's volume, at each step.
 //! The mean is taken over the whole periods of the drop's breathing within that half
 //! ([`whole_period_mean`]); each run writes the jump at every step of it to `jump.csv`.
+//! A run checkpoints every tenth of the window, the window's start among them, and keeps
+//! what it measured beside the checkpoint ([`run_measuring`]): interrupted, or rerun once
+//! ended, it goes on from there.
 
 use super::{
     Control, Report, ValidationResult, ValidationRun, box_span, equivalent_radius, fluid_positions,
-    run_to_end,
+    run_measuring,
 };
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::Case;
 use lahar_sim::particles::Kind;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -65,8 +69,8 @@ impl<const D: usize> Drop<D> {
     }
 }
 
-/// Sums over the window, each value weighted by the step's dt.
-#[derive(Default)]
+/// Sums over the window, each value weighted by the step's dt, and the run's steps.
+#[derive(Default, Serialize, Deserialize)]
 struct Window {
     /// The jump at each step of the window, with the step's dt.
     jumps: Vec<(f64, f64, f64)>,
@@ -76,6 +80,8 @@ struct Window {
     /// times dt.
     fastest: f64,
     rms: f64,
+    /// Over the whole run: the sum of the steps' dt and their count.
+    steps: (f64, u64),
 }
 
 /// The dt-weighted mean of `(t, value, dt)` samples over the whole periods of their
@@ -153,64 +159,68 @@ fn drop_run<const D: usize>(
     let h = m0.h();
     let end = initial.run.end_time;
     let late = 0.5 * end;
-    let mut window = Window::default();
-    let mut dts = (0.0, 0u64);
-    let run = run_to_end::<D>(case, dir, None, ctl, |r| {
-        let t = r.sim.time;
-        on_step(t, end);
-        let dt = r.sim.last.as_ref().map_or(0.0, |i| i.dt);
-        dts = (dts.0 + dt, dts.1 + 1);
-        if t <= late {
-            return;
-        }
-        r.sim.backend.sync_host(&mut r.sim.model);
-        let shape = Drop::<D>::of(r, drop);
-        let m = &r.sim.model;
-        let (c, f) = (m.particles.core, &m.particles.fields);
-        let (x, v, p, kind, fluid) = (
-            f.vector::<D>(c.x),
-            f.vector::<D>(c.v),
-            f.scalar(c.p),
-            f.ints(c.kind),
-            f.ints(c.fluid),
-        );
-        let (mut inside, mut outside) = ((0.0, 0.0), (0.0, 0.0));
-        let (mut fastest, mut squares, mut n) = (0.0f64, 0.0, 0.0);
-        for i in (0..f.len()).filter(|&i| kind[i] == Kind::FLUID) {
-            let d = shape.distance(&x[i]);
-            let clear = x[i]
-                .iter()
-                .zip(&walls)
-                .all(|(xi, (lo, hi))| xi - lo > 2.0 * h && hi - xi > 2.0 * h);
-            if fluid[i] == drop && d < shape.radius - 2.0 * h {
-                inside = (inside.0 + p[i], inside.1 + 1.0);
-            } else if fluid[i] == ambient && d > shape.radius + 2.0 * h && clear {
-                outside = (outside.0 + p[i], outside.1 + 1.0);
+    let (run, window) = run_measuring::<D, Window>(
+        case,
+        dir,
+        Some(late / 10.0),
+        ctl,
+        Window::default(),
+        |r, window| {
+            let t = r.sim.time;
+            on_step(t, end);
+            let dt = r.sim.last.as_ref().map_or(0.0, |i| i.dt);
+            window.steps = (window.steps.0 + dt, window.steps.1 + 1);
+            if t <= late {
+                return;
             }
-            if clear {
-                let bin = window.profile.entry((d / m.dp).floor() as i64).or_default();
-                bin.0 += p[i] * dt;
-                bin.1 += dt;
+            r.sim.backend.sync_host(&mut r.sim.model);
+            let shape = Drop::<D>::of(r, drop);
+            let m = &r.sim.model;
+            let (c, f) = (m.particles.core, &m.particles.fields);
+            let (x, v, p, kind, fluid) = (
+                f.vector::<D>(c.x),
+                f.vector::<D>(c.v),
+                f.scalar(c.p),
+                f.ints(c.kind),
+                f.ints(c.fluid),
+            );
+            let (mut inside, mut outside) = ((0.0, 0.0), (0.0, 0.0));
+            let (mut fastest, mut squares, mut n) = (0.0f64, 0.0, 0.0);
+            for i in (0..f.len()).filter(|&i| kind[i] == Kind::FLUID) {
+                let d = shape.distance(&x[i]);
+                let clear = x[i]
+                    .iter()
+                    .zip(&walls)
+                    .all(|(xi, (lo, hi))| xi - lo > 2.0 * h && hi - xi > 2.0 * h);
+                if fluid[i] == drop && d < shape.radius - 2.0 * h {
+                    inside = (inside.0 + p[i], inside.1 + 1.0);
+                } else if fluid[i] == ambient && d > shape.radius + 2.0 * h && clear {
+                    outside = (outside.0 + p[i], outside.1 + 1.0);
+                }
+                if clear {
+                    let bin = window.profile.entry((d / m.dp).floor() as i64).or_default();
+                    bin.0 += p[i] * dt;
+                    bin.1 += dt;
+                }
+                let speed2: f64 = v[i].iter().map(|u| u * u).sum();
+                fastest = fastest.max(speed2.sqrt());
+                squares += speed2;
+                n += 1.0;
             }
-            let speed2: f64 = v[i].iter().map(|u| u * u).sum();
-            fastest = fastest.max(speed2.sqrt());
-            squares += speed2;
-            n += 1.0;
-        }
-        if inside.1 == 0.0 || outside.1 == 0.0 {
-            return;
-        }
-        let jump = inside.0 / inside.1 - outside.0 / outside.1;
-        window.jumps.push((t, jump, dt));
-        window.fastest = window.fastest.max(fastest);
-        window.rms += (squares / n).sqrt() * dt;
-    })?;
+            if inside.1 == 0.0 || outside.1 == 0.0 {
+                return;
+            }
+            let jump = inside.0 / inside.1 - outside.0 / outside.1;
+            window.jumps.push((t, jump, dt));
+            window.fastest = window.fastest.max(fastest);
+            window.rms += (squares / n).sqrt() * dt;
+        },
+    )?;
     let span: f64 = window.jumps.iter().map(|j| j.2).sum();
-    if span < 0.25 * end {
+    if span == 0.0 {
         return Err(format!(
-            "{}: a resumed run has no record of the window [{late}, {end}] s: remove {} and run again",
-            case.path.display(),
-            dir.display()
+            "{}: at no step of the window [{late}, {end}] s were there particles both 2h inside the drop and 2h outside it",
+            case.path.display()
         )
         .into());
     }
@@ -248,7 +258,7 @@ fn drop_run<const D: usize>(
             .iter()
             .map(|(t, j, _)| (*t, j / expected))
             .collect(),
-        dt: dts.0 / dts.1.max(1) as f64,
+        dt: window.steps.0 / window.steps.1.max(1) as f64,
     })
 }
 

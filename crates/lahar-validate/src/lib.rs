@@ -11,11 +11,13 @@ pub mod oscillating_drop;
 pub mod plot;
 pub mod poiseuille;
 pub mod rayleigh_taylor;
+mod record;
 pub mod rising_bubble;
 pub mod spheric;
 mod table;
 pub mod two_layers;
 
+pub use record::{as_pairs, run_measuring};
 pub use table::Table;
 
 use lahar_sim::backend::{self, Backend, Backends, CpuBackends};
@@ -96,9 +98,21 @@ pub fn run_to_end<const D: usize>(
     ctl: &Control,
     mut on_step: impl FnMut(&mut ValidationRun<D>),
 ) -> Result<ValidationRun<D>, Box<dyn std::error::Error>> {
+    let mut run = open_run::<D>(case, dir, checkpoint_every, ctl)?;
+    let ended = run.advance(run.settings.end_time, ctl.stop, |r, _| on_step(r));
+    reached(run, ended)
+}
+
+/// The run in `dir`: resumed from its checkpoint where there is one, else created.
+fn open_run<const D: usize>(
+    case: &Case,
+    dir: &Path,
+    checkpoint_every: Option<f64>,
+    ctl: &Control,
+) -> Result<ValidationRun<D>, Box<dyn std::error::Error>> {
     let setup = case::build::<D>(case)?;
     let backend = backend::make::<D>(ctl.backends)?;
-    let mut run = if dir.join("checkpoint.bin").is_file() && dir.join("case.toml").is_file() {
+    if dir.join("checkpoint.bin").is_file() && dir.join("case.toml").is_file() {
         let saved = std::fs::read_to_string(dir.join("case.toml"))?;
         if saved != case.source {
             return Err(format!(
@@ -107,15 +121,18 @@ pub fn run_to_end<const D: usize>(
             )
             .into());
         }
-        Run::resume(case, setup, backend, dir)?
+        Ok(Run::resume(case, setup, backend, dir)?)
     } else {
-        Run::create(case, setup, backend, dir, checkpoint_every)?
-    };
-    let end = run.settings.end_time;
-    match run
-        .advance(end, ctl.stop, |r, _| on_step(r))
-        .map_err(|e: RunError| e.to_string())?
-    {
+        Ok(Run::create(case, setup, backend, dir, checkpoint_every)?)
+    }
+}
+
+/// The run, where [`Run::advance`] reached its end.
+fn reached<const D: usize>(
+    run: ValidationRun<D>,
+    ended: Result<Ended, RunError>,
+) -> Result<ValidationRun<D>, Box<dyn std::error::Error>> {
+    match ended.map_err(|e| e.to_string())? {
         Ended::Reached => Ok(run),
         Ended::Interrupted => Err(format!(
             "interrupted at t = {:.4} s; run the same command again to resume",

@@ -11,10 +11,11 @@
 //! fitted to the whole history by least squares, so that an offset of the deformation (the
 //! lattice's own anisotropy) does not move it as it moves the zero crossings; the period from
 //! the crossings, `2 (t_last - t_first) / (crossings - 1)`, is reported beside it.
+//! The history is kept beside the run's checkpoints ([`run_measuring`]), so that it resumes.
 
 use super::{
     Control, Report, ValidationResult, ValidationRun, equivalent_radius, fluid_positions,
-    run_to_end,
+    run_measuring,
 };
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::Case;
@@ -174,23 +175,14 @@ pub fn validate(
     let (sigma, pair) = (interface.sigma, interface.fluids);
     let densities = pair.map(|f| m0.fluids[f as usize].rho0);
     let end = initial.run.end_time;
-    let mut history = Vec::new();
-    let mut count = 0;
-    let run = run_to_end::<2>(case, dir, None, ctl, |r| {
-        on_step(r.sim.time, end);
-        r.sim.backend.sync_host(&mut r.sim.model);
-        let (e, n) = deformation(r, drop);
-        history.push((r.sim.time, e));
-        count = n;
-    })?;
-    if history.first().is_none_or(|(t, _)| *t > 0.1 * end) {
-        return Err(format!(
-            "{}: a resumed run has no record of the oscillation from its start: remove {} and run again",
-            case.path.display(),
-            dir.display()
-        )
-        .into());
-    }
+    let every = Some(0.1 * end);
+    let (run, history) =
+        run_measuring::<2, Vec<(f64, f64)>>(case, dir, every, ctl, Vec::new(), |r, history| {
+            on_step(r.sim.time, end);
+            r.sim.backend.sync_host(&mut r.sim.model);
+            history.push((r.sim.time, deformation(r, drop).0));
+        })?;
+    let count = deformation(&run, drop).1;
     let dp = run.sim.model.dp;
     let radius = equivalent_radius::<2>(count, dp);
     let fl = &run.sim.model.fluids[drop as usize];

@@ -4,13 +4,16 @@
 //! two-layer hydrostatics, relative to `rho_heavy g H_heavy`; at every sampled instant, no
 //! particle more than dp on the other fluid's side of the interface and the interface (per
 //! column dp wide, midway between the heavy fluid's highest particle and the light fluid's
-//! lowest) flat to within dp; and the time-mean velocity field.
+//! lowest) flat to within dp; and the time-mean velocity field. A run checkpoints every
+//! quarter of the window and keeps what it measured beside the checkpoint
+//! ([`run_measuring`]), so that it resumes.
 
-use super::{Control, Report, ValidationResult, ValidationRun, run_to_end};
+use super::{Control, Report, ValidationResult, ValidationRun, as_pairs, run_measuring};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::Case;
 use lahar_sim::case::schema::FieldSpec;
 use lahar_sim::particles::Kind;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -58,13 +61,27 @@ fn background(case: &Case) -> Result<f64, String> {
 }
 
 /// Sums over the window, each value weighted by the step's dt.
-#[derive(Default)]
+#[derive(Default, Serialize, Deserialize)]
 struct Window {
     /// By fluid and layer dp thick: the sums of `p dt`, `z dt` and `dt`.
+    #[serde(with = "as_pairs")]
     layers: BTreeMap<(u32, i64), (f64, f64, f64)>,
     /// By fluid and 2 dp bin: the sums of `v dt` and `dt`.
+    #[serde(with = "as_pairs")]
     flow: BTreeMap<(u32, [i64; 2]), ([f64; 2], f64)>,
     span: f64,
+}
+
+/// What a run measures: the window's sums; over the whole run, the most particles across the
+/// interface at once and the largest spread, the spread at each sample (t, dp), and the sum
+/// of the steps' dt with their count.
+#[derive(Default, Serialize, Deserialize)]
+struct Measured {
+    window: Window,
+    crossed: usize,
+    spread: f64,
+    shape: Vec<(f64, f64)>,
+    steps: (f64, u64),
 }
 
 impl Window {
@@ -194,36 +211,33 @@ fn layers(
         .into());
     }
     let late = end - WINDOW;
-    let mut window = Window::default();
-    let (mut crossed, mut spread) = (0usize, 0.0f64);
-    let mut shape = Vec::new();
-    let mut dts = (0.0, 0u64);
-    let run = run_to_end::<2>(case, dir, None, ctl, |r| {
-        let t = r.sim.time;
-        on_step(t, end);
-        let dt = r.sim.last.as_ref().map_or(0.0, |i| i.dt);
-        dts = (dts.0 + dt, dts.1 + 1);
-        if t > late || r.sim.step % SAMPLE_EVERY == 0 {
-            r.sim.backend.sync_host(&mut r.sim.model);
-            if t > late {
-                window.add(r, dt);
+    let every = Some(0.25 * WINDOW);
+    let (run, measured) =
+        run_measuring::<2, Measured>(case, dir, every, ctl, Measured::default(), |r, m| {
+            let t = r.sim.time;
+            on_step(t, end);
+            let dt = r.sim.last.as_ref().map_or(0.0, |i| i.dt);
+            m.steps = (m.steps.0 + dt, m.steps.1 + 1);
+            if t > late || r.sim.step % SAMPLE_EVERY == 0 {
+                r.sim.backend.sync_host(&mut r.sim.model);
+                if t > late {
+                    m.window.add(r, dt);
+                }
+                let (n, s) = interface(r, height);
+                m.crossed = m.crossed.max(n);
+                m.spread = m.spread.max(s);
+                if r.sim.step % SAMPLE_EVERY == 0 {
+                    m.shape.push((t, s / r.sim.model.dp));
+                }
             }
-            let (n, s) = interface(r, height);
-            crossed = crossed.max(n);
-            spread = spread.max(s);
-            if r.sim.step % SAMPLE_EVERY == 0 {
-                shape.push((t, s / r.sim.model.dp));
-            }
-        }
-    })?;
-    if window.span < 0.5 * WINDOW {
-        return Err(format!(
-            "{}: a resumed run has no record of the window [{late}, {end}] s: remove {} and run again",
-            case.path.display(),
-            dir.display()
-        )
-        .into());
-    }
+        })?;
+    let Measured {
+        window,
+        crossed,
+        spread,
+        shape,
+        steps,
+    } = measured;
     let m = &run.sim.model;
     let g = m.physics.gravity[1].abs();
     let rho = [m.fluids[0].rho0, m.fluids[1].rho0];
@@ -249,7 +263,7 @@ fn layers(
         means,
         exact,
         shape,
-        dt: dts.0 / dts.1.max(1) as f64,
+        dt: steps.0 / steps.1.max(1) as f64,
     })
 }
 

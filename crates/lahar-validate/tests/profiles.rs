@@ -11,7 +11,7 @@ use lahar_validate::{
     Control, Report, Table, laplace_drop, oscillating_drop, rayleigh_taylor, with_value,
 };
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 fn shipped(name: &str) -> Case {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
@@ -166,15 +166,24 @@ fn a_coarse_drop_holds_its_laplace_pressure() {
     // validation at 20 dp: -1.46 % and -1.84 %, README). The bar is the validation's 2 % at
     // 1:1, and 5 % at 1:1000, where this coarse drop in air holds 2.7 % more than its law: a
     // lost share of the tension or a gap around the drop reads tens of percent low.
+    // The 1:1 run is interrupted three quarters of the way through, in its window, and the
+    // validation run again: it resumes with what it had measured.
     let coarse = shipped_with("laplace_drop", &[("dp", "0.01"), ("end", "1.0")]);
     let dir = temp_dir("laplace-drop");
-    let report = laplace_drop::validate::<2>(
-        &coarse,
-        &dir,
-        &Control::cpu(&AtomicBool::new(false)),
-        |_, _| {},
-    )
-    .unwrap();
+    let stop = AtomicBool::new(false);
+    let interrupted = laplace_drop::validate::<2>(&coarse, &dir, &Control::cpu(&stop), |t, end| {
+        if t > 0.75 * end {
+            stop.store(true, Ordering::Relaxed)
+        }
+    });
+    let e = interrupted
+        .map(|r| r.result_line())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("interrupted"), "{e}");
+    stop.store(false, Ordering::Relaxed);
+    let report =
+        laplace_drop::validate::<2>(&coarse, &dir, &Control::cpu(&stop), |_, _| {}).unwrap();
     eprintln!("{}", report.result_line());
     let value = |key: &str| value_of(&report, key);
     for (tag, bar, spurious) in [
