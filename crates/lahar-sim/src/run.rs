@@ -630,10 +630,14 @@ impl<const D: usize, B: Backend<D>> Run<D, B> {
     }
 
     /// After a failed step (state n restored): the last good state as `failure.vtu`.
+    /// Writes the state the failed step started from, and lists the particles that left
+    /// before it failed (a sealed box's failure is their leaving).
     fn write_failure(&mut self) -> Result<(), RunError> {
-        let Some(o) = self.outputs.take() else {
+        let Some(mut o) = self.outputs.take() else {
+            self.account(None);
             return Ok(());
         };
+        self.account(Some(&mut o.removed_csv));
         let path = o.dir.join("failure.vtu");
         let result = self.write_vtu(&path).and_then(|_| self.flush(&o));
         self.outputs = Some(o);

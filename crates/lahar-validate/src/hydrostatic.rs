@@ -2,12 +2,14 @@
 //! settles to `rho g (H - z)`. Over the last second of the run, the time-mean velocity field
 //! (2 dp bins) and the time-mean pressure of each layer; the kinetic energy of that second
 //! against the second around half time (it must not grow); the particles that left or lie
-//! behind a wall; the volume drift.
+//! behind a wall; the volume drift. The windows and the energy's history are kept beside the
+//! run's checkpoints ([`run_measuring`]), so that it resumes.
 
-use super::{Control, Report, ValidationResult, ValidationRun, run_to_end};
+use super::{Control, Report, ValidationResult, ValidationRun, as_pairs, run_measuring};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::Case;
 use lahar_sim::particles::Kind;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -19,18 +21,28 @@ pub const MEAN_FLOW_TOLERANCE: f64 = 0.005;
 pub const WINDOW: f64 = 1.0;
 
 /// Sums over a time window, each value weighted by the step's dt.
-#[derive(Default)]
-struct Window<const D: usize> {
-    /// By 2 dp bin: the sum of `v dt` of the particles in it, and of their `dt`.
-    flow: BTreeMap<[i64; D], ([f64; D], f64)>,
+#[derive(Default, Serialize, Deserialize)]
+struct Window {
+    /// By 2 dp bin (the axes beyond the case's dimension 0): the sum of `v dt` of the
+    /// particles in it, and of their `dt`.
+    #[serde(with = "as_pairs")]
+    flow: BTreeMap<[i64; 3], ([f64; 3], f64)>,
     /// By layer dp thick: the sums of `p dt`, `z dt` and `dt`.
     layers: BTreeMap<i64, (f64, f64, f64)>,
     /// The sums of `KE dt` and `dt`.
     energy: (f64, f64),
 }
 
-impl<const D: usize> Window<D> {
-    fn add(&mut self, run: &ValidationRun<D>, dt: f64, height: f64) {
+/// What the run has measured: the middle and last windows, and the kinetic energy over time.
+#[derive(Default, Serialize, Deserialize)]
+struct Measured {
+    middle: Window,
+    last: Window,
+    energy: Vec<(f64, f64)>,
+}
+
+impl Window {
+    fn add<const D: usize>(&mut self, run: &ValidationRun<D>, dt: f64, height: f64) {
         let m = &run.sim.model;
         let c = m.particles.core;
         let f = &m.particles.fields;
@@ -46,8 +58,11 @@ impl<const D: usize> Window<D> {
         for i in (0..f.len()).filter(|&i| kind[i] == Kind::FLUID) {
             let speed2: f64 = v[i].iter().map(|u| u * u).sum();
             ke += 0.5 * mass[i] * speed2;
-            let bin = std::array::from_fn(|k| (x[i][k] / (2.0 * m.dp)).floor() as i64);
-            let e = self.flow.entry(bin).or_insert(([0.0; D], 0.0));
+            let mut bin = [0; 3];
+            for (b, xk) in bin.iter_mut().zip(&x[i]) {
+                *b = (xk / (2.0 * m.dp)).floor() as i64;
+            }
+            let e = self.flow.entry(bin).or_default();
             for (sum, u) in e.0.iter_mut().zip(&v[i]) {
                 *sum += u * dt;
             }
@@ -124,36 +139,32 @@ pub fn validate<const D: usize>(
         .into());
     }
     let (mid, late) = (0.5 * (end - WINDOW), end - WINDOW);
-    let (mut middle, mut last) = (Window::<D>::default(), Window::<D>::default());
-    let mut energy = Vec::new();
-    let run = run_to_end::<D>(case, dir, None, ctl, |r| {
-        let t = r.sim.time;
-        on_step(t, end);
-        let dt = r.sim.last.as_ref().map_or(0.0, |i| i.dt);
-        let in_middle = t > mid && t <= mid + WINDOW;
-        if in_middle || t > late || r.sim.step % 50 == 0 {
-            r.sim.backend.sync_host(&mut r.sim.model);
-            if in_middle {
-                middle.add(r, dt, height);
+    let every = Some(0.5 * WINDOW);
+    let (run, measured) =
+        run_measuring::<D, Measured>(case, dir, every, ctl, Measured::default(), |r, w| {
+            let t = r.sim.time;
+            on_step(t, end);
+            let dt = r.sim.last.as_ref().map_or(0.0, |i| i.dt);
+            let in_middle = t > mid && t <= mid + WINDOW;
+            if in_middle || t > late || r.sim.step % 50 == 0 {
+                r.sim.backend.sync_host(&mut r.sim.model);
+                if in_middle {
+                    w.middle.add(r, dt, height);
+                }
+                if t > late {
+                    w.last.add(r, dt, height);
+                }
+                w.energy.push((
+                    t,
+                    lahar_sim::diagnostics::summary(&r.sim.model).kinetic_energy,
+                ));
             }
-            if t > late {
-                last.add(r, dt, height);
-            }
-            energy.push((
-                t,
-                lahar_sim::diagnostics::summary(&r.sim.model).kinetic_energy,
-            ));
-        }
-    })?;
-    if middle.energy.1 < 0.5 * WINDOW || last.energy.1 < 0.5 * WINDOW {
-        return Err(format!(
-            "{}: a resumed run has no record of the windows [{mid}, {}] s and [{late}, {end}] s: remove {} and run again",
-            case.path.display(),
-            mid + WINDOW,
-            dir.display()
-        )
-        .into());
-    }
+        })?;
+    let Measured {
+        middle,
+        last,
+        energy,
+    } = measured;
     let m = &run.sim.model;
     let (fluid, g) = (&m.fluids[0], m.physics.gravity[up].abs());
     let scale = fluid.rho0 * g * height;

@@ -1,17 +1,18 @@
 //! The paper's lava lamp (`lava_lamp_2d`, `lava_lamp` in 3-D): the dense fluid ("lava", the
 //! case's densest) heated from below must rise in blobs, cool under the lid and sink,
 //! repeatedly. Every `SAMPLE_INTERVAL` the share of the top third's fluid particles that are
-//! lava and the lava's centroid height go to `lamp.csv`, and every `SNAPSHOT_INTERVAL` the
-//! fluid particles to `snapshot_<t>.csv`, both in the run's folder, so that a resumed run
-//! keeps what it measured before (rows after the checkpoint it resumes from are dropped and
-//! measured again). The bar: at least `MAXIMA` maxima of that share, each a rise and a fall
-//! of at least `PROMINENCE`.
+//! lava and the lava's centroid height are sampled (kept beside the run's checkpoints by
+//! [`run_measuring`], so that a resumed run goes on with them, and written to `lamp.csv`),
+//! and every `SNAPSHOT_INTERVAL` the fluid particles go to `snapshot_<t>.csv` in the run's
+//! folder (a resumed run writes again those after its checkpoint). The bar: at least
+//! `MAXIMA` maxima of that share, each a rise and a fall of at least `PROMINENCE`.
 
-use super::{Control, Report, ValidationResult, ValidationRun, box_span, run_to_end};
+use super::{Control, Report, ValidationResult, ValidationRun, box_span, run_measuring};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::Case;
 use lahar_sim::output::atomic;
 use lahar_sim::particles::Kind;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::Instant;
 
@@ -30,6 +31,14 @@ const SERIES_FILE: &str = "lamp.csv";
 
 /// One sample: `(t, share of the top third that is lava, lava centroid height)`.
 type Sample = (f64, f64, f64);
+
+/// What the run has measured, and when it samples and snapshots next.
+#[derive(Default, Serialize, Deserialize)]
+struct Measured {
+    samples: Vec<Sample>,
+    next_sample: f64,
+    next_snapshot: f64,
+}
 
 /// The share of the fluid particles above `top` that are of fluid `lava`, and the mean
 /// height of `lava`'s particles (the vertical axis is the last).
@@ -80,19 +89,6 @@ fn maxima(samples: &[Sample], prominence: f64) -> Vec<(f64, f64)> {
         }
     }
     found
-}
-
-fn read_series(path: &Path) -> Vec<Sample> {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Vec::new();
-    };
-    text.lines()
-        .skip(1)
-        .filter_map(|l| {
-            let v: Vec<f64> = l.split(',').filter_map(|c| c.parse().ok()).collect();
-            (v.len() == 3).then(|| (v[0], v[1], v[2]))
-        })
-        .collect()
 }
 
 fn write_series(path: &Path, samples: &[Sample]) -> std::io::Result<()> {
@@ -175,42 +171,36 @@ pub fn validate<const D: usize>(
     let top = lid - (lid - bottom) / 3.0;
     std::fs::create_dir_all(dir)?;
     let series_path = dir.join(SERIES_FILE);
-    let mut samples = read_series(&series_path);
-    let mut started = false;
-    let mut next_sample = 0.0;
-    let mut next_snapshot = 0.0;
     let mut failure: Option<std::io::Error> = None;
     let clock = Instant::now();
     let mut simulated = (f64::NAN, 0.0);
-    let run = run_to_end::<D>(case, dir, Some(CHECKPOINT_EVERY), ctl, |r| {
-        let t = r.sim.time;
-        on_step(t, r.settings.end_time);
-        if !started {
-            started = true;
-            let dt = r.sim.last.as_ref().map_or(0.0, |i| i.dt);
-            samples.retain(|s| s.0 < t - dt - 1e-9);
-            next_sample = samples.last().map_or(0.0, |s| s.0 + SAMPLE_INTERVAL);
-            next_snapshot = (next_sample / SNAPSHOT_INTERVAL).ceil() * SNAPSHOT_INTERVAL;
-            simulated.0 = t - dt;
-        }
-        simulated.1 = t;
-        if t + 1e-9 < next_sample || failure.is_some() {
-            return;
-        }
-        r.sim.backend.sync_host(&mut r.sim.model);
-        let (share, height) = measure(r, lava, top);
-        samples.push((t, share, height));
-        next_sample += SAMPLE_INTERVAL;
-        let mut written = write_series(&series_path, &samples);
-        if t + 1e-9 >= next_snapshot {
-            written = written.and_then(|_| write_snapshot(r, lava, dir));
-            next_snapshot += SNAPSHOT_INTERVAL;
-        }
-        failure = written.err();
-    })?;
+    let every = Some(CHECKPOINT_EVERY);
+    let (run, measured) =
+        run_measuring::<D, Measured>(case, dir, every, ctl, Measured::default(), |r, m| {
+            let t = r.sim.time;
+            on_step(t, r.settings.end_time);
+            if simulated.0.is_nan() {
+                simulated.0 = t - r.sim.last.as_ref().map_or(0.0, |i| i.dt);
+            }
+            simulated.1 = t;
+            if t + 1e-9 < m.next_sample || failure.is_some() {
+                return;
+            }
+            r.sim.backend.sync_host(&mut r.sim.model);
+            let (share, height) = measure(r, lava, top);
+            m.samples.push((t, share, height));
+            m.next_sample += SAMPLE_INTERVAL;
+            let mut written = write_series(&series_path, &m.samples);
+            if t + 1e-9 >= m.next_snapshot {
+                written = written.and_then(|_| write_snapshot(r, lava, dir));
+                m.next_snapshot += SNAPSHOT_INTERVAL;
+            }
+            failure = written.err();
+        })?;
     if let Some(e) = failure {
         return Err(format!("{}: {e}", dir.display()).into());
     }
+    let samples = measured.samples;
     let wall = clock.elapsed().as_secs_f64();
     let peaks = maxima(&samples, PROMINENCE);
     let mut r = Report::new(&case.name());

@@ -5,11 +5,14 @@
 //! viscosities, A the Atwood number). Started from rest, the growing mode comes with the
 //! decaying one, `n' = -n - 2 nu k^2`, in the proportion that gives no initial growth:
 //! `a(t) = a0 (-n' e^(n t) + n e^(n' t)) / (n - n')`. The rate is fitted to that shape.
+//! The amplitudes and the shapes are kept beside the run's checkpoints ([`run_measuring`]),
+//! so that it resumes.
 
-use super::{Control, Report, ValidationResult, ValidationRun, run_to_end};
+use super::{Control, Report, ValidationResult, ValidationRun, run_measuring};
 use crate::plot::{self, Panel, Series, Style};
 use lahar_sim::case::Case;
 use lahar_sim::particles::Kind;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -21,6 +24,18 @@ pub const LINEAR_LIMIT: f64 = 0.3;
 const SAMPLE_INTERVAL: f64 = 0.02;
 /// The instants the interface is drawn at (s).
 const SHAPES: [f64; 3] = [1.0, 3.0, 5.0];
+/// Simulated time between checkpoints (s).
+const CHECKPOINT_EVERY: f64 = 0.5;
+
+/// What the run has measured: the `(t, amplitude)` samples, the largest sine part in the
+/// linear regime, the heavy fluid's particles at each of `SHAPES`, and the next sample's time.
+#[derive(Default, Serialize, Deserialize)]
+struct Measured {
+    samples: Vec<(f64, f64)>,
+    asymmetry: f64,
+    shapes: Vec<(f64, Vec<(f64, f64)>)>,
+    next_sample: f64,
+}
 
 /// The case's parameters that the theory needs: the period, gravity, viscosity, densities.
 struct Setup {
@@ -172,54 +187,58 @@ pub fn validate(
     ctl: &Control,
     mut on_step: impl FnMut(f64, f64),
 ) -> ValidationResult {
-    let mut samples: Vec<(f64, f64)> = Vec::new();
-    let mut asymmetry = 0.0f64;
-    let mut shapes: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
     let mut setup_found: Option<Setup> = None;
     let mut failure: Option<String> = None;
-    let mut next_sample = 0.0;
-    let run = run_to_end::<2>(case, dir, None, ctl, |r| {
-        let t = r.sim.time;
-        on_step(t, r.settings.end_time);
-        if setup_found.is_none() && failure.is_none() {
-            match setup(r, case) {
-                Ok(s) => setup_found = Some(s),
-                Err(e) => failure = Some(e.to_string()),
+    let every = Some(CHECKPOINT_EVERY);
+    let (run, measured) =
+        run_measuring::<2, Measured>(case, dir, every, ctl, Measured::default(), |r, m| {
+            let t = r.sim.time;
+            on_step(t, r.settings.end_time);
+            if setup_found.is_none() && failure.is_none() {
+                match setup(r, case) {
+                    Ok(s) => setup_found = Some(s),
+                    Err(e) => failure = Some(e.to_string()),
+                }
             }
-        }
-        let Some(s) = &setup_found else { return };
-        let shape_due = SHAPES
-            .iter()
-            .any(|&ts| t >= ts - 1e-9 && shapes.iter().all(|(done, _)| *done != ts));
-        if t + 1e-12 < next_sample && !shape_due {
-            return;
-        }
-        r.sim.backend.sync_host(&mut r.sim.model);
-        if t + 1e-12 >= next_sample {
-            let (a, b) = amplitudes(r, s);
-            if k_a_linear(s, a) {
-                asymmetry = asymmetry.max(b.abs() / a.abs());
+            let Some(s) = &setup_found else { return };
+            let shape_due = |m: &Measured| {
+                SHAPES
+                    .iter()
+                    .copied()
+                    .find(|&ts| t >= ts - 1e-9 && m.shapes.iter().all(|(done, _)| *done != ts))
+            };
+            if t + 1e-12 < m.next_sample && shape_due(m).is_none() {
+                return;
             }
-            samples.push((t, a));
-            next_sample += SAMPLE_INTERVAL;
-        }
-        if let Some(&ts) = SHAPES
-            .iter()
-            .find(|&&ts| t >= ts - 1e-9 && shapes.iter().all(|(done, _)| *done != ts))
-        {
-            let m = &r.sim.model;
-            let (c, f) = (m.particles.core, &m.particles.fields);
-            let (x, kind, fluid) = (f.vector::<2>(c.x), f.ints(c.kind), f.ints(c.fluid));
-            let heavy = (0..f.len())
-                .filter(|&i| kind[i] == Kind::FLUID && fluid[i] == s.heavy)
-                .map(|i| (x[i][0].rem_euclid(s.period), x[i][1]))
-                .collect();
-            shapes.push((ts, heavy));
-        }
-    })?;
+            r.sim.backend.sync_host(&mut r.sim.model);
+            if t + 1e-12 >= m.next_sample {
+                let (a, b) = amplitudes(r, s);
+                if k_a_linear(s, a) {
+                    m.asymmetry = m.asymmetry.max(b.abs() / a.abs());
+                }
+                m.samples.push((t, a));
+                m.next_sample += SAMPLE_INTERVAL;
+            }
+            if let Some(ts) = shape_due(m) {
+                let model = &r.sim.model;
+                let (c, f) = (model.particles.core, &model.particles.fields);
+                let (x, kind, fluid) = (f.vector::<2>(c.x), f.ints(c.kind), f.ints(c.fluid));
+                let heavy = (0..f.len())
+                    .filter(|&i| kind[i] == Kind::FLUID && fluid[i] == s.heavy)
+                    .map(|i| (x[i][0].rem_euclid(s.period), x[i][1]))
+                    .collect();
+                m.shapes.push((ts, heavy));
+            }
+        })?;
     if let Some(e) = failure {
         return Err(e.into());
     }
+    let Measured {
+        samples,
+        asymmetry,
+        shapes,
+        ..
+    } = measured;
     let s = setup_found.ok_or("the run took no step")?;
     let mut table = String::from("t,amplitude\n");
     for (t, a) in &samples {

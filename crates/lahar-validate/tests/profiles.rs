@@ -1,14 +1,15 @@
 //! Short, coarse validations in the default suite: the shipped Poiseuille cases run to their
 //! end times against the analytic profiles (Newtonian, and Bingham with its plug), the
 //! period change the narrow-channel validation makes, a coarse Rayleigh–Taylor mode,
-//! coarse drops with surface tension (the Laplace pressure, an oscillation) and a coarse
-//! rising bubble.
+//! coarse drops with surface tension (the Laplace pressure, an oscillation), a coarse
+//! rising bubble, and a coarse lava lamp and still tank interrupted and resumed.
 
 use lahar_sim::case::{self, Case};
 use lahar_sim::particles::Kind;
 use lahar_validate::poiseuille::{self, Analytic};
 use lahar_validate::{
-    Control, Report, Table, laplace_drop, oscillating_drop, rayleigh_taylor, with_value,
+    Control, Report, Table, ValidationResult, hydrostatic, laplace_drop, lava_lamp,
+    oscillating_drop, rayleigh_taylor, with_value,
 };
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -136,17 +137,14 @@ fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
     // grows at the linear theory's rate within the validation's bar, and the flow keeps the
     // start's mirror symmetry. Measured: 1.2493 /s against 1.2491, the sine mode 7e-15 of the
     // cosine; at the default h = 1.3 dp instead of the case's 1.6, 0.81 /s (-35 %).
+    // The run is interrupted half-way, in its fit's window, and the validation run again: it
+    // resumes with the amplitudes it had sampled, and fits the rate the whole run fits.
     let base = shipped("rayleigh_taylor");
     let wider = Case::parse(&base.path, base.source.replace("0.01*cos", "0.02*cos")).unwrap();
     let coarse = with_value(&with_value(&wider, "dp", "0.02").unwrap(), "end", "1.2").unwrap();
-    let dir = temp_dir("rayleigh-taylor");
-    let report = rayleigh_taylor::validate(
-        &coarse,
-        &dir,
-        &Control::cpu(&AtomicBool::new(false)),
-        |_, _| {},
-    )
-    .unwrap();
+    let report = resumed(&temp_dir("rayleigh-taylor"), 0.6, |dir, ctl, progress| {
+        rayleigh_taylor::validate(&coarse, dir, ctl, progress)
+    });
     let value = |key: &str| value_of(&report, key);
     let (rate, theory) = (value("growth_rate"), value("growth_rate_theory"));
     eprintln!("{}", report.result_line());
@@ -155,6 +153,10 @@ fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
         "growth rate {rate} against {theory}"
     );
     assert!(value("asymmetry") < 1e-6, "{:?}", report.values);
+    assert!(
+        (rate - 1.2493).abs() < 1e-4,
+        "not the whole run's rate: {rate}"
+    );
     assert!(report.figures.iter().all(|f| f.is_file()));
 }
 
@@ -169,21 +171,9 @@ fn a_coarse_drop_holds_its_laplace_pressure() {
     // The 1:1 run is interrupted three quarters of the way through, in its window, and the
     // validation run again: it resumes with what it had measured.
     let coarse = shipped_with("laplace_drop", &[("dp", "0.01"), ("end", "1.0")]);
-    let dir = temp_dir("laplace-drop");
-    let stop = AtomicBool::new(false);
-    let interrupted = laplace_drop::validate::<2>(&coarse, &dir, &Control::cpu(&stop), |t, end| {
-        if t > 0.75 * end {
-            stop.store(true, Ordering::Relaxed)
-        }
+    let report = resumed(&temp_dir("laplace-drop"), 0.75, |dir, ctl, progress| {
+        laplace_drop::validate::<2>(&coarse, dir, ctl, progress)
     });
-    let e = interrupted
-        .map(|r| r.result_line())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("interrupted"), "{e}");
-    stop.store(false, Ordering::Relaxed);
-    let report =
-        laplace_drop::validate::<2>(&coarse, &dir, &Control::cpu(&stop), |_, _| {}).unwrap();
     eprintln!("{}", report.result_line());
     let value = |key: &str| value_of(&report, key);
     for (tag, bar, spurious) in [
@@ -250,4 +240,89 @@ fn a_coarse_bubble_rises_and_keeps_its_gas() {
     assert!(rise > 0.2 && rise < 0.26, "rise velocity {rise}");
     assert!(volume.abs() < 0.01, "gas volume changed by {volume}");
     assert_eq!(at("removed", 3.0), 0.0);
+}
+
+/// A validation run in `dir`, interrupted (as Ctrl-C interrupts it) once `t` passes `at`
+/// (simulated seconds), and run again: what it then reports.
+fn resumed(
+    dir: &Path,
+    at: f64,
+    validate: impl Fn(&Path, &Control, &mut dyn FnMut(f64, f64)) -> ValidationResult,
+) -> Report {
+    let stop = AtomicBool::new(false);
+    let interrupted = validate(dir, &Control::cpu(&stop), &mut |t, _| {
+        if t > at {
+            stop.store(true, Ordering::Relaxed)
+        }
+    });
+    let e = interrupted
+        .map(|r| r.result_line())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("interrupted"), "{e}");
+    stop.store(false, Ordering::Relaxed);
+    validate(dir, &Control::cpu(&stop), &mut |_, _| {}).unwrap()
+}
+
+/// What a validation reports run whole in one folder, and [`resumed`] in another, with the
+/// folders.
+fn whole_and_resumed(
+    tag: &str,
+    at: f64,
+    validate: impl Fn(&Path, &Control, &mut dyn FnMut(f64, f64)) -> ValidationResult,
+) -> (Report, Report, PathBuf, PathBuf) {
+    let (whole, again) = (
+        temp_dir(&format!("{tag}-whole")),
+        temp_dir(&format!("{tag}-resumed")),
+    );
+    let stop = AtomicBool::new(false);
+    let report = validate(&whole, &Control::cpu(&stop), &mut |_, _| {}).unwrap();
+    (report, resumed(&again, at, validate), whole, again)
+}
+
+/// A report's result line without its time ratio, which is of each invocation's own wall
+/// time: a resumed validation must report what the whole one does.
+fn without_ratio(report: &Report) -> String {
+    report
+        .result_line()
+        .split(' ')
+        .filter(|v| !v.starts_with("time_ratio="))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[test]
+fn an_interrupted_lava_lamp_resumes_with_its_samples() {
+    // The 2-D lamp at dp 0.07 (260 fluid particles) to t = 3 s, whole, and interrupted at
+    // 1.5 s and run again: the resumed validation's series is the whole run's, sample for
+    // sample, none lost or taken twice, and it reports what the whole run reports.
+    let coarse = shipped_with("lava_lamp_2d", &[("dp", "0.07"), ("end", "3.0")]);
+    let (report, again, whole, resumed) = whole_and_resumed("lamp", 1.5, |dir, ctl, progress| {
+        lava_lamp::validate::<2>(&coarse, dir, ctl, progress)
+    });
+    let series = |dir: &Path| std::fs::read_to_string(dir.join("lamp.csv")).unwrap();
+    let samples = series(&whole);
+    eprintln!("{}\n{samples}", report.result_line());
+    assert_eq!(
+        samples.lines().count(),
+        5,
+        "a header and samples at 0, 1, 2 and 3 s"
+    );
+    assert_eq!(series(&resumed), samples);
+    assert_eq!(without_ratio(&again), without_ratio(&report));
+}
+
+#[test]
+fn an_interrupted_still_tank_resumes_with_its_windows() {
+    // `hydrostatic_2d` at dp 0.04 (12 layers of water) to t = 2 s, interrupted at 1.3 s, in
+    // its last window ([1, 2] s; the middle one is [0.5, 1.5] s), and run again: it reports
+    // what the whole run reports, its windows' sums kept beside the checkpoint.
+    let coarse = shipped_with("hydrostatic_2d", &[("dp", "0.04"), ("end", "2.0")]);
+    let (report, again, _, _) = whole_and_resumed("tank", 1.3, |dir, ctl, progress| {
+        hydrostatic::validate::<2>(&coarse, dir, ctl, progress)
+    });
+    eprintln!("{}", report.result_line());
+    let p_err = value_of(&report, "p_err_max");
+    assert!(p_err < hydrostatic::TOLERANCE, "{}", report.result_line());
+    assert_eq!(without_ratio(&again), without_ratio(&report));
 }

@@ -5,6 +5,7 @@ use crate::common::*;
 use lahar_sim::diagnostics::summary;
 use lahar_sim::particles::Kind;
 use lahar_sim::run::Run;
+use std::sync::atomic::AtomicBool;
 
 /// A fully periodic 2-D box of fluid with no walls and no external force.
 const PERIODIC_BOX: &str = r#"
@@ -150,6 +151,11 @@ fn a_symmetric_tank_stays_mirror_symmetric() {
 /// A closed 0.2 m box full of water, no gravity, shaken at 0.3 m/s (a tenth of its sound
 /// speed) into disorder; `sealed` or not.
 fn shaken_box(sealed: bool) -> Run<2, lahar_sim::backend::Cpu<2>> {
+    shake(quiet::<2>(&box_of_water(sealed)))
+}
+
+/// The case of [`shaken_box`].
+fn box_of_water(sealed: bool) -> lahar_sim::case::Case {
     let source = format!(
         r#"
 dimension = 2
@@ -180,7 +186,11 @@ max = [0.2, 0.2]
 fluid = "water"
 "#
     );
-    let mut run = quiet::<2>(&inline(&source).unwrap());
+    inline(&source).unwrap()
+}
+
+/// Gives every fluid particle of `run` a random velocity of up to 0.3 m/s in each component.
+fn shake(mut run: Run<2, lahar_sim::backend::Cpu<2>>) -> Run<2, lahar_sim::backend::Cpu<2>> {
     let c = run.sim.model.particles.core;
     let mut seed = 11;
     let kind = run.sim.model.particles.fields.ints(c.kind).to_vec();
@@ -274,18 +284,36 @@ fn a_sealed_box_holds_its_fluid_volume_with_one_pressure_shift() {
 }
 
 /// Fluid that leaves a sealed box stops the run: the volume it holds would no longer be its
-/// fluid's, and the shift would lower the level by the lost volume's worth each step.
+/// fluid's, and the shift would lower the level by the lost volume's worth each step. The
+/// failure lists the particle in `removed.csv`, as its message says.
 #[test]
 fn fluid_leaving_a_sealed_box_stops_the_run() {
-    let mut run = shaken_box(true);
+    let case = box_of_water(true);
+    let dir = temp_dir("sealed-leak");
+    let run = Run::create(&case, setup::<2>(&case), Default::default(), &dir, None).unwrap();
+    let mut run = shake(run);
     let c = run.sim.model.particles.core;
-    let kind = run.sim.model.particles.fields.ints(c.kind).to_vec();
+    let f = &mut run.sim.model.particles.fields;
+    let kind = f.ints(c.kind).to_vec();
     let first = kind.iter().position(|&k| k == Kind::FLUID).unwrap();
-    run.sim.model.particles.fields.vector_mut::<2>(c.x)[first] = [5.0, 5.0];
-    let failure = run.sim.step().and_then(|_| run.sim.step()).unwrap_err();
+    let id = f.ints(c.id)[first];
+    f.vector_mut::<2>(c.x)[first] = [5.0, 5.0];
+    let failure = match run.advance(1.0, &AtomicBool::new(false), |_, _| {}) {
+        Err(lahar_sim::run::RunError::Failed(failure)) => failure,
+        other => panic!("not a failure: {:?}", other.map_err(|e| e.to_string())),
+    };
     assert_eq!(
         failure,
         lahar_sim::simulation::Failure::LeftSealedBox { removed: 1 }
     );
     assert!(failure.to_string().contains("boundary.sealed"), "{failure}");
+    let removed = std::fs::read_to_string(dir.join("removed.csv")).unwrap();
+    let rows: Vec<&str> = removed.lines().skip(1).collect();
+    assert_eq!(rows.len(), 1, "{removed}");
+    assert_eq!(
+        rows[0].split(',').nth(1),
+        Some(id.to_string().as_str()),
+        "{removed}"
+    );
+    assert!(dir.join("failure.vtu").is_file());
 }
