@@ -23,7 +23,7 @@ pub const WINDOW: f64 = 1.0;
 /// Sums over a time window, each value weighted by the step's dt.
 #[derive(Default, Serialize, Deserialize)]
 struct Window {
-    /// By 2 dp bin (the axes beyond the case's dimension 0): the sum of `v dt` of the
+    /// By 2 dp bin (its index 0 along the axes the case does not have): the sum of `v dt` of the
     /// particles in it, and of their `dt`.
     #[serde(with = "as_pairs")]
     flow: BTreeMap<[i64; 3], ([f64; 3], f64)>,
