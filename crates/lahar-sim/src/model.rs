@@ -164,6 +164,9 @@ pub struct Physics<const D: usize> {
     /// Where the fluids fill a sealed box, the total fluid volume held after each step
     /// (`lahar_physics::sealed`).
     pub sealed: Option<SealedVolume>,
+    /// The pressure the pressure term measures from, in a box the fluid fills
+    /// (`lahar_physics::interaction::force::measured_pressure`); zero elsewhere.
+    pub reference_pressure: f64,
     /// Renormalise kernel gradients (`lahar_physics::interaction::correction`).
     pub kernel_correction: bool,
     /// Divide the kernel gradient by its moment measured on the particles at each force

@@ -242,6 +242,50 @@ fn a_coarse_bubble_rises_and_keeps_its_gas() {
     assert_eq!(at("removed", 3.0), 0.0);
 }
 
+/// The coarse Rayleigh–Taylor mode of the test above, uninterrupted, with both fluids started
+/// `background` Pa over their hydrostatic pressure and the pressure term measuring from
+/// `reference` (`[boundary] reference_pressure`): its growth rate and the theory's.
+fn rayleigh_taylor_rate(background: f64, reference: f64) -> (f64, f64) {
+    let base = shipped("rayleigh_taylor");
+    let source = base
+        .source
+        .replace("0.01*cos", "0.02*cos")
+        .replace(
+            "rho0 = 1.8",
+            &format!("rho0 = 1.8\npressure = {background}"),
+        )
+        .replace(
+            "rho0 = 1.0",
+            &format!("rho0 = 1.0\npressure = {background}"),
+        )
+        .replace(
+            "clamp_pressure = false",
+            &format!("clamp_pressure = false\nreference_pressure = {reference}"),
+        );
+    let case = Case::parse(&base.path, source).unwrap();
+    let coarse = with_value(&with_value(&case, "dp", "0.02").unwrap(), "end", "1.2").unwrap();
+    let dir = temp_dir(&format!("rayleigh-taylor-{background}-{reference}"));
+    let stop = AtomicBool::new(false);
+    let report = rayleigh_taylor::validate(&coarse, &dir, &Control::cpu(&stop), |_, _| {}).unwrap();
+    (
+        value_of(&report, "growth_rate"),
+        value_of(&report, "growth_rate_theory"),
+    )
+}
+
+#[test]
+fn a_background_pressure_measured_from_the_reference_keeps_the_mode_s_rate() {
+    // A box the fluid fills does not know its pressure level, but the symmetric pressure term
+    // does (`interaction::force::measured_pressure`). Measured at 30 Pa over the start:
+    // 1.2498 /s measured from 30 Pa (1.2493 without the background, theory 1.2491), and
+    // 0.7203 /s (-42 %) measured from zero.
+    let (measured, theory) = rayleigh_taylor_rate(30.0, 30.0);
+    let (held, _) = rayleigh_taylor_rate(30.0, 0.0);
+    eprintln!("30 Pa over: {measured} /s from 30 Pa, {held} /s from zero, theory {theory}");
+    assert!((measured - 1.2493).abs() < 2e-3, "{measured}");
+    assert!(held < 0.8 * theory, "{held}");
+}
+
 /// A validation run in `dir`, interrupted (as Ctrl-C interrupts it) once `t` passes `at`
 /// (simulated seconds), and run again: what it then reports.
 fn resumed(

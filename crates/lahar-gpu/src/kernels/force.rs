@@ -47,7 +47,7 @@ bound! {
 /// The entries of each fluid's row of `force_constants`, `CONSTANTS` a row: the physics
 /// terms' constants and the EOS constants walls read in a case with several rest densities.
 /// One array rather than one per constant: lavapipe lets a kernel bind 32 storage buffers.
-pub const CONSTANTS: usize = 11;
+pub const CONSTANTS: usize = 12;
 pub const DELTA_H_C0: usize = 0;
 pub const RHO0: usize = 1;
 pub const C0: usize = 2;
@@ -65,6 +65,9 @@ pub const SIGMA: usize = 9;
 /// The temperature the force pass measures temperatures from, the same in every row
 /// ([`temperature_origin`]); `REFERENCE_TEMPERATURE` is stored from it too.
 pub const TEMPERATURE_ORIGIN: usize = 10;
+/// The pressure the pressure term measures from (`force::measured_pressure`), the same in
+/// every row.
+pub const REFERENCE_PRESSURE: usize = 11;
 
 /// The temperature origin of the force pass: the first fluid's initial temperature, as an f32
 /// holds it. The pass reads each temperature as `T - origin`, differenced from the f64 values:
@@ -93,6 +96,7 @@ pub fn constants_row(k: &ForceConsts<f64>, origin: f64) -> [f32; CONSTANTS] {
     };
     row[SIGMA] = k.sigma as f32;
     row[TEMPERATURE_ORIGIN] = origin as f32;
+    row[REFERENCE_PRESSURE] = k.reference_pressure as f32;
     row
 }
 
@@ -321,6 +325,7 @@ pub fn force<F: Real, P: Float>(
             number_density,
             repulsion,
             interface_pressure,
+            reference_pressure: s.constants[row + REFERENCE_PRESSURE],
             fluid_walls,
             surface,
             partner: partner_of::<F>(s.constants[row + PARTNER]),

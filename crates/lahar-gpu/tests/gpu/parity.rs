@@ -221,6 +221,16 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     )
     .unwrap();
     force_parity::<2>("two_layers, riemann", &layers);
+    // The pressure term and the repulsion measured from the layers' 100 Pa background.
+    let layers = shipped("two_layers");
+    let referenced = layers.source.replacen(
+        "sealed = true",
+        "sealed = true\nreference_pressure = 100.0",
+        1,
+    );
+    assert_ne!(referenced, layers.source);
+    let referenced = Case::parse(&layers.path, referenced).unwrap();
+    force_parity::<2>("two_layers, from the background", &referenced);
 }
 
 /// The colour gradients of a moving, compressed drop (`interaction::surface`).

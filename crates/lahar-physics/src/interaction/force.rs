@@ -132,6 +132,9 @@ pub struct ForceConsts<F: Float> {
     /// `SHARED_PRESSURE` (`pair::interface_weight`) or `RIEMANN_PRESSURE`
     /// (`pair::riemann_dissipation`).
     pub interface_pressure: u32,
+    /// The pressure the pressure term and the interface repulsion measure from: zero, or in a
+    /// box the fluid fills, the case's `[boundary] reference_pressure` ([`measured_pressure`]).
+    pub reference_pressure: F,
     /// Whether a wall neighbour's `p` is the pressure it shows the home particle's fluid
     /// (`interaction::wall`, several fluids), 0 or 1: its stored density is then not the
     /// one of that pressure ([`wall_seen_by`]).
@@ -218,6 +221,25 @@ pub fn wall_seen_by<F: Real>(a: &ForcePoint<F>, b: &ForcePoint<F>, k: &ForceCons
     (rho, m)
 }
 
+/// A pressure as the pressure term takes it, from the reference pressure.
+///
+/// In a box the fluid fills, a uniform pressure pushes no part of the fluid, so the continuum
+/// does not know its level; the symmetric pressure term does. Its sum of `P (1/sigma_a^2 +
+/// 1/sigma_b^2) grad W_ab` over a particle's neighbours vanishes only on a regular lattice, so
+/// a background pressure pulls every particle back towards the lattice it leaves and gives
+/// the particles a stiffness against slow flow, and Grenier's repulsion, a fraction of that
+/// term, grows with it too. Measured on the coarse `rayleigh_taylor` (dp 0.02, h = 1.6 dp,
+/// a theory rate of 1.2491 /s): 1.2493 /s without a background, 1.1394 /s (-8.8 %) with
+/// both fluids 10 Pa over it, 0.7203 /s (-42 %) 30 Pa over it, and 1.2498 /s 30 Pa over it
+/// measured from a reference of 30 Pa. Where the fluid meets a free surface, the missing
+/// neighbours stand for a pressure of zero in the same sum: measured from a reference they
+/// would stand for minus it, so the case accepts one only in a box the fluid fills.
+#[cube]
+#[inline(always)]
+pub fn measured_pressure<F: Float>(p: F, k: &ForceConsts<F>) -> F {
+    p - k.reference_pressure
+}
+
 /// Neighbour `b`'s contribution to fluid particle `a`'s sums; `l_a` is `a`'s kernel-gradient
 /// correction matrix (`interaction::correction`), unused where the case does not correct.
 #[cube]
@@ -291,8 +313,8 @@ pub fn force_pair<F: Real>(
         let p_coef = if k.number_density == 1u32 {
             let sigma_a = a.rho / a.m;
             let sigma_b = rho_b / m_b;
-            let p_a = w_a * a.p;
-            let p_b = (F::new(2.0) - w_a) * b.p;
+            let p_a = w_a * measured_pressure::<F>(a.p, k);
+            let p_b = (F::new(2.0) - w_a) * measured_pressure::<F>(b.p, k);
             let mut coef = pair::number_density_pressure::<F>(a.m, p_a, sigma_a, p_b, sigma_b, fab);
             if rel == OTHER_FLUID {
                 // The dissipation in the pair's pressure `P*`, in `2 P* / (sigma_a sigma_b)`.
@@ -300,16 +322,23 @@ pub fn force_pair<F: Real>(
                 coef += pair::interface_repulsion::<F>(
                     k.repulsion,
                     a.m,
-                    a.p,
+                    measured_pressure::<F>(a.p, k),
                     sigma_a,
-                    b.p,
+                    measured_pressure::<F>(b.p, k),
                     sigma_b,
                     fab,
                 );
             }
             coef
         } else {
-            pair::pressure::<F>(m_b, a.p, a.rho, b.p, rho_b, fab)
+            pair::pressure::<F>(
+                m_b,
+                measured_pressure::<F>(a.p, k),
+                a.rho,
+                measured_pressure::<F>(b.p, k),
+                rho_b,
+                fab,
+            )
         };
         add_scaled::<F>(&mut s.pressure, p_coef, dir, dim);
         // A wall lends the fluid particle its own viscosity and sound speed.

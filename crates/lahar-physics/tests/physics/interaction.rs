@@ -298,6 +298,7 @@ fn water_consts(k: &KernelConsts) -> lahar_physics::interaction::force::ForceCon
         number_density: 0,
         repulsion: 0.0,
         interface_pressure: lahar_physics::codes::OWN_PRESSURE,
+        reference_pressure: 0.0,
         fluid_walls: 0,
         surface: 0,
         partner: lahar_physics::interaction::surface::NO_PARTNER,

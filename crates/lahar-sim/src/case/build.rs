@@ -236,7 +236,17 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         scheduled_temperatures: Vec::new(),
     };
     if boundary.sealed {
-        sealed_box_is_full(&cx, &model)?;
+        fills_a_closed_box(&cx, &model, "boundary.sealed", "a sealed box")?;
+    }
+    if model.physics.reference_pressure != 0.0 {
+        // The missing neighbours of a free surface stand for a pressure of zero in the
+        // pressure term, and measured from a reference for minus it.
+        fills_a_closed_box(
+            &cx,
+            &model,
+            "boundary.reference_pressure",
+            "a reference pressure",
+        )?;
     }
     model.schedule_walls(0.0);
     if let Some(heat) = model.particles.heat {
@@ -262,9 +272,16 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
 /// row of `hydrostatic_2d`'s free surface, less at its corners.
 const FULL_NEIGHBOURHOOD: f64 = 0.9;
 
-/// That the fluid fills a sealed box: no fluid particle's neighbourhood is cut by a free
-/// surface (or by an open side), whose volume the box's fluid volume would not include.
-fn sealed_box_is_full<const D: usize>(cx: &Ctx, model: &Model<D>) -> Result<(), CaseError> {
+/// That the fluid fills a closed box: no fluid particle's neighbourhood is cut by a free
+/// surface (or by an open side), whose volume a sealed box's fluid volume would not include,
+/// and whose pressure a reference pressure would misplace. `key` and `what` name the setting
+/// that needs it.
+fn fills_a_closed_box<const D: usize>(
+    cx: &Ctx,
+    model: &Model<D>,
+    key: &str,
+    what: &str,
+) -> Result<(), CaseError> {
     let c = model.particles.core;
     let f = &model.particles.fields;
     let (x, kind) = (f.vector::<D>(c.x), f.ints(c.kind));
@@ -299,9 +316,9 @@ fn sealed_box_is_full<const D: usize>(cx: &Ctx, model: &Model<D>) -> Result<(), 
         .min_by(|p, q| p.0.total_cmp(&q.0));
     match least {
         Some((s, a)) if s < FULL_NEIGHBOURHOOD => Err(cx.err(
-            "boundary.sealed",
+            key,
             format!(
-                "the fluid does not fill a closed box: the fluid particle at {:?} has {s:.3} of a full neighbourhood (at a free surface or an open side it is 0.8 or less; a sealed box needs at least {FULL_NEIGHBOURHOOD} everywhere)",
+                "the fluid does not fill a closed box: the fluid particle at {:?} has {s:.3} of a full neighbourhood (at a free surface or an open side it is 0.8 or less; {what} needs at least {FULL_NEIGHBOURHOOD} everywhere)",
                 x[a]
             ),
         )),
@@ -1025,6 +1042,13 @@ fn physics<const D: usize>(
             .push(("particles.kernel_correction".into(), "false".into()));
         false
     });
+    let reference_pressure = f.boundary.reference_pressure.unwrap_or(0.0);
+    if !reference_pressure.is_finite() {
+        return Err(cx.err(
+            "boundary.reference_pressure",
+            "must be a finite pressure (Pa)",
+        ));
+    }
     Ok(Physics {
         gravity,
         body_force,
@@ -1036,6 +1060,7 @@ fn physics<const D: usize>(
         }),
         clamp_wall_pressure: clamp,
         sealed: None,
+        reference_pressure,
         kernel_correction,
         measured_gradient,
         shifting: None,

@@ -308,6 +308,9 @@ pub struct BoundarySpec {
     /// The fluids fill a box closed on every side (walls or periodic axes): their total
     /// volume is held at its start (`lahar_physics::sealed`); default false.
     pub sealed: Option<bool>,
+    /// The pressure the pressure term measures from (Pa), in a box the fluid fills; default 0
+    /// (`lahar_physics::interaction::force::measured_pressure`).
+    pub reference_pressure: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -274,6 +274,7 @@ pub fn force_consts<const D: usize>(model: &Model<D>, fluid: usize) -> ForceCons
         interface_pressure: phys
             .number_density
             .map_or(OWN_PRESSURE, |n| n.interface_pressure.code()),
+        reference_pressure: phys.reference_pressure,
         fluid_walls: u32::from(model.particles.fluid_walls.is_some()),
         surface: u32::from(!phys.interfaces.is_empty()),
         partner: partner.map_or(NO_PARTNER, |p| p.0),
