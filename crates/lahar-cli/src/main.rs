@@ -400,6 +400,12 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
             "sealed box: after each step one pressure shift holds the fluid volume sum m / rho at its start, {v:.9e} m^{D}"
         );
     }
+    if m.physics.reference_pressure != 0.0 {
+        println!(
+            "pressure term: every pressure measured from {} Pa ([boundary] reference_pressure)",
+            m.physics.reference_pressure
+        );
+    }
     for i in &m.physics.interfaces {
         println!(
             "interface {} / {}: surface tension sigma = {} N/m (Adami, Hu & Adams 2010); capillary limit {:.4e} s over all interfaces",
