@@ -221,11 +221,11 @@ fn force_kernel_matches_the_cpu_pass_in_2d_and_3d() {
     )
     .unwrap();
     force_parity::<2>("two_layers, riemann", &layers);
-    // The pressure term and the repulsion measured from the layers' 100 Pa background.
+    // The pressure term and the repulsion measured from 100 Pa rather than the case's -90.
     let layers = shipped("two_layers");
     let referenced = layers.source.replacen(
-        "sealed = true",
-        "sealed = true\nreference_pressure = 100.0",
+        "reference_pressure = -90.0",
+        "reference_pressure = 100.0",
         1,
     );
     assert_ne!(referenced, layers.source);

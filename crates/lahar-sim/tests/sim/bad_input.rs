@@ -86,19 +86,19 @@ fn a_sound_speed_below_the_automatic_one_warns() {
     );
 }
 
-/// Air given water's sound speed under the Riemann interface pressure: the 100 Pa background
-/// of `two_layers` and the air's own weight compress it by `p / (rho c^2)` = 10.5 %, which
-/// warns; at twice the speed (2.7 %) and as shipped, with the shared stiffness (0.05 %),
-/// nothing warns.
+/// Air given water's sound speed under the Riemann interface pressure: a background of 100 Pa
+/// in its equation of state and its own weight compress it by `p / (rho c^2)` = 10.5 %, which
+/// warns; at twice the speed (2.7 %), with `two_layers`' own 10 Pa (its pressure term measures
+/// from -90 Pa, 1.5 %), and as shipped, with the shared stiffness (0.05 %), nothing warns.
 #[test]
 fn a_fluid_compressed_by_its_initial_pressure_warns() {
-    let riemann = |c0: &str| {
+    let riemann = |pressure: &str| {
         let layers = crate::common::shipped("two_layers");
         let source = format!(
             "{}\n[multifluid]\ninterface_pressure = \"riemann\"\n",
             layers.source
         )
-        .replace("pressure = 100.0", &format!("pressure = 100.0{c0}"));
+        .replace("pressure = 10.0", pressure);
         case::build::<2>(&Case::parse(&layers.path, source).unwrap())
             .unwrap()
             .warnings
@@ -107,14 +107,16 @@ fn a_fluid_compressed_by_its_initial_pressure_warns() {
         w.iter()
             .any(|w| w.contains("fluid `air`: its initial pressure changes its density"))
     };
-    let soft = riemann("");
+    let soft = riemann("pressure = 100.0");
     assert!(warned(&soft), "{soft:?}");
     assert!(
         soft.iter().any(|w| w.contains("by up to 10.5 %")),
         "{soft:?}"
     );
-    let stiffer = riemann("\nc0 = 62.64");
+    let stiffer = riemann("pressure = 100.0\nc0 = 62.64");
     assert!(!warned(&stiffer), "{stiffer:?}");
+    let own = riemann("pressure = 10.0");
+    assert!(!warned(&own), "{own:?}");
     let shipped = case::build::<2>(&crate::common::shipped("two_layers"))
         .unwrap()
         .warnings;

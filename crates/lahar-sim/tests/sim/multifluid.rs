@@ -133,7 +133,7 @@ fluid = "air"
 }
 
 /// The uniform pressure `two_layers` starts both fluids at beyond the hydrostatic.
-const BACKGROUND: f64 = 100.0;
+const BACKGROUND: f64 = 10.0;
 
 /// The pressure of `two_layers` at rest (water, fluid 0, under air, fluid 1, each 0.5 m
 /// deep, over the background) in fluid `fluid` at height `y`, continued linearly beyond its
