@@ -236,7 +236,12 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         scheduled_temperatures: Vec::new(),
     };
     if boundary.sealed {
-        fills_a_closed_box(&cx, &model, "boundary.sealed", "a sealed box")?;
+        fills_a_closed_box(
+            &cx,
+            &model,
+            ("boundary.sealed", "a sealed box"),
+            FULL_NEIGHBOURHOOD,
+        )?;
     }
     if model.physics.reference_pressure != 0.0 {
         // The missing neighbours of a free surface stand for a pressure of zero in the
@@ -244,8 +249,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         fills_a_closed_box(
             &cx,
             &model,
-            "boundary.reference_pressure",
-            "a reference pressure",
+            ("boundary.reference_pressure", "a reference pressure"),
+            UNCUT_NEIGHBOURHOOD,
         )?;
     }
     model.schedule_walls(0.0);
@@ -272,15 +277,20 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
 /// row of `hydrostatic_2d`'s free surface, less at its corners.
 const FULL_NEIGHBOURHOOD: f64 = 0.9;
 
+/// The least kernel sum, as [`FULL_NEIGHBOURHOOD`], that a reference pressure needs: what it
+/// must not meet is a free surface (0.79 or less), while where two fluids' lattices meet at a
+/// seam the sum may read 0.88 (`laplace_drop_3d` at 0.87 of its spacing).
+const UNCUT_NEIGHBOURHOOD: f64 = 0.85;
+
 /// That the fluid fills a closed box: no fluid particle's neighbourhood is cut by a free
 /// surface (or by an open side), whose volume a sealed box's fluid volume would not include,
-/// and whose pressure a reference pressure would misplace. `key` and `what` name the setting
-/// that needs it.
+/// and whose pressure a reference pressure would misplace: no kernel sum below `bar`. `key`
+/// and `what` name the setting that needs it.
 fn fills_a_closed_box<const D: usize>(
     cx: &Ctx,
     model: &Model<D>,
-    key: &str,
-    what: &str,
+    (key, what): (&str, &str),
+    bar: f64,
 ) -> Result<(), CaseError> {
     let c = model.particles.core;
     let f = &model.particles.fields;
@@ -315,10 +325,10 @@ fn fills_a_closed_box<const D: usize>(
         .map(|a| (shepard(a), order[a]))
         .min_by(|p, q| p.0.total_cmp(&q.0));
     match least {
-        Some((s, a)) if s < FULL_NEIGHBOURHOOD => Err(cx.err(
+        Some((s, a)) if s < bar => Err(cx.err(
             key,
             format!(
-                "the fluid does not fill a closed box: the fluid particle at {:?} has {s:.3} of a full neighbourhood (at a free surface or an open side it is 0.8 or less; {what} needs at least {FULL_NEIGHBOURHOOD} everywhere)",
+                "the fluid does not fill a closed box: the fluid particle at {:?} has {s:.3} of a full neighbourhood (at a free surface or an open side it is 0.8 or less; {what} needs at least {bar} everywhere)",
                 x[a]
             ),
         )),
