@@ -139,9 +139,7 @@ fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
     // cosine; at the default h = 1.3 dp instead of the case's 1.6, 0.81 /s (-35 %).
     // The run is interrupted half-way, in its fit's window, and the validation run again: it
     // resumes with the amplitudes it had sampled, and fits the rate the whole run fits.
-    let base = shipped("rayleigh_taylor");
-    let wider = Case::parse(&base.path, base.source.replace("0.01*cos", "0.02*cos")).unwrap();
-    let coarse = with_value(&with_value(&wider, "dp", "0.02").unwrap(), "end", "1.2").unwrap();
+    let coarse = coarse_rayleigh_taylor(&[]);
     let report = resumed(&temp_dir("rayleigh-taylor"), 0.6, |dir, ctl, progress| {
         rayleigh_taylor::validate(&coarse, dir, ctl, progress)
     });
@@ -242,28 +240,30 @@ fn a_coarse_bubble_rises_and_keeps_its_gas() {
     assert_eq!(at("removed", 3.0), 0.0);
 }
 
-/// The coarse Rayleigh–Taylor mode of the test above, uninterrupted, with both fluids started
-/// `background` Pa over their hydrostatic pressure and the pressure term measuring from
-/// `reference` (`[boundary] reference_pressure`): its growth rate and the theory's.
-fn rayleigh_taylor_rate(background: f64, reference: f64) -> (f64, f64) {
+/// The shipped `rayleigh_taylor` at dp 0.02 to t = 1.2 s, its perturbation doubled to 0.02 so
+/// that the lattice carries it, each (line, lines) of `more` put in place of its line.
+fn coarse_rayleigh_taylor(more: &[(&str, String)]) -> Case {
     let base = shipped("rayleigh_taylor");
-    let source = base
-        .source
-        .replace("0.01*cos", "0.02*cos")
-        .replace(
-            "rho0 = 1.8",
-            &format!("rho0 = 1.8\npressure = {background}"),
-        )
-        .replace(
-            "rho0 = 1.0",
-            &format!("rho0 = 1.0\npressure = {background}"),
-        )
-        .replace(
+    let source = more.iter().fold(
+        base.source.replace("0.01*cos", "0.02*cos"),
+        |source, (line, lines)| source.replace(line, lines),
+    );
+    let wider = Case::parse(&base.path, source).unwrap();
+    with_value(&with_value(&wider, "dp", "0.02").unwrap(), "end", "1.2").unwrap()
+}
+
+/// The coarse Rayleigh–Taylor mode, uninterrupted, with both fluids started `background` Pa
+/// over their hydrostatic pressure and the pressure term measuring from `reference`
+/// (`[boundary] reference_pressure`): its growth rate and the theory's.
+fn rayleigh_taylor_rate(background: f64, reference: f64) -> (f64, f64) {
+    let coarse = coarse_rayleigh_taylor(&[
+        ("rho0 = 1.8", format!("rho0 = 1.8\npressure = {background}")),
+        ("rho0 = 1.0", format!("rho0 = 1.0\npressure = {background}")),
+        (
             "clamp_pressure = false",
-            &format!("clamp_pressure = false\nreference_pressure = {reference}"),
-        );
-    let case = Case::parse(&base.path, source).unwrap();
-    let coarse = with_value(&with_value(&case, "dp", "0.02").unwrap(), "end", "1.2").unwrap();
+            format!("clamp_pressure = false\nreference_pressure = {reference}"),
+        ),
+    ]);
     let dir = temp_dir(&format!("rayleigh-taylor-{background}-{reference}"));
     let stop = AtomicBool::new(false);
     let report = rayleigh_taylor::validate(&coarse, &dir, &Control::cpu(&stop), |_, _| {}).unwrap();

@@ -310,11 +310,15 @@ pub fn force_pair<F: Real>(
             s.diffusion +=
                 pair::density_diffusion::<F>(k.delta_h_c0, a.rho, b.rho, hydro, b.m / b.rho, fab);
         }
+        let (measured_a, measured_b) = (
+            measured_pressure::<F>(a.p, k),
+            measured_pressure::<F>(b.p, k),
+        );
         let p_coef = if k.number_density == 1u32 {
             let sigma_a = a.rho / a.m;
             let sigma_b = rho_b / m_b;
-            let p_a = w_a * measured_pressure::<F>(a.p, k);
-            let p_b = (F::new(2.0) - w_a) * measured_pressure::<F>(b.p, k);
+            let p_a = w_a * measured_a;
+            let p_b = (F::new(2.0) - w_a) * measured_b;
             let mut coef = pair::number_density_pressure::<F>(a.m, p_a, sigma_a, p_b, sigma_b, fab);
             if rel == OTHER_FLUID {
                 // The dissipation in the pair's pressure `P*`, in `2 P* / (sigma_a sigma_b)`.
@@ -322,23 +326,16 @@ pub fn force_pair<F: Real>(
                 coef += pair::interface_repulsion::<F>(
                     k.repulsion,
                     a.m,
-                    measured_pressure::<F>(a.p, k),
+                    measured_a,
                     sigma_a,
-                    measured_pressure::<F>(b.p, k),
+                    measured_b,
                     sigma_b,
                     fab,
                 );
             }
             coef
         } else {
-            pair::pressure::<F>(
-                m_b,
-                measured_pressure::<F>(a.p, k),
-                a.rho,
-                measured_pressure::<F>(b.p, k),
-                rho_b,
-                fab,
-            )
+            pair::pressure::<F>(m_b, measured_a, a.rho, measured_b, rho_b, fab)
         };
         add_scaled::<F>(&mut s.pressure, p_coef, dir, dim);
         // A wall lends the fluid particle its own viscosity and sound speed.
