@@ -301,11 +301,17 @@ pub fn force_pair<F: Real>(
                     k.c0,
                 );
             }
-            // Between rest densities, what diffuses is each particle's excess over its own,
-            // which is what its pressure follows: the rest densities' difference is no
-            // gradient to smooth.
+            // Between rest densities, what diffuses is each particle's density over its own
+            // rest density, which is what its pressure follows: `(rho0_a + rho0_b) / 2 (rho_a
+            // / rho0_a - rho_b / rho0_b)`, which is `rho_a - rho_b` less the term below. The
+            // excess `rho - rho0` is not: at one pressure it differs by `(rho0_a - rho0_b)
+            // (rho / rho0 - 1)`, so a background pressure made it a gradient to smooth. In the
+            // lava lamp (20 Pa over hydrostatic, the lava's rest density 0.80 to 0.86 across
+            // its layer) it pulled the lava's pressure 1.65 Pa below the oil's at the flat
+            // interface within 10 s with conduction off, where a lamp without thermal
+            // expansion holds 0.13 Pa; with this form 0.07 Pa at 5 s.
             if k.several_rest_densities {
-                hydro += a.rho0 - b.rho0;
+                hydro += (a.rho0 - b.rho0) * (a.rho / a.rho0 + b.rho / b.rho0) * F::new(0.5);
             }
             s.diffusion +=
                 pair::density_diffusion::<F>(k.delta_h_c0, a.rho, b.rho, hydro, b.m / b.rho, fab);

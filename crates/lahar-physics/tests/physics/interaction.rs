@@ -900,3 +900,63 @@ fn a_riemann_pair_of_water_and_air_conserves_momentum_and_only_dissipates() {
     let (_, energy, scale, _) = rates(&w, &a);
     assert!(energy.abs() < 1e-12 * scale, "energy rate {energy:e}");
 }
+
+/// The density diffusion of fluid particle `a` from neighbour `b` at `r = x_a - x_b`, with a
+/// unit `delta h c0`, between rest densities (the rest-density form of thermal expansion) and
+/// without the hydrostatic correction.
+fn diffusion_of(
+    a: &lahar_physics::interaction::force::ForcePoint<f64>,
+    b: &lahar_physics::interaction::force::ForcePoint<f64>,
+    r: V3<f64>,
+) -> f64 {
+    use lahar_physics::interaction::force::{ForceConsts, force_pair, force_sums};
+    use lahar_physics::matrix::identity;
+    let k = KernelConsts::new(2, 0.013);
+    let consts = ForceConsts::<f64> {
+        diffusion: 1,
+        delta_h_c0: 1.0,
+        several_rest_densities: true,
+        ..water_consts(&k)
+    };
+    let mut s = force_sums(V3::of(&[0.0, 0.0]));
+    force_pair(&mut s, a, b, &identity(), r, dot(r, r, 2), &consts, 2);
+    s.diffusion
+}
+
+/// Between two rest densities of one fluid the density diffusion smooths what the pressure
+/// follows, the density over the rest density: two particles at one pressure exchange
+/// nothing, however far over their rest densities a background pressure holds them (the
+/// excess `rho - rho0` differs between them by `(rho0_a - rho0_b)(rho / rho0 - 1)`, and
+/// smoothing it pulled the lava lamp's lava 1.65 Pa below its oil within 10 s). Where the
+/// ratios differ, the particle of the larger ratio loses density and the other gains it, by
+/// one difference `(rho0_a + rho0_b) / 2 (rho_a / rho0_a - rho_b / rho0_b)` that changes sign
+/// with the pair, each side weighing it by the other's volume.
+#[test]
+fn between_rest_densities_the_density_diffusion_smooths_the_density_over_the_rest_density() {
+    use lahar_physics::interaction::force::ForcePoint;
+    let at = |rest: f64, ratio: f64| ForcePoint::<f64> {
+        rho0: rest,
+        rho: rest * ratio,
+        m: rest * 1e-4,
+        ..water_point(FLUID)
+    };
+    let r = V3::of(&[0.008, -0.003]);
+    let back = V3::of(&[-0.008, 0.003]);
+    let (over, under) = (at(820.0, 1.0090), at(860.0, 1.0080));
+    let (to_over, to_under) = (
+        diffusion_of(&over, &under, r),
+        diffusion_of(&under, &over, back),
+    );
+    assert!(to_over < 0.0 && to_under > 0.0, "{to_over} {to_under}");
+    let still = diffusion_of(&at(820.0, 1.0086), &at(860.0, 1.0086), r);
+    assert!(
+        still.abs() < 1e-9 * to_over.abs(),
+        "one pressure: {still:e} against {to_over:e} for ratios 1e-3 apart"
+    );
+    let (v_over, v_under) = (over.m / over.rho, under.m / under.rho);
+    let balance = to_over / v_under + to_under / v_over;
+    assert!(
+        balance.abs() < 1e-12 * (to_over / v_under).abs(),
+        "{balance:e}"
+    );
+}
