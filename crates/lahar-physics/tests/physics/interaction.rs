@@ -331,22 +331,34 @@ fn water_point(kind: u32) -> lahar_physics::interaction::force::ForcePoint<f64> 
     }
 }
 
+/// The force sums of fluid particle `a` from neighbour `b` at `r = x_a - x_b`, with water's
+/// constants as `with` changes them.
+fn pair_sums(
+    a: &lahar_physics::interaction::force::ForcePoint<f64>,
+    b: &lahar_physics::interaction::force::ForcePoint<f64>,
+    r: V3<f64>,
+    with: impl Fn(
+        lahar_physics::interaction::force::ForceConsts<f64>,
+    ) -> lahar_physics::interaction::force::ForceConsts<f64>,
+) -> lahar_physics::interaction::force::ForceSums<f64> {
+    use lahar_physics::interaction::force::{force_pair, force_sums};
+    use lahar_physics::matrix::identity;
+    let consts = with(water_consts(&KernelConsts::new(2, 0.013)));
+    let mut s = force_sums(V3::of(&[0.0, 0.0]));
+    force_pair(&mut s, a, b, &identity(), r, dot(r, r, 2), &consts, 2);
+    s
+}
+
 /// The heat sums of fluid particle `a` from neighbour `b` at `r = x_a - x_b`.
 fn heat_of(
     a: &lahar_physics::interaction::force::ForcePoint<f64>,
     b: &lahar_physics::interaction::force::ForcePoint<f64>,
     r: V3<f64>,
 ) -> f64 {
-    use lahar_physics::interaction::force::{ForceConsts, force_pair, force_sums};
-    use lahar_physics::matrix::identity;
-    let k = KernelConsts::new(2, 0.013);
-    let consts = ForceConsts::<f64> {
-        thermal: true,
-        ..water_consts(&k)
-    };
-    let mut s = force_sums(V3::of(&[0.0, 0.0]));
-    force_pair(&mut s, a, b, &identity(), r, dot(r, r, 2), &consts, 2);
-    s.heat
+    pair_sums(a, b, r, |k| {
+        lahar_physics::interaction::force::ForceConsts { thermal: true, ..k }
+    })
+    .heat
 }
 
 /// Heat flows from the hotter particle to the colder, and what one gains the other loses:
@@ -909,18 +921,15 @@ fn diffusion_of(
     b: &lahar_physics::interaction::force::ForcePoint<f64>,
     r: V3<f64>,
 ) -> f64 {
-    use lahar_physics::interaction::force::{ForceConsts, force_pair, force_sums};
-    use lahar_physics::matrix::identity;
-    let k = KernelConsts::new(2, 0.013);
-    let consts = ForceConsts::<f64> {
-        diffusion: 1,
-        delta_h_c0: 1.0,
-        several_rest_densities: true,
-        ..water_consts(&k)
-    };
-    let mut s = force_sums(V3::of(&[0.0, 0.0]));
-    force_pair(&mut s, a, b, &identity(), r, dot(r, r, 2), &consts, 2);
-    s.diffusion
+    pair_sums(a, b, r, |k| {
+        lahar_physics::interaction::force::ForceConsts {
+            diffusion: 1,
+            delta_h_c0: 1.0,
+            several_rest_densities: true,
+            ..k
+        }
+    })
+    .diffusion
 }
 
 /// Between two rest densities of one fluid the density diffusion smooths what the pressure
