@@ -1,10 +1,15 @@
 //! The Rayleigh–Taylor instability (`rayleigh_taylor`): a heavy fluid over a light one,
 //! periodic in x with period L, the interface perturbed by one cosine mode of wavenumber
-//! `k = 2 pi / L`. While the mode is small (`k a < 0.3`) its amplitude grows at the linear
-//! rate `n = sqrt(A k g + nu^2 k^4) - nu k^2` (Chandrasekhar 1961, equal kinematic
-//! viscosities, A the Atwood number). Started from rest, the growing mode comes with the
-//! decaying one, `n' = -n - 2 nu k^2`, in the proportion that gives no initial growth:
-//! `a(t) = a0 (-n' e^(n t) + n e^(n' t)) / (n - n')`. The rate is fitted to that shape.
+//! `k = 2 pi / L`. While the mode is small (`k a < 0.3`) its amplitude grows at a linear
+//! rate. The bar is on the approximation `n = sqrt(A k g + nu^2 k^4) - nu k^2` of
+//! equal kinematic viscosities (A the Atwood number); the exact rate, the root of the
+//! interface conditions of two deep viscous layers (Chandrasekhar 1961, ch. X:
+//! [`exact_rate`]), lies below it where the vortex sheet of the inviscid mode meets a
+//! viscous layer thinner than the wavelength: 1.1446 /s against 1.2491 /s for the shipped
+//! case (Re 420), and the two meet in the Stokes limit. Both are reported and both are held
+//! to the bar. Started from rest, the growing mode comes with the decaying one, `n' = -n -
+//! 2 nu k^2`, in the proportion that gives no initial growth: `a(t) = a0 (-n' e^(n t) + n
+//! e^(n' t)) / (n - n')`. The rate is fitted to that shape.
 //! The amplitudes and the shapes are kept beside the run's checkpoints ([`run_measuring`]),
 //! so that it resumes.
 
@@ -42,6 +47,8 @@ struct Setup {
     period: f64,
     g: f64,
     nu: f64,
+    /// The heavy and the light fluid's densities.
+    rho: (f64, f64),
     atwood: f64,
     heavy: u32,
 }
@@ -64,6 +71,88 @@ impl Setup {
         let decay = -n - 2.0 * self.nu * k * k;
         (((-decay) * (n * t).exp() + n * (decay * t).exp()) / (n - decay)).ln()
     }
+}
+
+/// The exact linear growth rate of a mode of wavenumber `k` on the interface between deep
+/// layers of densities `rho_heavy` over `rho_light` of one kinematic viscosity `nu > 0` under
+/// gravity `g`: the root of [`interface_determinant`] below the inviscid rate `sqrt(A k
+/// g)`, which bounds it, bracketed on a logarithmic scan and bisected.
+pub fn exact_rate(k: f64, g: f64, rho_heavy: f64, rho_light: f64, nu: f64) -> f64 {
+    let inviscid = (k * g * (rho_heavy - rho_light) / (rho_heavy + rho_light)).sqrt();
+    let det = |n: f64| interface_determinant(n, k, g, rho_heavy, rho_light, nu);
+    const SCAN: usize = 600;
+    let at = |i: usize| inviscid * 10f64.powf(-6.0 * (1.0 - i as f64 / SCAN as f64));
+    let Some(i) = (0..SCAN).find(|&i| det(at(i)) * det(at(i + 1)) <= 0.0) else {
+        return f64::NAN;
+    };
+    let (mut lo, mut hi) = (at(i), at(i + 1));
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if det(lo) * det(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The determinant of the linear interface conditions for a mode `e^(i k x + n t)`. Each
+/// layer's vertical velocity is a potential part `e^(-k |z|)` and a vortical one `e^(-q |z|)`,
+/// `q = sqrt(k^2 + n / nu)`; only the potential part carries a pressure, `rho n w / k` (the
+/// vortical one satisfies `rho n w = mu lap w`). The rows: `w` continuous, `dw/dz` (the
+/// tangential velocity) continuous, the shear stress `mu (d2w/dz2 + k^2 w)` continuous,
+/// and the normal stress `-p + 2 mu dw/dz` jumping by the weight `(rho_heavy - rho_light) g
+/// eta` of the displaced interface, `eta = w(0) / n`.
+fn interface_determinant(n: f64, k: f64, g: f64, rho_u: f64, rho_l: f64, nu: f64) -> f64 {
+    let q = (k * k + n / nu).sqrt();
+    let (mu_u, mu_l) = (rho_u * nu, rho_l * nu);
+    let weight = (rho_u - rho_l) * g / n;
+    let mut m = [
+        [1.0, 1.0, -1.0, -1.0],
+        [-k, -q, -k, -q],
+        [
+            2.0 * mu_u * k * k,
+            mu_u * (q * q + k * k),
+            -2.0 * mu_l * k * k,
+            -mu_l * (q * q + k * k),
+        ],
+        [
+            -rho_u * n / k - 2.0 * mu_u * k + weight,
+            -2.0 * mu_u * q + weight,
+            -rho_l * n / k - 2.0 * mu_l * k,
+            -2.0 * mu_l * q,
+        ],
+    ];
+    determinant(&mut m)
+}
+
+/// The determinant of a 4 x 4 matrix by elimination with partial pivoting (the matrix is
+/// overwritten).
+fn determinant(m: &mut [[f64; 4]; 4]) -> f64 {
+    let mut det = 1.0;
+    for col in 0..4 {
+        let pivot = (col..4)
+            .max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))
+            .unwrap_or(col);
+        if pivot != col {
+            m.swap(pivot, col);
+            det = -det;
+        }
+        let p = m[col][col];
+        if p == 0.0 {
+            return 0.0;
+        }
+        det *= p;
+        let pivot_row = m[col];
+        for row in m.iter_mut().skip(col + 1) {
+            let f = row[col] / p;
+            for (x, y) in row.iter_mut().zip(pivot_row).skip(col) {
+                *x -= f * y;
+            }
+        }
+    }
+    det
 }
 
 /// The interface's amplitudes in the modes `cos(k x)` and `sin(k x)`: per column dp wide, the
@@ -176,6 +265,7 @@ fn setup(run: &ValidationRun<2>, case: &Case) -> Result<Setup, Box<dyn std::erro
         period,
         g: m.physics.gravity[1].abs(),
         nu: nus[0],
+        rho: (rh, rl),
         atwood: (rh - rl) / (rh + rl),
         heavy,
     })
@@ -261,14 +351,18 @@ pub fn validate(
         .into());
     }
     let (theory, _) = s.rates();
+    let exact = exact_rate(k, s.g, s.rho.0, s.rho.1, s.nu);
     let (rate, a0) = fit_rate(&s, &linear);
     let error = (rate - theory) / theory;
+    let error_exact = (rate - exact) / exact;
     let mut r = Report::new(&case.name());
     r.value("atwood", format!("{:.4}", s.atwood));
     r.value("nu", format!("{:.4e}", s.nu));
     r.value("growth_rate", format!("{rate:.4}"));
     r.value("growth_rate_theory", format!("{theory:.4}"));
     r.value("growth_rate_err", format!("{error:+.4}"));
+    r.value("growth_rate_exact", format!("{exact:.4}"));
+    r.value("growth_rate_err_exact", format!("{error_exact:+.4}"));
     r.value("a0", format!("{a0:.5}"));
     r.value(
         "linear_until",
@@ -276,9 +370,9 @@ pub fn validate(
     );
     r.value("asymmetry", format!("{asymmetry:.2e}"));
     r.value("mean_dt", format!("{dt_mean:.3e}"));
-    r.passed = error.abs() < TOLERANCE;
+    r.passed = error.abs() < TOLERANCE && error_exact.abs() < TOLERANCE;
     r.notes.push(format!(
-        "growth_rate: the rate n of a0 (-n' e^(n t) + n e^(n' t)) / (n - n') (n' = -n - 2 nu k^2) fitted in ln a to the amplitude of the interface's cos(k x) mode (per column dp wide, midway between the heavy fluid's lowest and the light fluid's highest particle), sampled every {SAMPLE_INTERVAL} s while k a < {LINEAR_LIMIT}; theory sqrt(A k g + nu^2 k^4) - nu k^2; bar {TOLERANCE}"
+        "growth_rate: the rate n of a0 (-n' e^(n t) + n e^(n' t)) / (n - n') (n' = -n - 2 nu k^2) fitted in ln a to the amplitude of the interface's cos(k x) mode (per column dp wide, midway between the heavy fluid's lowest and the light fluid's highest particle), sampled every {SAMPLE_INTERVAL} s while k a < {LINEAR_LIMIT}; theory sqrt(A k g + nu^2 k^4) - nu k^2 (the issue's approximation) and the exact root of two deep viscous layers' interface conditions (Chandrasekhar 1961); bar {TOLERANCE} on both"
     ));
     r.notes.push(
         "asymmetry: the largest |sin(k x) amplitude| / |cos(k x) amplitude| in the linear regime (the start is mirror-symmetric about x = L/2); no bar (reported)".into(),
@@ -287,10 +381,12 @@ pub fn validate(
         .iter()
         .map(|(t, _)| (*t, a0 * s.log_shape(rate, *t).exp()))
         .collect();
-    let predicted = linear
-        .iter()
-        .map(|(t, _)| (*t, a0 * s.log_shape(theory, *t).exp()))
-        .collect();
+    let predicted = |n: f64| {
+        linear
+            .iter()
+            .map(|(t, _)| (*t, a0 * s.log_shape(n, *t).exp()))
+            .collect()
+    };
     let mut panels = vec![Panel {
         title: "amplitude of the interface mode".into(),
         x_label: "t (s)".into(),
@@ -311,8 +407,13 @@ pub fn validate(
                 style: Style::Line,
             },
             Series {
-                name: format!("linear theory, n = {theory:.3} /s"),
-                points: predicted,
+                name: format!("approximate theory, n = {theory:.3} /s"),
+                points: predicted(theory),
+                style: Style::Line,
+            },
+            Series {
+                name: format!("exact linear theory, n = {exact:.3} /s"),
+                points: predicted(exact),
                 style: Style::Line,
             },
         ],
@@ -335,4 +436,68 @@ pub fn validate(
     plot::panels(&figure, &panels, 4)?;
     r.figures.push(figure);
     Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::exact_rate;
+    use std::f64::consts::PI;
+
+    const K: f64 = 2.0 * PI;
+
+    /// The root of `f` in `[lo, hi]`, where `f` changes sign.
+    fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(lo) * f(mid) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    #[test]
+    fn in_the_stokes_limit_the_exact_rate_is_the_weight_over_both_viscosities() {
+        let (rh, rl, g, nu) = (1.0, 0.9, 9.81, 1.0);
+        let stokes = (rh - rl) * g / (2.0 * K * (rh + rl) * nu);
+        let n = exact_rate(K, g, rh, rl, nu);
+        assert!((n / stokes - 1.0).abs() < 1e-3, "{n} against {stokes}");
+    }
+
+    #[test]
+    fn over_a_void_the_exact_rate_is_the_free_surface_root() {
+        // A heavy fluid over nothing: `(n + 2 nu k^2)^2 - g k = 4 nu^2 k^3 sqrt(k^2 + n/nu)`
+        // (Chandrasekhar 1961, the single viscous fluid).
+        for nu in [0.1, 0.01] {
+            let lamb = |n: f64| {
+                (n + 2.0 * nu * K * K).powi(2)
+                    - 9.81 * K
+                    - 4.0 * nu * nu * K.powi(3) * (K * K + n / nu).sqrt()
+            };
+            let expected = bisect(lamb, 1e-9, 50.0);
+            let n = exact_rate(K, 9.81, 1.0, 1e-9, nu);
+            assert!(
+                (n / expected - 1.0).abs() < 1e-6,
+                "nu {nu}: {n} against {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_exact_rate_lies_below_the_approximation_and_tends_to_the_inviscid_one() {
+        let (rh, rl, g) = (1.8, 1.0, 1.0);
+        let a = (rh - rl) / (rh + rl);
+        let nu = 1.0 / 420.0;
+        let approximate = (a * K * g + nu * nu * K.powi(4)).sqrt() - nu * K * K;
+        let n = exact_rate(K, g, rh, rl, nu);
+        assert!(n < 0.95 * approximate, "{n} against {approximate}");
+        let inviscid = (a * K * g).sqrt();
+        let nearly = exact_rate(K, g, rh, rl, 1e-9);
+        assert!(
+            (nearly / inviscid - 1.0).abs() < 1e-3,
+            "{nearly} against {inviscid}"
+        );
+    }
 }

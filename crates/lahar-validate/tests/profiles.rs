@@ -134,8 +134,9 @@ fn a_shorter_period_moves_the_domain_and_the_shapes_on_it() {
 fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
     // The shipped case at dp 0.02 (5 000 particles) to t = 1.2 s, the perturbation doubled to
     // 0.02 so that the lattice carries it (at 0.01 no particle row lies inside it). The mode
-    // grows at the linear theory's rate within the validation's bar, and the flow keeps the
-    // start's mirror symmetry. Measured: 1.2493 /s against 1.2491, the sine mode 7e-15 of the
+    // grows within the validation's bar of both the approximate rate and the exact
+    // linear one, and the flow keeps the start's mirror symmetry. Measured: 1.2493 /s against
+    // 1.2491 (the approximation) and 1.1446 (exact: +9.1 %), the sine mode 7e-15 of the
     // cosine; at the default h = 1.3 dp instead of the case's 1.6, 0.81 /s (-35 %).
     // The run is interrupted half-way, in its fit's window, and the validation run again: it
     // resumes with the amplitudes it had sampled, and fits the rate the whole run fits.
@@ -145,11 +146,16 @@ fn a_coarse_rayleigh_taylor_mode_grows_and_keeps_its_symmetry() {
     });
     let value = |key: &str| value_of(&report, key);
     let (rate, theory) = (value("growth_rate"), value("growth_rate_theory"));
+    let exact = value("growth_rate_exact");
     eprintln!("{}", report.result_line());
-    assert!(
-        (rate / theory - 1.0).abs() < rayleigh_taylor::TOLERANCE,
-        "growth rate {rate} against {theory}"
-    );
+    for against in [theory, exact] {
+        assert!(
+            (rate / against - 1.0).abs() < rayleigh_taylor::TOLERANCE,
+            "growth rate {rate} against {against}"
+        );
+    }
+    assert!((exact - 1.1446).abs() < 1e-4, "exact rate {exact}");
+    assert!(report.passed);
     assert!(value("asymmetry") < 1e-6, "{:?}", report.values);
     assert!(
         (rate - 1.2493).abs() < 1e-4,
