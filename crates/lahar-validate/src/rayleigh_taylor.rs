@@ -76,7 +76,8 @@ impl Setup {
 /// The exact linear growth rate of a mode of wavenumber `k` on the interface between deep
 /// layers of densities `rho_heavy` over `rho_light` of one kinematic viscosity `nu > 0` under
 /// gravity `g`: the root of [`interface_determinant`] below the inviscid rate `sqrt(A k
-/// g)`, which bounds it, bracketed on a logarithmic scan and bisected.
+/// g)`, which bounds it, bracketed on a logarithmic scan and bisected (NaN where the scan
+/// finds no sign change).
 pub fn exact_rate(k: f64, g: f64, rho_heavy: f64, rho_light: f64, nu: f64) -> f64 {
     let inviscid = (k * g * (rho_heavy - rho_light) / (rho_heavy + rho_light)).sqrt();
     let det = |n: f64| interface_determinant(n, k, g, rho_heavy, rho_light, nu);
@@ -85,10 +86,14 @@ pub fn exact_rate(k: f64, g: f64, rho_heavy: f64, rho_light: f64, nu: f64) -> f6
     let Some(i) = (0..SCAN).find(|&i| det(at(i)) * det(at(i + 1)) <= 0.0) else {
         return f64::NAN;
     };
-    let (mut lo, mut hi) = (at(i), at(i + 1));
-    for _ in 0..100 {
+    bisect(det, at(i), at(i + 1))
+}
+
+/// The root of `f` in `[lo, hi]`, where `f` changes sign, to the precision of `f64`.
+fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if det(lo) * det(mid) <= 0.0 {
+        if f(lo) * f(mid) <= 0.0 {
             hi = mid;
         } else {
             lo = mid;
@@ -440,23 +445,10 @@ pub fn validate(
 
 #[cfg(test)]
 mod tests {
-    use super::exact_rate;
+    use super::{bisect, exact_rate};
     use std::f64::consts::PI;
 
     const K: f64 = 2.0 * PI;
-
-    /// The root of `f` in `[lo, hi]`, where `f` changes sign.
-    fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(lo) * f(mid) <= 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        0.5 * (lo + hi)
-    }
 
     #[test]
     fn in_the_stokes_limit_the_exact_rate_is_the_weight_over_both_viscosities() {
