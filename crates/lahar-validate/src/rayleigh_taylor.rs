@@ -49,11 +49,14 @@ struct Setup {
     nu: f64,
     /// The heavy and the light fluid's densities.
     rho: (f64, f64),
-    atwood: f64,
     heavy: u32,
 }
 
 impl Setup {
+    fn atwood(&self) -> f64 {
+        (self.rho.0 - self.rho.1) / (self.rho.0 + self.rho.1)
+    }
+
     fn wavenumber(&self) -> f64 {
         2.0 * PI / self.period
     }
@@ -61,7 +64,7 @@ impl Setup {
     /// The linear growth rate and the paired decay rate.
     fn rates(&self) -> (f64, f64) {
         let (k, nu) = (self.wavenumber(), self.nu);
-        let root = (self.atwood * k * self.g + nu * nu * k.powi(4)).sqrt();
+        let root = (self.atwood() * k * self.g + nu * nu * k.powi(4)).sqrt();
         (root - nu * k * k, -root - nu * k * k)
     }
 
@@ -271,7 +274,6 @@ fn setup(run: &ValidationRun<2>, case: &Case) -> Result<Setup, Box<dyn std::erro
         g: m.physics.gravity[1].abs(),
         nu: nus[0],
         rho: (rh, rl),
-        atwood: (rh - rl) / (rh + rl),
         heavy,
     })
 }
@@ -361,7 +363,7 @@ pub fn validate(
     let error = (rate - theory) / theory;
     let error_exact = (rate - exact) / exact;
     let mut r = Report::new(&case.name());
-    r.value("atwood", format!("{:.4}", s.atwood));
+    r.value("atwood", format!("{:.4}", s.atwood()));
     r.value("nu", format!("{:.4e}", s.nu));
     r.value("growth_rate", format!("{rate:.4}"));
     r.value("growth_rate_theory", format!("{theory:.4}"));
