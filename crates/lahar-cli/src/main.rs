@@ -395,10 +395,17 @@ fn check_dim<const D: usize>(case: &Case) -> CliResult {
             n.interface_pressure.name()
         );
     }
-    if let Some(v) = m.physics.sealed.map(|s| s.volume) {
-        println!(
-            "sealed box: after each step one pressure shift holds the fluid volume sum m / rho at its start, {v:.9e} m^{D}"
-        );
+    if let Some(s) = m.physics.sealed {
+        let v = s.volume.host;
+        match s.rest {
+            Some(r) => println!(
+                "sealed box: after each step one pressure shift holds the fluid volume sum m / rho at its start, {v:.9e} m^{D}, scaled by the change of the rest volume sum m / rho0(T) from its start, {:.9e} m^{D} (the fluids expand with temperature)",
+                r.host
+            ),
+            None => println!(
+                "sealed box: after each step one pressure shift holds the fluid volume sum m / rho at its start, {v:.9e} m^{D}"
+            ),
+        }
     }
     if m.physics.reference_pressure != 0.0 {
         println!(

@@ -13,6 +13,16 @@
 //! fluid particle's pressure is moved by the one `dp = (V - V_0) / sum_a m_a / (rho_a c_a)^2`,
 //! that is its density by `dp / c_a^2`, which puts V back at `V_0` (to second order in the
 //! step's drift) and leaves every pressure difference as it was.
+//!
+//! Where the fluids expand with temperature (the rest-density form, PHYSICS.md §2), the box
+//! holds the fluid's mean compression `V / R` instead, `R = sum_a m_a / rho0_a(T_a)` its rest
+//! volume: the target is `V_0 R / R_0` ([`held_volume`]). Why: a box that holds its volume
+//! while the fluid's rest volume changes moves its whole pressure level by `rho c^2` times
+//! that change, as a rigid box full of a liquid does in nature. The lava lamp's cooling lava
+//! took 0.61 % off R in 150 s, which took the lid's pressure from 22.5 Pa to 0.47 Pa and then
+//! tore the oil from it; a lamp has a headspace (or an expansion volume) that keeps its level,
+//! which this rule models, and which leaves every pressure difference as it was. Without
+//! thermal expansion `R` stays `R_0` and the rule is the one above.
 
 use cubecl::prelude::*;
 
@@ -29,6 +39,13 @@ pub fn volume_and_compliance<F: Float>(m: F, rho: F, c: F) -> (F, F) {
 #[cube]
 pub fn level_shift<F: Float>(volume: F, compliance: F, target: F) -> F {
     (volume - target) / compliance
+}
+
+/// The volume a sealed box holds when its fluid's rest volume is `rest`: its volume at the
+/// start, `start`, scaled by the rest volume's change from its start, `start_rest`.
+#[cube]
+pub fn held_volume<F: Float>(start: F, start_rest: F, rest: F) -> F {
+    start * (rest / start_rest)
 }
 
 /// A fluid particle's density after the box's pressure shift `dp`.
@@ -63,5 +80,54 @@ mod tests {
         let back: Vec<f64> = drifted.iter().map(|&r| shifted_density(r, c, dp)).collect();
         let err = sums(&back).0 / target - 1.0;
         assert!(err.abs() < 2e-8, "{err}");
+    }
+
+    /// A box whose fluid cools by a uniform 1e-3 of its rest density keeps its pressures
+    /// (Cole, gamma 7) within 2 % of that drop when it holds its volume scaled by the rest
+    /// volume; held at its volume, they fall by `rho c^2` 1e-3.
+    #[test]
+    fn the_held_volume_keeps_the_pressure_level_of_a_cooling_box() {
+        use crate::eos::{cole_pressure, sound_speed, stiffness};
+        let (m, rho0, c0, gamma) = (0.4, 1000.0, 44.0, 7.0);
+        let b = stiffness(rho0, c0, gamma);
+        let rho: Vec<f64> = (0..100).map(|i| rho0 + 0.05 * i as f64).collect();
+        let pressures = |rho: &[f64], rest: f64| -> Vec<f64> {
+            rho.iter()
+                .map(|&r| cole_pressure(r, rest, b, gamma))
+                .collect()
+        };
+        let sums = |rho: &[f64], rest: f64| {
+            rho.iter().fold((0.0, 0.0), |s, &r| {
+                let (v, k) = volume_and_compliance(m, r, sound_speed(r, rest, c0, gamma));
+                (s.0 + v, s.1 + k)
+            })
+        };
+        let (volume, rest_volume) = (sums(&rho, rho0).0, 100.0 * m / rho0);
+        let before = pressures(&rho, rho0);
+        let cooled = rho0 * (1.0 + 1e-3);
+        let shifted = |target: f64| -> Vec<f64> {
+            let (v, k) = sums(&rho, cooled);
+            let dp = level_shift(v, k, target);
+            let out: Vec<f64> = rho
+                .iter()
+                .map(|&r| shifted_density(r, sound_speed(r, cooled, c0, gamma), dp))
+                .collect();
+            pressures(&out, cooled)
+        };
+        let held = shifted(held_volume(volume, rest_volume, 100.0 * m / cooled));
+        let fixed = shifted(volume);
+        for (i, &r) in rho.iter().enumerate() {
+            let drop = r * sound_speed(r, rho0, c0, gamma).powi(2) * 1e-3;
+            assert!(
+                (held[i] - before[i]).abs() < 0.02 * drop,
+                "{i}: {} Pa",
+                held[i] - before[i]
+            );
+            assert!(
+                (before[i] - fixed[i] - drop).abs() < 0.02 * drop,
+                "{i}: {} Pa",
+                before[i] - fixed[i]
+            );
+        }
     }
 }

@@ -3,10 +3,10 @@
 
 use crate::heat::{HeatWall, WallSchedule};
 use crate::materials::Fluid;
-use crate::particles::Particles;
+use crate::particles::{Kind, Particles};
 use crate::space::Space;
 use crate::vector::Vector;
-use lahar_physics::eos::Eos;
+use lahar_physics::eos::{Eos, rest_density};
 use lahar_physics::kernel::KernelConsts;
 use lahar_physics::timestep::LIMITS;
 
@@ -134,14 +134,26 @@ impl InterfacePressure {
     }
 }
 
-/// A sealed box's fluid volume `sum m / rho` at the start, from the case's masses and as a
-/// device that keeps masses in f32 sums it (each fluid's mass rounded by its own fraction of
-/// an ulp): a device's host copy holds the rounded masses once it has synchronised, so the
-/// device's target comes from the case, not from the state it uploads.
+/// A sum over a sealed box's fluid particles at the start, from the case's state, as the
+/// host sums it and as a device that keeps masses and fluid constants in f32 does (each
+/// rounded by its own fraction of an ulp): a device's host copy holds the rounded masses once
+/// it has synchronised, so the device's start comes from the case, not from the state it
+/// uploads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summed {
+    pub host: f64,
+    pub device: f64,
+}
+
+/// What a sealed box holds (`lahar_physics::sealed`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SealedVolume {
-    pub volume: f64,
-    pub with_f32_masses: f64,
+    /// The fluid volume `sum m / rho` at the start.
+    pub volume: Summed,
+    /// Where the fluids expand with temperature (the rest-density form), their rest volume
+    /// `sum m / rho0(T)` at the start: the box then holds its volume scaled by the rest
+    /// volume's change (`lahar_physics::sealed::held_volume`).
+    pub rest: Option<Summed>,
 }
 
 /// Surface tension `sigma` (N/m) between two fluids (`lahar_physics::interaction::surface`).
@@ -288,6 +300,34 @@ impl<const D: usize> Model<D> {
     pub fn eos(&self, fluid: usize) -> Eos<f64> {
         let fl = &self.fluids[fluid];
         fl.eos(self.physics.rest_expansion(fl))
+    }
+
+    /// The fluid's rest volume `sum m / rho0(T)` in index order, its masses, rest densities
+    /// and expansions first passed through `round` (to f32 for what a device starts from;
+    /// a device keeps temperatures and their reference in f64).
+    pub fn rest_volume(&self, round: impl Fn(f64) -> f64) -> f64 {
+        let c = self.particles.core;
+        let f = &self.particles.fields;
+        let (m, t, kind, fluid) = (
+            f.scalar(c.m),
+            f.scalar(c.t),
+            f.ints(c.kind),
+            f.ints(c.fluid),
+        );
+        let eos: Vec<_> = (0..self.fluids.len()).map(|i| self.eos(i)).collect();
+        (0..m.len())
+            .filter(|&i| kind[i] == Kind::FLUID)
+            .map(|i| {
+                let e = &eos[fluid[i] as usize];
+                let rest = rest_density(
+                    round(e.rho0),
+                    round(e.expansion),
+                    t[i],
+                    e.reference_temperature,
+                );
+                round(m[i]) / rest
+            })
+            .sum()
     }
 
     /// Renormalises the kernel gradient by the mean moment `moment / count` that its current

@@ -28,11 +28,11 @@ impl<R: Runtime> Gpu<R> {
     }
 
     pub(super) fn eos(&self) {
-        eos::eos::launch::<f32, R>(
+        eos::eos::launch::<f32, f64, R>(
             &self.client,
             Self::blocks(self.n),
             Self::dim(),
-            eos::State::<f32>::bind(self),
+            eos::State::<f32, f64>::bind(self),
             eos::Pressure::<f32>::bind(self),
         );
     }
@@ -198,12 +198,18 @@ impl<R: Runtime> Gpu<R> {
         );
     }
 
-    /// A sealed box's pressure shift (`lahar_physics::sealed`): the fluid's volume and
-    /// compliance summed on the device, and applied there, without a read.
-    pub(super) fn seal<const D: usize>(&self, model: &Model<D>, target: f64) {
+    /// A sealed box's pressure shift (`lahar_physics::sealed`): the fluid's volume,
+    /// compliance and rest volume summed on the device, and applied there, without a read.
+    /// The device sums with its f32 masses: it holds the case's volume as summed with them.
+    pub(super) fn seal<const D: usize>(
+        &self,
+        model: &Model<D>,
+        sealed: lahar_sim::model::SealedVolume,
+    ) {
         let c = model.particles.core;
         let threads = self.n.div_ceil(REDUCE_SPAN).max(1);
-        let partial = self.empty(2 * threads, 8);
+        let columns = reduce::SEALED_COLUMNS as usize;
+        let partial = self.empty(columns * threads, 8);
         reduce::sealed_stage::launch::<f32, f64, R>(
             &self.client,
             Self::blocks(threads),
@@ -212,7 +218,7 @@ impl<R: Runtime> Gpu<R> {
             threads as u32,
             partial.arg(),
         );
-        let sums = self.sum_rows::<f64>(partial, threads, 2, 8);
+        let sums = self.sum_rows::<f64>(partial, threads, columns, 8);
         let copy = self.copy_of(c.rho).expect("densities are kept wide");
         integrate::seal::launch::<f64, f32, R>(
             &self.client,
@@ -223,7 +229,9 @@ impl<R: Runtime> Gpu<R> {
             self.named("sound_speed"),
             self.int[c.kind.0].arg(),
             sums.arg(),
-            target,
+            sealed.volume.device,
+            sealed.rest.map_or(0.0, |r| r.device),
+            sealed.rest.is_some(),
         );
     }
 

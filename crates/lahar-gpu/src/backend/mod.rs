@@ -305,6 +305,10 @@ impl<R: Runtime> Gpu<R> {
                 self.f32_buf(&f32s(&rest.iter().map(|e| e.1).collect::<Vec<_>>())),
             ),
             (
+                "expansion_reference_wide",
+                self.f64_buf(&rest.iter().map(|e| e.1).collect::<Vec<_>>()),
+            ),
+            (
                 "force_constants",
                 self.f32_buf(
                     &(0..model.fluids.len())
@@ -547,10 +551,9 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
             self.apply_shift::<D>(shifting.velocity * dt);
             self.timed(backend::INTEGRATE, start);
         }
-        // The device sums with its f32 masses: its target is the case's volume with them.
         if let Some(sealed) = model.physics.sealed {
             let start = Instant::now();
-            self.seal(model, sealed.with_f32_masses);
+            self.seal(model, sealed);
             self.timed(backend::INTEGRATE, start);
         }
     }

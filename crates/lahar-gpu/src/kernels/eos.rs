@@ -1,6 +1,9 @@
 //! Equation-of-state pass: pressure and sound speed of each fluid particle from its density,
 //! its temperature (the rest-density form of thermal expansion) and its fluid's constants
-//! (PHYSICS.md §2).
+//! (PHYSICS.md §2). The rest density is taken in f64 from the f64 temperature and reference:
+//! `T - T_ref` of a case in kelvin lost up to 1.5e-5 K in f32, which the lava lamp's
+//! expansion of 0.6 /K made 1.8e-5 of a rest density, particle by particle (0.06 Pa of noise
+//! where the whole head is 17 Pa).
 
 use crate::bound;
 use cubecl::prelude::*;
@@ -10,9 +13,9 @@ use lahar_physics::eos::{cole_pressure, rest_density, rest_sound_speed, sound_sp
 
 bound! {
     /// The density and each fluid's constants (one entry per fluid id).
-    pub struct State<F> => StateLaunch {
+    pub struct State<F, P> => StateLaunch {
         rho: F = "density",
-        t: F = "temperature",
+        t: P = "temperature_wide",
         fluid: u32 = "fluid",
         kind: u32 = "kind",
         rho0: F = "rho0",
@@ -20,7 +23,7 @@ bound! {
         gamma: F = "gamma",
         c0: F = "c0",
         expansion: F = "rest_expansion",
-        reference_temperature: F = "expansion_reference",
+        reference_temperature: P = "expansion_reference_wide",
     }
 }
 
@@ -32,17 +35,17 @@ bound! {
 }
 
 #[cube(launch)]
-pub fn eos<F: Real>(s: &State<F>, out: &mut Pressure<F>) {
+pub fn eos<F: Real, P: Float>(s: &State<F, P>, out: &mut Pressure<F>) {
     let i = ABSOLUTE_POS;
     if i < s.rho.len() {
         let m = s.fluid[i] as usize;
         if s.kind[i] == FLUID {
-            let rest = rest_density::<F>(
-                s.rho0[m],
-                s.expansion[m],
+            let rest = F::cast_from(rest_density::<P>(
+                P::cast_from(s.rho0[m]),
+                P::cast_from(s.expansion[m]),
                 s.t[i],
                 s.reference_temperature[m],
-            );
+            ));
             out.p[i] = cole_pressure::<F>(s.rho[i], rest, s.stiffness[m], s.gamma[m]);
             let c0 = rest_sound_speed::<F>(s.c0[m], s.rho0[m], rest);
             out.cs[i] = sound_speed::<F>(s.rho[i], rest, c0, s.gamma[m]);

@@ -13,7 +13,7 @@
 
 use cubecl::prelude::*;
 use lahar_physics::codes::FLUID;
-use lahar_physics::sealed::{level_shift, shifted_density};
+use lahar_physics::sealed::{held_volume, level_shift, shifted_density};
 
 /// `out = saved + step * rate`, `comps` components per particle.
 #[cube(launch)]
@@ -58,19 +58,27 @@ pub fn advance_wide<P: Float + CubeElement, F: Float + CubeElement>(
 }
 
 /// A sealed box's pressure shift (`lahar_physics::sealed`) on the fluid particles' f64
-/// densities `rho` and their f32 copy, from the fluid's volume and compliance summed in
-/// `sums` and the volume to hold, `target`.
+/// densities `rho` and their f32 copy, from the fluid's volume, compliance and rest volume
+/// summed in `sums` (`reduce::sealed_stage`) and the volume it held at the start, `volume`:
+/// where it `follows_rest`, scaled by its rest volume's change from `start_rest`.
 #[cube(launch)]
+#[allow(clippy::too_many_arguments)]
 pub fn seal<P: Float + CubeElement, F: Float + CubeElement>(
     rho: &mut Array<P>,
     rho32: &mut Array<F>,
     cs: &Array<F>,
     kind: &Array<u32>,
     sums: &Array<P>,
-    target: P,
+    volume: P,
+    start_rest: P,
+    #[comptime] follows_rest: bool,
 ) {
     let i = ABSOLUTE_POS;
     if i < kind.len() && kind[i] == FLUID {
+        let mut target = volume;
+        if follows_rest {
+            target = held_volume::<P>(volume, start_rest, sums[2]);
+        }
         let dp = level_shift::<P>(sums[0], sums[1], target);
         let value = shifted_density::<P>(rho[i], P::cast_from(cs[i]), dp);
         rho[i] = value;

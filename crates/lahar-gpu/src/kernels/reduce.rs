@@ -6,6 +6,7 @@
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::codes::FLUID;
+use lahar_physics::eos::rest_density;
 use lahar_physics::sealed::volume_and_compliance;
 
 #[cube(launch)]
@@ -170,19 +171,29 @@ bound! {
         m: F = "mass",
         rho: P = "density_wide",
         cs: F = "sound_speed",
+        t: P = "temperature_wide",
         kind: u32 = "kind",
+        fluid: u32 = "fluid",
+        rho0: F = "rho0",
+        expansion: F = "rest_expansion",
+        reference_temperature: P = "expansion_reference_wide",
     }
 }
 
-/// First stage of a sealed box's fluid volume and compliance (`lahar_physics::sealed`):
-/// thread `t` of `threads` sums, in f64, over fluid particles `t, t + threads, ...` into
-/// `out[2 t]` and `out[2 t + 1]`.
+/// The columns of a sealed box's sums: the fluid's volume, its compliance and its rest
+/// volume.
+pub const SEALED_COLUMNS: u32 = 3;
+
+/// First stage of a sealed box's fluid volume, compliance and rest volume
+/// (`lahar_physics::sealed`): thread `t` of `threads` sums, in f64, over fluid particles
+/// `t, t + threads, ...` into row `t` of [`SEALED_COLUMNS`].
 #[cube(launch)]
 pub fn sealed_stage<F: Float, P: Float>(s: &Sealed<F, P>, threads: u32, out: &mut Array<P>) {
     let t = ABSOLUTE_POS as u32;
     if t < threads {
         let mut volume = P::new(0.0);
         let mut compliance = P::new(0.0);
+        let mut rest_volume = P::new(0.0);
         let mut i = t;
         loop {
             if i >= s.kind.len() as u32 {
@@ -190,18 +201,24 @@ pub fn sealed_stage<F: Float, P: Float>(s: &Sealed<F, P>, threads: u32, out: &mu
             }
             let iu = i as usize;
             if s.kind[iu] == FLUID {
-                let vk = volume_and_compliance::<P>(
-                    P::cast_from(s.m[iu]),
-                    s.rho[iu],
-                    P::cast_from(s.cs[iu]),
-                );
+                let m = P::cast_from(s.m[iu]);
+                let vk = volume_and_compliance::<P>(m, s.rho[iu], P::cast_from(s.cs[iu]));
                 volume += vk.0;
                 compliance += vk.1;
+                let f = s.fluid[iu] as usize;
+                rest_volume += m / rest_density::<P>(
+                    P::cast_from(s.rho0[f]),
+                    P::cast_from(s.expansion[f]),
+                    s.t[iu],
+                    s.reference_temperature[f],
+                );
             }
             i += threads;
         }
-        out[(2 * t) as usize] = volume;
-        out[(2 * t + 1) as usize] = compliance;
+        let row = (SEALED_COLUMNS * t) as usize;
+        out[row] = volume;
+        out[row + 1] = compliance;
+        out[row + 2] = rest_volume;
     }
 }
 

@@ -71,12 +71,12 @@ bound! {
         x: P = "position",
         v: F = "velocity",
         rho: F = "density",
-        t: F = "temperature",
+        t: P = "temperature_wide",
         kind: u32 = "kind",
         fluid: u32 = "fluid",
         rho0: F = "rho0",
         expansion: F = "rest_expansion",
-        reference_temperature: F = "expansion_reference",
+        reference_temperature: P = "expansion_reference_wide",
     }
 }
 
@@ -103,17 +103,17 @@ pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
                     good = 0u32;
                 }
             }
-            let t_finite = F::abs(s.t[i]) <= big;
+            let t_finite = P::abs(s.t[i]) <= big_p;
             if !t_finite {
                 good = 0u32;
             }
             let m = s.fluid[i] as usize;
-            let rho0 = rest_density::<F>(
-                s.rho0[m],
-                s.expansion[m],
+            let rho0 = F::cast_from(rest_density::<P>(
+                P::cast_from(s.rho0[m]),
+                P::cast_from(s.expansion[m]),
                 s.t[i],
                 s.reference_temperature[m],
-            );
+            ));
             let in_range = F::abs(s.rho[i] / rho0 - F::new(1.0)) <= max_dev;
             if !in_range {
                 good = 0u32;

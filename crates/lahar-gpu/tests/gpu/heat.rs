@@ -6,11 +6,12 @@
 use lahar_gpu::parity;
 use lahar_sim::backend::{Backend, Cpu};
 use lahar_sim::case::{self, Case};
+use lahar_sim::fields::RealId;
 use lahar_sim::model::Model;
 use lahar_sim::particles::Kind;
 use lahar_sim::simulation::Simulation;
 
-use crate::common::{lavapipe, shipped};
+use crate::common::{lavapipe, shipped, shipped_at};
 
 /// The shipped slab at 25 particles across, its period the least the search allows, with
 /// `plate` as its `x+` face's condition.
@@ -27,10 +28,11 @@ fn slab(plate: &str) -> Case {
     Case::parse(&base.path, source).unwrap()
 }
 
-fn by_id(model: &Model<2>) -> Vec<(u32, f64)> {
+/// The fluid particles' `(id, value of field)`, by id.
+fn by_id(model: &Model<2>, field: RealId) -> Vec<(u32, f64)> {
     let c = model.particles.core;
     let f = &model.particles.fields;
-    let (id, t, kind) = (f.ints(c.id), f.scalar(c.t), f.ints(c.kind));
+    let (id, t, kind) = (f.ints(c.id), f.scalar(field), f.ints(c.kind));
     let mut out: Vec<(u32, f64)> = (0..f.len())
         .filter(|&i| kind[i] == Kind::FLUID)
         .map(|i| (id[i], t[i]))
@@ -48,9 +50,10 @@ fn parity(case: &Case) {
         gpu.step().unwrap();
     }
     gpu.backend.sync_host(&mut gpu.model);
-    let worst = by_id(&cpu.model)
+    let t = cpu.model.particles.core.t;
+    let worst = by_id(&cpu.model, t)
         .iter()
-        .zip(by_id(&gpu.model))
+        .zip(by_id(&gpu.model, t))
         .map(|(c, g)| {
             assert_eq!(c.0, g.0);
             (c.1 - g.1).abs()
@@ -136,4 +139,51 @@ fn cpu_and_lavapipe_agree_under_the_rest_density_form() {
         .collect();
     assert!(failures.is_empty(), "{d}: {failures:?}");
     assert!(d.energy < 2.0 * parity::VELOCITY_BAR, "{d}");
+}
+
+/// The lava lamp's sealed box, its fluids cooled at once by 2 mK (the lava's rest density up
+/// 1.2e-3, the oil's 2e-4): the device holds the box's volume scaled by the rest volume's
+/// change as the host does (`lahar_physics::sealed::held_volume`), and that rule moves the
+/// densities by far more than the backends differ. (With the device's rest densities taken
+/// in f32 from T - T_ref in kelvin, the backends differed by 2.5e-5 here, with either rule.)
+#[test]
+fn cpu_and_lavapipe_hold_the_same_level_in_a_cooled_sealed_box() {
+    let mut model = case::build::<2>(&shipped_at("lava_lamp_2d", 0.07))
+        .unwrap()
+        .model;
+    let c = model.particles.core;
+    let kind = model.particles.fields.ints(c.kind).to_vec();
+    for (t, k) in model.particles.fields.scalar_mut(c.t).iter_mut().zip(&kind) {
+        if *k == Kind::FLUID {
+            *t -= 0.002;
+        }
+    }
+    fn densities<B: Backend<2>>(model: Model<2>, backend: B) -> Vec<(u32, f64)> {
+        let mut sim = Simulation::new(model, backend);
+        for _ in 0..20 {
+            sim.step().unwrap();
+        }
+        sim.backend.sync_host(&mut sim.model);
+        by_id(&sim.model, sim.model.particles.core.rho)
+    }
+    let mut fixed = model.clone();
+    fixed.physics.sealed.as_mut().unwrap().rest = None;
+    let held = densities(model.clone(), Cpu::default());
+    let device = densities(model, lavapipe());
+    let fixed = densities(fixed, Cpu::default());
+    let worst = |a: &[(u32, f64)], b: &[(u32, f64)]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| {
+                assert_eq!(x.0, y.0);
+                (x.1 / y.1 - 1.0).abs()
+            })
+            .fold(0.0f64, f64::max)
+    };
+    let (parity, rule) = (worst(&held, &device), worst(&held, &fixed));
+    eprintln!(
+        "after 20 steps: max |drho| / rho {parity:.2e} between the backends, {rule:.2e} between holding the volume scaled by the rest volume and holding it"
+    );
+    assert!(parity < parity::DENSITY_BAR, "{parity:e}");
+    assert!(rule > 100.0 * parity::DENSITY_BAR, "{rule:e}");
 }

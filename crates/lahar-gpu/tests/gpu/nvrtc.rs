@@ -112,9 +112,9 @@ fn launcher() -> (KernelSettings, KernelLauncher<WgpuRuntime>) {
 
 fn eos_source(gpu: &Gpu<WgpuRuntime>) -> String {
     let (settings, mut l) = launcher();
-    let state = eos::State::<f32>::register(eos::State::<f32>::bind(gpu), &mut l);
+    let state = eos::State::<f32, f64>::register(eos::State::<f32, f64>::bind(gpu), &mut l);
     let out = eos::Pressure::<f32>::register(eos::Pressure::<f32>::bind(gpu), &mut l);
-    cuda_source(eos::eos::Eos::<f32, WgpuRuntime>::new(
+    cuda_source(eos::eos::Eos::<f32, f64, WgpuRuntime>::new(
         settings,
         gpu.client().clone(),
         state,
@@ -722,30 +722,39 @@ fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
             ),
         ),
     ));
-    let (st, mut l) = launcher();
-    let (rho, rho32, cs, kind, sums) = (
-        array::<f64>(gpu, &mut l),
-        array::<f32>(gpu, &mut l),
-        array::<f32>(gpu, &mut l),
-        array::<u32>(gpu, &mut l),
-        array::<f64>(gpu, &mut l),
-    );
-    out.push((
-        "seal".into(),
-        cuda_source(integrate::seal::Seal::<f64, f32, WgpuRuntime>::new(
-            st,
-            c(),
-            rho,
-            rho32,
-            cs,
-            kind,
-            sums,
-            (),
-        )),
-    ));
-    // The column sums as launched: the diagnostics' (f64), a sealed box's volume and
-    // compliance (f64, 2 columns), two fluids' shares (f64) and the kernel moment's (f32, 2).
-    for comps in [reduce::SUMMARY_ROWS, 2, 2 * reduce::SHARE_ROWS] {
+    for follows_rest in [false, true] {
+        let (st, mut l) = launcher();
+        let (rho, rho32, cs, kind, sums) = (
+            array::<f64>(gpu, &mut l),
+            array::<f32>(gpu, &mut l),
+            array::<f32>(gpu, &mut l),
+            array::<u32>(gpu, &mut l),
+            array::<f64>(gpu, &mut l),
+        );
+        out.push((
+            format!("seal{}", if follows_rest { "_rest" } else { "" }),
+            cuda_source(integrate::seal::Seal::<f64, f32, WgpuRuntime>::new(
+                st,
+                c(),
+                rho,
+                rho32,
+                cs,
+                kind,
+                sums,
+                (),
+                (),
+                follows_rest,
+            )),
+        ));
+    }
+    // The column sums as launched: the diagnostics' (f64), a sealed box's volume,
+    // compliance and rest volume (f64), two fluids' shares (f64) and the kernel moment's
+    // (f32, 2).
+    for comps in [
+        reduce::SUMMARY_ROWS,
+        reduce::SEALED_COLUMNS,
+        2 * reduce::SHARE_ROWS,
+    ] {
         out.push((
             format!("sum_stage_f64_{comps}"),
             sum_stage_source::<f64>(gpu, comps),

@@ -715,7 +715,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     let cases: [(&Pass, BTreeSet<&str>); 12] = [
         (
             &EOS,
-            fields(&[eos::State::<f32>::NAMES, eos::Pressure::<f32>::NAMES]),
+            fields(&[eos::State::<f32, f64>::NAMES, eos::Pressure::<f32>::NAMES]),
         ),
         (&WALL, fields(&[wall::Particles::<f32>::NAMES])),
         (

@@ -21,7 +21,7 @@ use crate::heat::WallSchedule;
 use crate::materials::{Fluid, WallHeat};
 use crate::model::{
     ArtificialViscosity, DensityDiffusion, DtCoefficients, ExpansionForm, Interface, LeavingPolicy,
-    Model, NumberDensity, Physics, SealedVolume, Shifting, search_radius,
+    Model, NumberDensity, Physics, SealedVolume, Shifting, Summed, search_radius,
 };
 use crate::particles::{Kind, Particles};
 use crate::probes::{Gauge, Probe};
@@ -216,12 +216,6 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
     let gauges = gauges::<D>(&cx, f, dp)?;
     let total = particles.len();
     let initial_fluid = particles.count_kind(Kind::FLUID);
-    if boundary.sealed {
-        physics.sealed = Some(SealedVolume {
-            volume: fluid_volume(&particles, |m| m),
-            with_f32_masses: fluid_volume(&particles, |m| m as f32 as f64),
-        });
-    }
     let mut model = Model {
         particles,
         fluids,
@@ -242,6 +236,22 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
             ("boundary.sealed", "a sealed box"),
             FULL_NEIGHBOURHOOD,
         )?;
+        let f32 = |v: f64| v as f32 as f64;
+        let expands = model
+            .fluids
+            .iter()
+            .any(|fl| model.physics.rest_expansion(fl).0 != 0.0);
+        let sealed = SealedVolume {
+            volume: Summed {
+                host: fluid_volume(&model.particles, |v| v),
+                device: fluid_volume(&model.particles, f32),
+            },
+            rest: expands.then(|| Summed {
+                host: model.rest_volume(|v| v),
+                device: model.rest_volume(f32),
+            }),
+        };
+        model.physics.sealed = Some(sealed);
     }
     if model.physics.reference_pressure != 0.0 {
         // The missing neighbours of a free surface stand for a pressure of zero in the

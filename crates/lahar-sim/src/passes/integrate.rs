@@ -5,7 +5,7 @@
 
 use crate::model::Model;
 use crate::particles::Kind;
-use lahar_physics::sealed::{level_shift, shifted_density, volume_and_compliance};
+use lahar_physics::sealed::{held_volume, level_shift, shifted_density, volume_and_compliance};
 use rayon::prelude::*;
 
 /// Copies the integrated fields (positions included) to or from their state-n copies.
@@ -105,11 +105,16 @@ pub fn corrector<const D: usize>(model: &mut Model<D>, dt: f64) {
 }
 
 /// Where the fluids fill a sealed box, moves every fluid particle's pressure by the one shift
-/// that puts the box's fluid volume back at its start (`lahar_physics::sealed`), after the
-/// step (and its shifting) is done.
+/// that puts the box's fluid volume back at the volume it holds (`lahar_physics::sealed`:
+/// its start, scaled by the rest volume's change where the fluids expand with temperature),
+/// after the step (and its shifting) is done.
 pub fn seal<const D: usize>(model: &mut Model<D>) {
-    let Some(target) = model.physics.sealed.map(|s| s.volume) else {
+    let Some(sealed) = model.physics.sealed else {
         return;
+    };
+    let target = match sealed.rest {
+        Some(rest) => held_volume(sealed.volume.host, rest.host, model.rest_volume(|v| v)),
+        None => sealed.volume.host,
     };
     let c = model.particles.core;
     let f = &mut model.particles.fields;

@@ -283,6 +283,85 @@ fn a_sealed_box_holds_its_fluid_volume_with_one_pressure_shift() {
     );
 }
 
+/// A sealed 0.2 m box of water at rest, no gravity, adiabatic, that expands with
+/// temperature (the rest-density form, alpha 2e-4 /K) from 300 K, cooled at once by 5 K to a
+/// uniform 295 K: its rest density rises by 1e-3. Holding its volume, the box's pressure
+/// level falls by `rho c^2` 1e-3 (9 Pa at c0 3 m/s); holding its volume scaled by the rest
+/// volume (`lahar_physics::sealed::held_volume`), it stays where it started.
+#[test]
+fn a_cooled_sealed_box_keeps_its_pressure_level() {
+    let case = inline(
+        r#"
+dimension = 2
+[particles]
+dp = 0.01
+[[fluid]]
+name = "water"
+rho0 = 1000.0
+kinematic_viscosity = 1.0e-3
+temperature = 300.0
+specific_heat = 4180.0
+conductivity = 0.6
+expansion = 2.0e-4
+[heat]
+expansion = "rest_density"
+reference_temperature = 300.0
+[sound_speed]
+velocity = 0.3
+[boundary]
+sealed = true
+[forces]
+gravity = [0.0, 0.0]
+[time]
+end = 1.0
+[[geometry]]
+shape = "tank"
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+walls = ["x-", "x+", "y-", "y+"]
+[[geometry]]
+shape = "fluid_box"
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+fluid = "water"
+"#,
+    )
+    .unwrap();
+    let level = |follow: bool| {
+        let mut run = quiet::<2>(&case);
+        let m = &mut run.sim.model;
+        assert!(m.physics.sealed.is_some_and(|s| s.rest.is_some()));
+        if !follow {
+            m.physics.sealed.as_mut().unwrap().rest = None;
+        }
+        let c = m.particles.core;
+        let kind = m.particles.fields.ints(c.kind).to_vec();
+        for (t, k) in m.particles.fields.scalar_mut(c.t).iter_mut().zip(&kind) {
+            if *k == Kind::FLUID {
+                *t = 295.0;
+            }
+        }
+        steps(&mut run, 20);
+        let f = &run.sim.model.particles.fields;
+        let p: Vec<f64> = (0..f.len())
+            .filter(|&i| kind[i] == Kind::FLUID)
+            .map(|i| f.scalar(c.p)[i])
+            .collect();
+        p.iter().sum::<f64>() / p.len() as f64
+    };
+    let drop = 1000.0 * 3.0f64.powi(2) * 1e-3;
+    let (held, fixed) = (level(true), level(false));
+    eprintln!(
+        "mean pressure after cooling: {held:.4} Pa holding the rest volume's share, {fixed:.4} Pa holding the volume (drop {drop} Pa)"
+    );
+    assert!(held.abs() < 0.02 * drop, "the level moved by {held} Pa");
+    assert!(
+        (fixed + drop).abs() < 0.05 * drop,
+        "holding the volume, the level fell by {} Pa",
+        -fixed
+    );
+}
+
 /// Fluid that leaves a sealed box stops the run: the volume it holds would no longer be its
 /// fluid's, and the shift would lower the level by the lost volume's worth each step. The
 /// failure lists the particle in `removed.csv`, as its message says.
