@@ -151,11 +151,12 @@ fn a_symmetric_tank_stays_mirror_symmetric() {
 /// A closed 0.2 m box full of water, no gravity, shaken at 0.3 m/s (a tenth of its sound
 /// speed) into disorder; `sealed` or not.
 fn shaken_box(sealed: bool) -> Run<2, lahar_sim::backend::Cpu<2>> {
-    shake(quiet::<2>(&box_of_water(sealed)))
+    shake(quiet::<2>(&box_of_water(sealed, "")))
 }
 
-/// The case of [`shaken_box`].
-fn box_of_water(sealed: bool) -> lahar_sim::case::Case {
+/// The case of [`shaken_box`], with `water` after the water's keys (more of its keys, and
+/// tables).
+fn box_of_water(sealed: bool, water: &str) -> lahar_sim::case::Case {
     let source = format!(
         r#"
 dimension = 2
@@ -165,6 +166,7 @@ dp = 0.01
 name = "water"
 rho0 = 1000.0
 kinematic_viscosity = 1.0e-3
+{water}
 [sound_speed]
 velocity = 0.3
 [boundary]
@@ -290,43 +292,11 @@ fn a_sealed_box_holds_its_fluid_volume_with_one_pressure_shift() {
 /// volume (`lahar_physics::sealed::held_volume`), it stays where it started.
 #[test]
 fn a_cooled_sealed_box_keeps_its_pressure_level() {
-    let case = inline(
-        r#"
-dimension = 2
-[particles]
-dp = 0.01
-[[fluid]]
-name = "water"
-rho0 = 1000.0
-kinematic_viscosity = 1.0e-3
-temperature = 300.0
-specific_heat = 4180.0
-conductivity = 0.6
-expansion = 2.0e-4
-[heat]
-expansion = "rest_density"
-reference_temperature = 300.0
-[sound_speed]
-velocity = 0.3
-[boundary]
-sealed = true
-[forces]
-gravity = [0.0, 0.0]
-[time]
-end = 1.0
-[[geometry]]
-shape = "tank"
-min = [0.0, 0.0]
-max = [0.2, 0.2]
-walls = ["x-", "x+", "y-", "y+"]
-[[geometry]]
-shape = "fluid_box"
-min = [0.0, 0.0]
-max = [0.2, 0.2]
-fluid = "water"
-"#,
-    )
-    .unwrap();
+    let case = box_of_water(
+        true,
+        "temperature = 300.0\nspecific_heat = 4180.0\nconductivity = 0.6\nexpansion = 2.0e-4\n\
+         [heat]\nexpansion = \"rest_density\"\nreference_temperature = 300.0",
+    );
     let level = |follow: bool| {
         let mut run = quiet::<2>(&case);
         let m = &mut run.sim.model;
@@ -367,7 +337,7 @@ fluid = "water"
 /// failure lists the particle in `removed.csv`, as its message says.
 #[test]
 fn fluid_leaving_a_sealed_box_stops_the_run() {
-    let case = box_of_water(true);
+    let case = box_of_water(true, "");
     let dir = temp_dir("sealed-leak");
     let run = Run::create(&case, setup::<2>(&case), Default::default(), &dir, None).unwrap();
     let mut run = shake(run);
