@@ -15,7 +15,7 @@ use crate::passes::{
 };
 use crate::probes::{Sample, SamplePoint};
 use crate::vector::{Vector, dot, is_finite, sub};
-use lahar_physics::eos::Eos;
+use lahar_physics::eos::{Eos, cole_pressure};
 use lahar_physics::interaction::force::ForceSums;
 use lahar_physics::interaction::sample::{sample_pair, sample_sums};
 use lahar_physics::timestep::LIMITS;
@@ -515,14 +515,14 @@ impl<const D: usize> Backend<D> for Cpu<D> {
                 let mut s = sample_sums();
                 let offset = V3::of(&sub(&at.sensor, &at.point));
                 walker.around(&self.neighbours.cell_start, &at.point, |b, r, r2| {
+                    let e = &eos[fluid[b] as usize];
                     sample_pair(
                         &mut s,
                         kind[b],
                         m[b],
                         rho[b],
-                        t[b],
+                        cole_pressure(rho[b], e.rest_at(t[b]), e.stiffness, e.gamma),
                         V3::of(&v[b]),
-                        &eos[fluid[b] as usize],
                         add(offset, r, D as u32),
                         accel,
                         r2,

@@ -217,6 +217,7 @@ impl<R: Runtime> Gpu<R> {
             reduce::Sealed::<f32, f64>::bind(self),
             threads as u32,
             partial.arg(),
+            sealed.rest.is_some(),
         );
         let sums = self.sum_rows::<f64>(partial, threads, columns, 8);
         let copy = self.copy_of(c.rho).expect("densities are kept wide");

@@ -301,10 +301,6 @@ impl<R: Runtime> Gpu<R> {
                 self.f32_buf(&f32s(&rest.iter().map(|e| e.0).collect::<Vec<_>>())),
             ),
             (
-                "expansion_reference",
-                self.f32_buf(&f32s(&rest.iter().map(|e| e.1).collect::<Vec<_>>())),
-            ),
-            (
                 "expansion_reference_wide",
                 self.f64_buf(&rest.iter().map(|e| e.1).collect::<Vec<_>>()),
             ),
@@ -588,11 +584,11 @@ impl<const D: usize, R: Runtime> Backend<D> for Gpu<R> {
         let pts = self.f32_buf(&flat(|p| &p.point));
         let sensors = self.f32_buf(&flat(|p| &p.sensor));
         let sums = self.empty(points.len() * (3 + D), 4);
-        probes::sample::launch::<f32, R>(
+        probes::sample::launch::<f32, f64, R>(
             &self.client,
             Self::blocks(points.len()),
             Self::dim(),
-            probes::Fluid::<f32>::bind(self),
+            probes::Fluid::<f32, f64>::bind(self),
             self.grid(&self.cell_start),
             pts.arg(),
             sensors.arg(),

@@ -5,17 +5,18 @@ use super::cells::{Gather, Grid, load, walk};
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
-use lahar_physics::eos::Eos;
+use lahar_physics::eos::{cole_pressure, rest_density};
 use lahar_physics::interaction::sample::{SampleSums, sample_pair, sample_sums};
 use lahar_physics::vector::{V3, add, sub};
 
 bound! {
-    /// What sampling reads of the particles and their fluids.
-    pub struct Fluid<F> => FluidLaunch {
+    /// What sampling reads of the particles and their fluids (rest densities from the f64
+    /// temperatures, as the equation-of-state pass takes them).
+    pub struct Fluid<F, P> => FluidLaunch {
         x: F = "position32",
         v: F = "velocity",
         rho: F = "density",
-        t: F = "temperature",
+        t: P = "temperature_wide",
         m: F = "mass",
         kind: u32 = "kind",
         fluid: u32 = "fluid",
@@ -23,7 +24,7 @@ bound! {
         stiffness: F = "stiffness",
         gamma: F = "gamma",
         expansion: F = "rest_expansion",
-        reference_temperature: F = "expansion_reference",
+        reference_temperature: P = "expansion_reference_wide",
         external: F = "external",
     }
 }
@@ -38,7 +39,7 @@ pub struct Home<F: Float> {
 }
 
 #[cube]
-impl<F: Real> Gather<F> for Fluid<F> {
+impl<F: Real, P: Float> Gather<F> for Fluid<F, P> {
     type Home = Home<F>;
     type Sums = SampleSums<F>;
     fn pair(
@@ -51,21 +52,19 @@ impl<F: Real> Gather<F> for Fluid<F> {
         #[comptime] dim: u32,
     ) {
         let f = this.fluid[b] as usize;
-        let eos = Eos::<F> {
-            rho0: this.rho0[f],
-            stiffness: this.stiffness[f],
-            gamma: this.gamma[f],
-            expansion: this.expansion[f],
-            reference_temperature: this.reference_temperature[f],
-        };
+        let rest = F::cast_from(rest_density::<P>(
+            P::cast_from(this.rho0[f]),
+            P::cast_from(this.expansion[f]),
+            this.t[b],
+            this.reference_temperature[f],
+        ));
         sample_pair::<F>(
             sums,
             this.kind[b],
             this.m[b],
             this.rho[b],
-            this.t[b],
+            cole_pressure::<F>(this.rho[b], rest, this.stiffness[f], this.gamma[f]),
             load::<F>(&this.v, b, dim),
-            &eos,
             add::<F>(home.offset, r, dim),
             home.accel,
             r2,
@@ -79,8 +78,8 @@ impl<F: Real> Gather<F> for Fluid<F> {
 /// `sums[(3 + dim) j ..]` = (`sum V W`, the walls' `sum V W`, `sum p V W`, `sum v V W`) at
 /// point `j`, with the pressures carried to sensor `j`.
 #[cube(launch)]
-pub fn sample<F: Real>(
-    s: &Fluid<F>,
+pub fn sample<F: Real, P: Float>(
+    s: &Fluid<F, P>,
     grid: &Grid<F>,
     points: &Array<F>,
     sensors: &Array<F>,
@@ -99,7 +98,7 @@ pub fn sample<F: Real>(
             accel: load::<F>(&s.external, 0usize, dim),
         };
         let mut acc = sample_sums::<F>();
-        walk::<F, Fluid<F>>(s, &home, &mut acc, point, &s.x, grid, dim);
+        walk::<F, Fluid<F, P>>(s, &home, &mut acc, point, &s.x, grid, dim);
         let stride = 3 + dim as usize;
         sums[j * stride] = acc.weight;
         sums[j * stride + 1] = acc.wall;

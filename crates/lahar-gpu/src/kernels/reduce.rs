@@ -185,10 +185,16 @@ bound! {
 pub const SEALED_COLUMNS: u32 = 3;
 
 /// First stage of a sealed box's fluid volume, compliance and rest volume
-/// (`lahar_physics::sealed`): thread `t` of `threads` sums, in f64, over fluid particles
-/// `t, t + threads, ...` into row `t` of [`SEALED_COLUMNS`].
+/// (`lahar_physics::sealed`; the rest volume only where the box `follows_rest`, else zero):
+/// thread `t` of `threads` sums, in f64, over fluid particles `t, t + threads, ...` into row
+/// `t` of [`SEALED_COLUMNS`].
 #[cube(launch)]
-pub fn sealed_stage<F: Float, P: Float>(s: &Sealed<F, P>, threads: u32, out: &mut Array<P>) {
+pub fn sealed_stage<F: Float, P: Float>(
+    s: &Sealed<F, P>,
+    threads: u32,
+    out: &mut Array<P>,
+    #[comptime] follows_rest: bool,
+) {
     let t = ABSOLUTE_POS as u32;
     if t < threads {
         let mut volume = P::new(0.0);
@@ -205,13 +211,15 @@ pub fn sealed_stage<F: Float, P: Float>(s: &Sealed<F, P>, threads: u32, out: &mu
                 let vk = volume_and_compliance::<P>(m, s.rho[iu], P::cast_from(s.cs[iu]));
                 volume += vk.0;
                 compliance += vk.1;
-                let f = s.fluid[iu] as usize;
-                rest_volume += m / rest_density::<P>(
-                    P::cast_from(s.rho0[f]),
-                    P::cast_from(s.expansion[f]),
-                    s.t[iu],
-                    s.reference_temperature[f],
-                );
+                if follows_rest {
+                    let f = s.fluid[iu] as usize;
+                    rest_volume += m / rest_density::<P>(
+                        P::cast_from(s.rho0[f]),
+                        P::cast_from(s.expansion[f]),
+                        s.t[iu],
+                        s.reference_temperature[f],
+                    );
+                }
             }
             i += threads;
         }

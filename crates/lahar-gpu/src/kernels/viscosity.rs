@@ -149,8 +149,9 @@ impl<F: Real> Gather<F> for State<F> {
 }
 
 /// Writes `mu` (and `gd`, the shear rate; `k` and `cp` where the case is `thermal`) of every
-/// fluid particle. `ln10` is ln 10 and `big` the largest finite value (the VFT law below its
-/// divergence).
+/// fluid particle, and a wall particle's `k` and `cp` as zero (`passes::viscosity::
+/// heat_properties`). `ln10` is ln 10 and `big` the largest finite value (the VFT law below
+/// its divergence).
 #[cube(launch)]
 #[allow(clippy::too_many_arguments)]
 pub fn viscosity<F: Real>(
@@ -212,5 +213,8 @@ pub fn viscosity<F: Real>(
             out.mu[a] =
                 bi_viscosity::<F>(k, n, tau0, gd, r.min_shear_rate[fa], r.max_viscosity[fa]);
         }
+    } else if a < s.rho.len() && thermal {
+        out.k[a] = F::new(0.0);
+        out.cp[a] = F::new(0.0);
     }
 }

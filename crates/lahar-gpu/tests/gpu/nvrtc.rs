@@ -382,7 +382,7 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     ));
     let (st, mut l) = launcher();
     let (s, grid, points, sensors, sums) = (
-        probes::Fluid::<f32>::register(probes::Fluid::<f32>::bind(gpu), &mut l),
+        probes::Fluid::<f32, f64>::register(probes::Fluid::<f32, f64>::bind(gpu), &mut l),
         Grid::<f32>::register(gpu.cells(), &mut l),
         array::<f32>(gpu, &mut l),
         array::<f32>(gpu, &mut l),
@@ -390,7 +390,7 @@ fn other_sources(gpu: &Gpu<WgpuRuntime>, dim: u32) -> Vec<(String, String)> {
     );
     out.push((
         format!("sample_{dim}d"),
-        cuda_source(probes::sample::Sample::<f32, WgpuRuntime>::new(
+        cuda_source(probes::sample::Sample::<f32, f64, WgpuRuntime>::new(
             st,
             c(),
             s,
@@ -705,24 +705,26 @@ fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
     out.extend(typed_sources::<f64>(gpu, "f64"));
     out.extend(typed_sources::<f32>(gpu, "f32"));
     out.extend(typed_sources::<u32>(gpu, "u32"));
-    let (st, mut l) = launcher();
-    let (s, partial) = (
-        reduce::Sealed::<f32, f64>::register(reduce::Sealed::<f32, f64>::bind(gpu), &mut l),
-        array::<f64>(gpu, &mut l),
-    );
-    out.push((
-        "sealed_stage".into(),
-        cuda_source(
-            reduce::sealed_stage::SealedStage::<f32, f64, WgpuRuntime>::new(
-                st,
-                c(),
-                s,
-                (),
-                partial,
-            ),
-        ),
-    ));
     for follows_rest in [false, true] {
+        let suffix = if follows_rest { "_rest" } else { "" };
+        let (st, mut l) = launcher();
+        let (s, partial) = (
+            reduce::Sealed::<f32, f64>::register(reduce::Sealed::<f32, f64>::bind(gpu), &mut l),
+            array::<f64>(gpu, &mut l),
+        );
+        out.push((
+            format!("sealed_stage{suffix}"),
+            cuda_source(
+                reduce::sealed_stage::SealedStage::<f32, f64, WgpuRuntime>::new(
+                    st,
+                    c(),
+                    s,
+                    (),
+                    partial,
+                    follows_rest,
+                ),
+            ),
+        ));
         let (st, mut l) = launcher();
         let (rho, rho32, cs, kind, sums) = (
             array::<f64>(gpu, &mut l),
@@ -732,7 +734,7 @@ fn shared_sources(gpu: &Gpu<WgpuRuntime>) -> Vec<(String, String)> {
             array::<f64>(gpu, &mut l),
         );
         out.push((
-            format!("seal{}", if follows_rest { "_rest" } else { "" }),
+            format!("seal{suffix}"),
             cuda_source(integrate::seal::Seal::<f64, f32, WgpuRuntime>::new(
                 st,
                 c(),

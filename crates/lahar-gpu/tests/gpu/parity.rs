@@ -688,7 +688,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     use lahar_gpu::kernels::{
         correction, eos, force, probes, reduce, shifting, step, surface, viscosity, wall,
     };
-    use lahar_sim::passes::declare::{DT, LISTS_CHECK, SAMPLE, STABILITY, SUMMARY};
+    use lahar_sim::passes::declare::{DT, LISTS_CHECK, SAMPLE, SEAL, STABILITY, SUMMARY};
     use std::collections::BTreeSet;
     let mut registry = lahar_sim::particles::Particles::new(3);
     registry.enable_shear_rate();
@@ -712,7 +712,7 @@ fn every_kernel_binds_what_its_pass_declares() {
     };
     let declared =
         |p: &Pass| -> BTreeSet<&'static str> { p.reads.iter().chain(p.writes).copied().collect() };
-    let cases: [(&Pass, BTreeSet<&str>); 12] = [
+    let cases: [(&Pass, BTreeSet<&str>); 13] = [
         (
             &EOS,
             fields(&[eos::State::<f32, f64>::NAMES, eos::Pressure::<f32>::NAMES]),
@@ -752,8 +752,9 @@ fn every_kernel_binds_what_its_pass_declares() {
         ),
         // The reduction's key, the id, is bound beside the limit's inputs.
         (&DT, fields(&[step::Limited::<f32>::NAMES, &["id"]])),
-        (&SAMPLE, fields(&[probes::Fluid::<f32>::NAMES])),
+        (&SAMPLE, fields(&[probes::Fluid::<f32, f64>::NAMES])),
         (&STABILITY, fields(&[step::Checked::<f64, f32>::NAMES])),
+        (&SEAL, fields(&[reduce::Sealed::<f32, f64>::NAMES])),
         (&LISTS_CHECK, fields(&[step::Moved::<f64>::NAMES])),
         (
             &SUMMARY,

@@ -8,7 +8,6 @@
 //! a corner the fluid can fill only the rest, and wetness is the fluid's share of that rest.
 
 use crate::codes::FLUID;
-use crate::eos::{Eos, cole_pressure, rest_density};
 use crate::kernel::wendland_w;
 use crate::math::Real;
 use crate::vector::{V3, add_scaled, dot, zero};
@@ -35,8 +34,9 @@ pub fn sample_sums<F: Float>() -> SampleSums<F> {
 }
 
 /// Neighbour `b`'s contribution to a point's sums (a wall particle adds its volume's weight
-/// only); `eos` is the EOS of `b`'s fluid, `reach` the vector from `b` to the sensor and `accel` the
-/// external acceleration.
+/// only); `p_b` is the pressure of its density now (its fluid's equation of state at its rest
+/// density, which each backend takes at its temperature in f64), `reach` the vector from `b`
+/// to the sensor and `accel` the external acceleration.
 #[cube]
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -45,9 +45,8 @@ pub fn sample_pair<F: Real>(
     kind_b: u32,
     m_b: F,
     rho_b: F,
-    t_b: F,
+    p_b: F,
     v_b: V3<F>,
-    eos: &Eos<F>,
     reach: V3<F>,
     accel: V3<F>,
     r2: F,
@@ -61,10 +60,8 @@ pub fn sample_pair<F: Real>(
         if kind_b != FLUID {
             s.wall += vw;
         } else {
-            let rest = rest_density::<F>(eos.rho0, eos.expansion, t_b, eos.reference_temperature);
-            let p = cole_pressure::<F>(rho_b, rest, eos.stiffness, eos.gamma);
             s.weight += vw;
-            s.pressure += adami_numerator::<F>(p, rho_b, dot::<F>(accel, reach, dim), vw);
+            s.pressure += adami_numerator::<F>(p_b, rho_b, dot::<F>(accel, reach, dim), vw);
             add_scaled::<F>(&mut s.velocity, vw, v_b, dim);
         }
     }

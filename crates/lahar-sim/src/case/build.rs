@@ -236,7 +236,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
             ("boundary.sealed", "a sealed box"),
             FULL_NEIGHBOURHOOD,
         )?;
-        let f32 = |v: f64| v as f32 as f64;
+        let round32 = |v: f64| v as f32 as f64;
         let expands = model
             .fluids
             .iter()
@@ -244,11 +244,11 @@ pub fn build<const D: usize>(case: &Case) -> Result<Setup<D>, CaseError> {
         let sealed = SealedVolume {
             volume: Summed {
                 host: fluid_volume(&model.particles, |v| v),
-                device: fluid_volume(&model.particles, f32),
+                device: fluid_volume(&model.particles, round32),
             },
             rest: expands.then(|| Summed {
                 host: model.rest_volume(|v| v),
-                device: model.rest_volume(f32),
+                device: model.rest_volume(round32),
             }),
         };
         model.physics.sealed = Some(sealed);

@@ -306,7 +306,8 @@ pub struct BoundarySpec {
     /// Clamp extrapolated wall pressure at zero; default true, false where `sealed`.
     pub clamp_pressure: Option<bool>,
     /// The fluids fill a box closed on every side (walls or periodic axes): their total
-    /// volume is held at its start (`lahar_physics::sealed`); default false.
+    /// volume is held at its start, scaled by their rest volume's change where they expand
+    /// with temperature (`lahar_physics::sealed`); default false.
     pub sealed: Option<bool>,
     /// The pressure the pressure term measures from (Pa), in a box the fluid fills; default 0
     /// (`lahar_physics::interaction::force::measured_pressure`).

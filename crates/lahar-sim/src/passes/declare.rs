@@ -187,6 +187,24 @@ pub const STABILITY: Pass = Pass {
     limits: &[],
 };
 
+/// A sealed box's pressure shift after the step (`lahar_physics::sealed`): the fluid's
+/// volume, compliance and rest volume summed, then every fluid particle's density moved by
+/// the one shift that gives the volume it holds.
+pub const SEAL: Pass = Pass {
+    name: "seal",
+    shape: Shape::Reduction,
+    reads: &[
+        "mass",
+        "density",
+        "sound_speed",
+        "temperature",
+        "kind",
+        "fluid",
+    ],
+    writes: &["density"],
+    limits: &[],
+};
+
 /// Whether the neighbour lists still hold: no particle past the skin, no fluid particle out.
 pub const LISTS_CHECK: Pass = Pass {
     name: "lists_check",

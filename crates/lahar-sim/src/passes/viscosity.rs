@@ -106,7 +106,10 @@ pub fn run<const D: usize>(model: &mut Model<D>, nl: &NeighbourList) {
     }
 }
 
-/// Writes `conductivity` and `specific_heat` of every fluid particle at its temperature.
+/// Writes `conductivity` and `specific_heat` of every fluid particle at its temperature, and
+/// zero for every wall particle, which lends each fluid neighbour its own
+/// (`interaction::heat`): written for every particle, they need nothing of the state they
+/// replace, such as a restart's particle order.
 pub fn heat_properties<const D: usize>(model: &mut Model<D>, heat: Heat) {
     let c = model.particles.core;
     let f = &mut model.particles.fields;
@@ -115,9 +118,12 @@ pub fn heat_properties<const D: usize>(model: &mut Model<D>, heat: Heat) {
     k.par_iter_mut()
         .zip(cp.par_iter_mut())
         .enumerate()
-        .filter(|(a, _)| kind[*a] == Kind::FLUID)
         .for_each(|(a, (k, cp))| {
-            (*k, *cp) = model.fluids[fluid[a] as usize].heat_properties(t[a]);
+            (*k, *cp) = if kind[a] == Kind::FLUID {
+                model.fluids[fluid[a] as usize].heat_properties(t[a])
+            } else {
+                (0.0, 0.0)
+            };
         });
     f.restore(heat.conductivity, k);
     f.restore(heat.specific_heat, cp);

@@ -83,20 +83,23 @@ fn a_resumed_run_is_bit_identical_to_the_uninterrupted_one() {
     );
 }
 
-/// A sealed box resumes on the volume it held from the start: its target comes from the
-/// case, not from the checkpoint's state.
+/// A sealed box resumes on the volume it held from the start, and the lamp's on its rest
+/// volume's start too: both come from the case, not from the checkpoint's state.
 #[test]
 fn a_resumed_sealed_box_is_bit_identical_to_the_uninterrupted_one() {
-    let case = shipped_with("two_layers", &[("dp = 0.02", "dp = 0.05")]);
-    assert!(
-        case::build::<2>(&case)
-            .unwrap()
-            .model
-            .physics
-            .sealed
-            .is_some()
-    );
-    resumed_as_whole(&case, 0.005, 0.01, &["probes.csv"]);
+    for (name, dp, coarse, follows_rest) in [
+        ("two_layers", "0.02", "0.05", false),
+        ("lava_lamp_2d", "0.030303", "0.07", true),
+    ] {
+        let case = shipped_with(name, &[(&format!("dp = {dp}"), &format!("dp = {coarse}"))]);
+        let sealed = case::build::<2>(&case).unwrap().model.physics.sealed;
+        assert_eq!(
+            sealed.map(|s| s.rest.is_some()),
+            Some(follows_rest),
+            "{name}"
+        );
+        resumed_as_whole(&case, 0.005, 0.01, &["probes.csv"]);
+    }
 }
 
 /// Snapshots land on their times (the step is shortened to meet them); probe and gauge rows
