@@ -30,6 +30,14 @@ pub fn rest_density<F: Float>(rho0: F, alpha: F, t: F, t_ref: F) -> F {
     rho0 * (F::new(1.0) - alpha * (t - t_ref))
 }
 
+/// [`rest_density`] in `P` from a device's constants in `F` and its temperature and
+/// reference in `P`: a kelvin temperature in f32 rounds by up to 1.5e-5 K, which an
+/// expansion of 0.6 /K (the lava lamp) makes 1.8e-5 of a rest density.
+#[cube]
+pub fn wide_rest_density<F: Float, P: Float>(rho0: F, alpha: F, t: P, t_ref: P) -> P {
+    rest_density::<P>(P::cast_from(rho0), P::cast_from(alpha), t, t_ref)
+}
+
 /// The sound speed at rest density `rest` under the reference's stiffness: `c^2 = gamma B /
 /// rest`, that is `c0 sqrt(rho0 / rest)` (`c0` exactly at `rest = rho0`).
 #[cube]

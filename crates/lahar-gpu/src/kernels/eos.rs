@@ -1,15 +1,12 @@
 //! Equation-of-state pass: pressure and sound speed of each fluid particle from its density,
 //! its temperature (the rest-density form of thermal expansion) and its fluid's constants
-//! (PHYSICS.md §2). The rest density is taken in f64 from the f64 temperature and reference:
-//! `T - T_ref` of a case in kelvin lost up to 1.5e-5 K in f32, which the lava lamp's
-//! expansion of 0.6 /K made 1.8e-5 of a rest density, particle by particle (0.06 Pa of noise
-//! where the whole head is 17 Pa).
+//! (PHYSICS.md §2), the rest density in f64 (`lahar_physics::eos::wide_rest_density`).
 
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
-use lahar_physics::eos::{cole_pressure, rest_density, rest_sound_speed, sound_speed};
+use lahar_physics::eos::{cole_pressure, rest_sound_speed, sound_speed, wide_rest_density};
 
 bound! {
     /// The density and each fluid's constants (one entry per fluid id).
@@ -40,9 +37,9 @@ pub fn eos<F: Real, P: Float>(s: &State<F, P>, out: &mut Pressure<F>) {
     if i < s.rho.len() {
         let m = s.fluid[i] as usize;
         if s.kind[i] == FLUID {
-            let rest = F::cast_from(rest_density::<P>(
-                P::cast_from(s.rho0[m]),
-                P::cast_from(s.expansion[m]),
+            let rest = F::cast_from(wide_rest_density::<F, P>(
+                s.rho0[m],
+                s.expansion[m],
                 s.t[i],
                 s.reference_temperature[m],
             ));

@@ -5,7 +5,7 @@ use super::cells::{Gather, Grid, load, walk};
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
-use lahar_physics::eos::{cole_pressure, rest_density};
+use lahar_physics::eos::{cole_pressure, wide_rest_density};
 use lahar_physics::interaction::sample::{SampleSums, sample_pair, sample_sums};
 use lahar_physics::vector::{V3, add, sub};
 
@@ -52,9 +52,9 @@ impl<F: Real, P: Float> Gather<F> for Fluid<F, P> {
         #[comptime] dim: u32,
     ) {
         let f = this.fluid[b] as usize;
-        let rest = F::cast_from(rest_density::<P>(
-            P::cast_from(this.rho0[f]),
-            P::cast_from(this.expansion[f]),
+        let rest = F::cast_from(wide_rest_density::<F, P>(
+            this.rho0[f],
+            this.expansion[f],
             this.t[b],
             this.reference_temperature[f],
         ));

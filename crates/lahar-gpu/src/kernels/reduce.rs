@@ -6,7 +6,7 @@
 use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::codes::FLUID;
-use lahar_physics::eos::rest_density;
+use lahar_physics::eos::wide_rest_density;
 use lahar_physics::sealed::volume_and_compliance;
 
 #[cube(launch)]
@@ -213,9 +213,9 @@ pub fn sealed_stage<F: Float, P: Float>(
                 compliance += vk.1;
                 if follows_rest {
                     let f = s.fluid[iu] as usize;
-                    rest_volume += m / rest_density::<P>(
-                        P::cast_from(s.rho0[f]),
-                        P::cast_from(s.expansion[f]),
+                    rest_volume += m / wide_rest_density::<F, P>(
+                        s.rho0[f],
+                        s.expansion[f],
                         s.t[iu],
                         s.reference_temperature[f],
                     );

@@ -6,7 +6,7 @@ use crate::bound;
 use cubecl::prelude::*;
 use lahar_physics::Real;
 use lahar_physics::codes::FLUID;
-use lahar_physics::eos::rest_density;
+use lahar_physics::eos::wide_rest_density;
 use lahar_physics::timestep::{LimitInputs, particle_limit};
 
 /// Squared length of particle `i`'s vector.
@@ -108,9 +108,9 @@ pub fn stable<P: Float + CubeElement, F: Float + CubeElement>(
                 good = 0u32;
             }
             let m = s.fluid[i] as usize;
-            let rho0 = F::cast_from(rest_density::<P>(
-                P::cast_from(s.rho0[m]),
-                P::cast_from(s.expansion[m]),
+            let rho0 = F::cast_from(wide_rest_density::<F, P>(
+                s.rho0[m],
+                s.expansion[m],
                 s.t[i],
                 s.reference_temperature[m],
             ));
